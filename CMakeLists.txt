@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.16)
+project(beeview VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17 CACHE STRING "C++ standard (17 or 20)")
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra)
+
+option(BEEVIEW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+if(BEEVIEW_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(BeeviewDependencies)
+
+# Debian's interpreter (has numpy/matplotlib); a pyenv python3 without them may
+# come first on PATH. Used for plots and Python tests.
+if(NOT DEFINED BEEVIEW_PYTHON)
+  if(EXISTS /usr/bin/python3)
+    set(BEEVIEW_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with matplotlib")
+  else()
+    find_program(BEEVIEW_PYTHON python3)
+  endif()
+endif()
+
+enable_testing()
+
+add_subdirectory(eyemodel)
+add_subdirectory(geo)
+add_subdirectory(render)
+add_subdirectory(apps)
+add_subdirectory(tests)

@@ -1,0 +1,19 @@
+# The beeview command line: one executable, one file per subcommand.
+set(BEEVIEW_PLOT_EYE_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_eye.py)
+file(READ ${BEEVIEW_PLOT_EYE_SCRIPT} BEEVIEW_PLOT_EYE_TEXT)
+configure_file(plot_eye.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_EYE_SCRIPT})
+
+add_executable(beeview
+  main.cpp
+  cli_common.cpp
+  cmd_eye_generate.cpp
+  cmd_eye_border.cpp
+  cmd_eye_plot.cpp
+  run_python.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp)
+target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(beeview PRIVATE beeview_eyemodel CLI11::CLI11)
+target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")
+# CLI11 is header-only and heavy (~7 s per translation unit): precompile it once.
+target_precompile_headers(beeview PRIVATE <CLI/CLI.hpp>)

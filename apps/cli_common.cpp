@@ -1,0 +1,56 @@
+#include "cli_common.h"
+
+#include "beeview/input_error.h"
+
+namespace beeview::app {
+
+void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile) {
+  cmd->add_option("--species", o.species_file, "species JSON file (default: built-in honeybee)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--border-table", o.border_table,
+                  "border CSV in Seidl's layout (elevation_1_2,azimuth_max_1_2,elevation_3_4,"
+                  "azimuth_max_3_4) replacing the species' border")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--border", o.border, "border interpolation")
+      ->check(CLI::IsMember({"linear", "fritsch-carlson"}))
+      ->capture_default_str();
+  if (with_profile) {
+    cmd->add_option("--profile", o.profile,
+                    "clean = the model without implementation accidents; thesis = the "
+                    "published CSV, artefacts included")
+        ->check(CLI::IsMember({"clean", "thesis"}))
+        ->capture_default_str();
+    cmd->add_option("--zone3-factor", o.zone3_factor,
+                    "zone 3 rule for -45<=a<=0, -50<e<=0: continuous = (50-|e|)/50 (clean "
+                    "default), thesis = (90-e)/40 (thesis default)")
+        ->check(CLI::IsMember({"continuous", "thesis"}));
+  }
+}
+
+eye::Species load_species(const EyeOptions& o) {
+  eye::Species s = o.species_file.empty() ? eye::honeybee() : eye::load_species_file(o.species_file);
+  if (!o.border_table.empty()) {
+    eye::BorderTables t = eye::load_border_csv(o.border_table);
+    s.lateral = std::move(t.lateral);
+    s.frontal = std::move(t.frontal);
+  }
+  return s;
+}
+
+eye::BorderMethod border_method(const EyeOptions& o) { return eye::parse_border_method(o.border); }
+
+eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
+  const eye::Zone3Factor factor =
+      !o.zone3_factor.empty() ? eye::parse_zone3_factor(o.zone3_factor)
+      : o.profile == "thesis" ? eye::Zone3Factor::Thesis
+                              : eye::Zone3Factor::Continuous;
+  return eye::profile_by_name(o.profile, factor);
+}
+
+std::string zone_summary(const eye::Eye& eye) {
+  const auto n = eye.count_per_zone();
+  return "zone 1: " + std::to_string(n[0]) + ", zone 2: " + std::to_string(n[1]) +
+         ", zone 3: " + std::to_string(n[2]) + ", zone 4: " + std::to_string(n[3]);
+}
+
+}  // namespace beeview::app

@@ -1,0 +1,37 @@
+// Shared option groups and helpers of the beeview subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "beeview/eyemodel/zone_routine.h"
+
+namespace beeview::app {
+
+// Options that select an eye: species, border table, border method, profile.
+struct EyeOptions {
+  std::string species_file;  // empty: built-in honeybee
+  std::string border_table;  // optional Seidl-layout CSV replacing the species' border
+  std::string border = "linear";
+  std::string profile = "clean";
+  std::string zone3_factor;  // empty: the profile's default
+};
+
+// Registers --species, --border-table, --border (and --profile, --zone3-factor
+// when with_profile) on cmd.
+void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile);
+
+// The species the options name (validated; throws InputError).
+eye::Species load_species(const EyeOptions& o);
+eye::BorderMethod border_method(const EyeOptions& o);
+eye::ZoneRoutineOptions routine_options(const EyeOptions& o);
+
+// "zone 1: 2493, zone 2: 2338, ..." for messages.
+std::string zone_summary(const eye::Eye& eye);
+
+// Registration of the subcommands (one file each).
+void add_eye_generate(CLI::App& eye);
+void add_eye_border(CLI::App& eye);
+void add_eye_plot(CLI::App& eye);
+
+}  // namespace beeview::app

@@ -1,0 +1,30 @@
+// beeview: the command line. Parses options, calls the libraries, reports.
+#include <iostream>
+
+#include "beeview/input_error.h"
+#include "cli_common.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"beeview: see through an insect's compound eyes"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "beeview 0.1.0");
+
+  CLI::App* eye = app.add_subcommand("eye", "Compound-eye model: generate, tabulate, plot");
+  eye->require_subcommand(1);
+  beeview::app::add_eye_generate(*eye);
+  beeview::app::add_eye_border(*eye);
+  beeview::app::add_eye_plot(*eye);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const beeview::InputError& e) {
+    std::cerr << "beeview: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "beeview: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,34 @@
+// beeview: the one error type for bad input, shared by every library.
+//
+// Libraries never print. When input is wrong (a malformed file, a NaN, a value
+// out of range) they throw InputError naming where the problem is: the file,
+// the line (1-based, 0 = not applicable) and the field. Apps catch it, print
+// what() and exit non-zero.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace beeview {
+
+class InputError : public std::runtime_error {
+ public:
+  // file: path or a label such as "<built-in honeybee>"; may be empty.
+  // line: 1-based line number, 0 when the input has no lines (or unknown).
+  // field: dotted name of the offending field ("border.lateral[3]"); may be empty.
+  InputError(std::string file, int line, std::string field, const std::string& message);
+
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& field() const { return field_; }
+  // The message without the location prefix.
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string field_;
+  std::string reason_;
+};
+
+}  // namespace beeview

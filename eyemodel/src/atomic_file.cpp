@@ -1,0 +1,63 @@
+#include "beeview/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+namespace beeview {
+
+std::string temporary_path_for(const std::string& path) {
+  return path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+}
+
+namespace {
+[[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
+  throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
+}
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  write_via_temporary(path, [&](const std::string& tmp) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) fail("cannot create file", tmp, errno);
+    std::size_t done = 0;
+    while (done < content.size()) {
+      const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const int err = errno;
+        ::close(fd);
+        fail("write failed", tmp, err);
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd) != 0) {
+      const int err = errno;
+      ::close(fd);
+      fail("fsync failed", tmp, err);
+    }
+    if (::close(fd) != 0) fail("close failed", tmp, errno);
+  });
+}
+
+void write_via_temporary(const std::string& path,
+                         const std::function<void(const std::string& tmp_path)>& write) {
+  const std::string tmp = temporary_path_for(path);
+  try {
+    write(tmp);
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    fail("cannot rename temporary file into place", path, err);
+  }
+}
+
+}  // namespace beeview

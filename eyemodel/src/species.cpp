@@ -1,0 +1,267 @@
+#include "beeview/eyemodel/species.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "beeview/input_error.h"
+
+namespace beeview::eye {
+
+// Defined in the generated honeybee_json.cpp (from data/species/honeybee.json).
+extern const char* const kHoneybeeJson;
+
+namespace {
+
+using nlohmann::json;
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+void check_range(double v, double lo, double hi, bool lo_open, const std::string& label,
+                 const std::string& field) {
+  if (!std::isfinite(v))
+    throw InputError(label, 0, field, "must be a finite number, got " + format_number(v));
+  const bool below = lo_open ? !(v > lo) : !(v >= lo);
+  if (below || v > hi) {
+    throw InputError(label, 0, field,
+                     "must be in " + std::string(lo_open ? "(" : "[") + format_number(lo) + ", " +
+                         format_number(hi) + "], got " + format_number(v));
+  }
+}
+
+// Reads a required (or optional, when `fallback` is given) number.
+double get_number(const json& obj, const char* key, const std::string& path,
+                  const std::string& label, const double* fallback = nullptr) {
+  const std::string field = path.empty() ? key : path + "." + key;
+  auto it = obj.find(key);
+  if (it == obj.end()) {
+    if (fallback) return *fallback;
+    throw InputError(label, 0, field, "missing (required number)");
+  }
+  if (!it->is_number())
+    throw InputError(label, 0, field, std::string("must be a number, got ") + it->type_name());
+  return it->get<double>();
+}
+
+std::string get_string(const json& obj, const char* key, const std::string& label,
+                       bool required) {
+  auto it = obj.find(key);
+  if (it == obj.end()) {
+    if (required) throw InputError(label, 0, key, "missing (required string)");
+    return {};
+  }
+  if (!it->is_string())
+    throw InputError(label, 0, key, std::string("must be a string, got ") + it->type_name());
+  return it->get<std::string>();
+}
+
+std::vector<BorderPoint> get_points(const json& border, const char* side,
+                                    const std::string& label) {
+  const std::string field = std::string("border.") + side;
+  auto it = border.find(side);
+  if (it == border.end()) throw InputError(label, 0, field, "missing (list of [elevation_deg, azimuth_deg])");
+  if (!it->is_array()) throw InputError(label, 0, field, "must be a list of [elevation_deg, azimuth_deg]");
+  std::vector<BorderPoint> points;
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const json& p = (*it)[i];
+    const std::string pf = field + "[" + std::to_string(i) + "]";
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      throw InputError(label, 0, pf, "must be a pair of numbers [elevation_deg, azimuth_deg]");
+    points.push_back({p[0].get<double>(), p[1].get<double>()});
+  }
+  return points;
+}
+
+// Line number (1-based) of a byte offset in text.
+int line_of_byte(const std::string& text, std::size_t byte) {
+  byte = std::min(byte, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(byte), '\n'));
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open file for reading");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", "read error");
+  return s.str();
+}
+
+}  // namespace
+
+BorderTable make_border_table(std::vector<BorderPoint> points, const std::string& label,
+                              const std::string& field) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string pf = field + "[" + std::to_string(i) + "]";
+    check_range(points[i].elevation_deg, -90, 90, false, label, pf + ".elevation_deg");
+    if (!std::isfinite(points[i].azimuth_deg))
+      throw InputError(label, 0, pf + ".azimuth_deg",
+                       "must be a finite number, got " + format_number(points[i].azimuth_deg));
+  }
+  if (points.size() < 2)
+    throw InputError(label, 0, field,
+                     "needs at least 2 points, got " + std::to_string(points.size()));
+  // Unsorted tables are accepted and sorted (stable, so errors below can name
+  // the original order of equal elevations).
+  std::stable_sort(points.begin(), points.end(), [](const BorderPoint& a, const BorderPoint& b) {
+    return a.elevation_deg < b.elevation_deg;
+  });
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    if (points[i].elevation_deg == points[i - 1].elevation_deg)
+      throw InputError(label, 0, field,
+                       "duplicate elevation " + format_number(points[i].elevation_deg) +
+                           " deg (each elevation may appear once)");
+  }
+  return BorderTable{std::move(points)};
+}
+
+void validate_species(Species& s, const std::string& label) {
+  const auto& a = s.angles;
+  const std::string p = "interommatidial_deg.";
+  check_range(a.h_min_deg, 0, 90, true, label, p + "h_min");
+  check_range(a.h_mid_deg, 0, 90, true, label, p + "h_mid");
+  check_range(a.h_max_deg, 0, 90, true, label, p + "h_max");
+  check_range(a.v_min_deg, 0, 90, true, label, p + "v_min");
+  check_range(a.v_max_deg, 0, 90, true, label, p + "v_max");
+  check_range(s.pole_guard_deg, 0, 90, false, label, "pole_guard_deg");
+  check_range(s.acceptance_deg, 0, 180, true, label, "acceptance_deg");
+  if (!std::isfinite(s.lateral_outside_deg))
+    throw InputError(label, 0, "border.lateral_outside_deg", "must be a finite number");
+  if (!std::isfinite(s.frontal_outside_deg))
+    throw InputError(label, 0, "border.frontal_outside_deg", "must be a finite number");
+  s.lateral = make_border_table(std::move(s.lateral.points), label, "border.lateral");
+  s.frontal = make_border_table(std::move(s.frontal.points), label, "border.frontal");
+}
+
+Species parse_species_json(const std::string& text, const std::string& label) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message names line and column; keep it, prefixed with the file.
+    throw InputError(label, line_of_byte(text, e.byte), "", std::string("invalid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    // e.g. "number overflow parsing '1e999'": locate the quoted token for the line.
+    const std::string msg = e.what();
+    int line = 0;
+    const auto q1 = msg.find('\''), q2 = msg.rfind('\'');
+    if (q1 != std::string::npos && q2 > q1) {
+      const auto at = text.find(msg.substr(q1 + 1, q2 - q1 - 1));
+      if (at != std::string::npos) line = line_of_byte(text, at);
+    }
+    throw InputError(label, line, "", "invalid JSON: " + msg);
+  }
+  if (!doc.is_object()) throw InputError(label, 0, "", "a species file must be a JSON object");
+
+  Species s;
+  s.name = get_string(doc, "name", label, true);
+  s.source = get_string(doc, "source", label, false);
+
+  auto io = doc.find("interommatidial_deg");
+  if (io == doc.end() || !io->is_object())
+    throw InputError(label, 0, "interommatidial_deg",
+                     "missing or not an object {h_min, h_mid, h_max, v_min, v_max}");
+  const std::string p = "interommatidial_deg";
+  s.angles.h_min_deg = get_number(*io, "h_min", p, label);
+  s.angles.h_mid_deg = get_number(*io, "h_mid", p, label);
+  s.angles.h_max_deg = get_number(*io, "h_max", p, label);
+  s.angles.v_min_deg = get_number(*io, "v_min", p, label);
+  s.angles.v_max_deg = get_number(*io, "v_max", p, label);
+  s.pole_guard_deg = get_number(doc, "pole_guard_deg", "", label);
+  s.acceptance_deg = get_number(doc, "acceptance_deg", "", label);
+
+  auto b = doc.find("border");
+  if (b == doc.end() || !b->is_object())
+    throw InputError(label, 0, "border", "missing or not an object {lateral, frontal}");
+  s.lateral.points = get_points(*b, "lateral", label);
+  s.frontal.points = get_points(*b, "frontal", label);
+  const double lat_out = 300.0, fr_out = -200.0;
+  s.lateral_outside_deg = get_number(*b, "lateral_outside_deg", "border", label, &lat_out);
+  s.frontal_outside_deg = get_number(*b, "frontal_outside_deg", "border", label, &fr_out);
+
+  validate_species(s, label);
+  return s;
+}
+
+Species load_species_file(const std::string& path) { return parse_species_json(read_file(path), path); }
+
+const Species& honeybee() {
+  static const Species bee = parse_species_json(kHoneybeeJson, "<built-in honeybee>");
+  return bee;
+}
+
+BorderTables load_border_csv(const std::string& path) { return parse_border_csv(read_file(path), path); }
+
+BorderTables parse_border_csv(const std::string& text, const std::string& label) {
+  static const char* kColumns[4] = {"elevation_1_2", "azimuth_max_1_2", "elevation_3_4",
+                                    "azimuth_max_3_4"};
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::vector<BorderPoint> lateral, frontal;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    auto trim = [](std::string v) {
+      const auto b = v.find_first_not_of(" \t");
+      const auto e = v.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+    };
+    for (auto& c : cells) c = trim(c);
+    if (!header_seen) {
+      if (cells.size() != 4)
+        throw InputError(label, line_no, "header",
+                         "expected 4 columns elevation_1_2,azimuth_max_1_2,elevation_3_4,azimuth_max_3_4");
+      for (int i = 0; i < 4; ++i)
+        if (cells[i] != kColumns[i])
+          throw InputError(label, line_no, "header",
+                           "column " + std::to_string(i + 1) + " must be '" + kColumns[i] +
+                               "', got '" + cells[i] + "'");
+      header_seen = true;
+      continue;
+    }
+    if (cells.size() != 4)
+      throw InputError(label, line_no, "",
+                       "expected 4 comma-separated values, got " + std::to_string(cells.size()));
+    double v[4] = {0, 0, 0, 0};
+    bool present[4];
+    for (int i = 0; i < 4; ++i) {
+      present[i] = !cells[i].empty();
+      if (!present[i]) continue;
+      std::size_t used = 0;
+      try {
+        v[i] = std::stod(cells[i], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != cells[i].size() || !std::isfinite(v[i]))
+        throw InputError(label, line_no, kColumns[i], "not a finite number: '" + cells[i] + "'");
+    }
+    for (int half = 0; half < 2; ++half) {
+      const int i = 2 * half;
+      if (present[i] != present[i + 1])
+        throw InputError(label, line_no, kColumns[present[i] ? i + 1 : i],
+                         "missing (elevation and azimuth come in pairs)");
+      if (present[i]) (half == 0 ? lateral : frontal).push_back({v[i], v[i + 1]});
+    }
+  }
+  if (!header_seen) throw InputError(label, 0, "header", "empty file (no header line)");
+  return {make_border_table(std::move(lateral), label, "lateral (elevation_1_2, azimuth_max_1_2)"),
+          make_border_table(std::move(frontal), label, "frontal (elevation_3_4, azimuth_max_3_4)")};
+}
+
+}  // namespace beeview::eye

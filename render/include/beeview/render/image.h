@@ -1,0 +1,37 @@
+// A linear RGB image of floats in [0, 1], row-major, row 0 at the top.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace beeview::render {
+
+class Image {
+ public:
+  Image() = default;
+  // width, height >= 0; pixels start as `fill` (black by default).
+  Image(int width, int height, float fill = 0.0f);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Channel c (0 = R, 1 = G, 2 = B) of pixel (x, y); unchecked.
+  float& at(int x, int y, int c) { return data_[(static_cast<std::size_t>(y) * width_ + x) * 3 + c]; }
+  float at(int x, int y, int c) const {
+    return data_[(static_cast<std::size_t>(y) * width_ + x) * 3 + c];
+  }
+  const std::vector<float>& data() const { return data_; }
+
+ private:
+  int width_ = 0, height_ = 0;
+  std::vector<float> data_;
+};
+
+// 8-bit value of a channel: round(clamp(c, 0, 1) * 255); NaN maps to 0.
+unsigned char to_byte(float c);
+
+// Writes the image (8 bit per channel; format from the extension: .png, .jpg,
+// .tif, .ppm, ...) through OpenImageIO, atomically. Throws std::runtime_error
+// naming the path on failure; an empty image is an error.
+void write_image(const Image& image, const std::string& path);
+
+}  // namespace beeview::render

@@ -1,0 +1,43 @@
+#include "beeview/render/image.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "beeview/atomic_file.h"
+
+namespace beeview::render {
+
+Image::Image(int width, int height, float fill)
+    : width_(width), height_(height),
+      data_(static_cast<std::size_t>(std::max(0, width)) * std::max(0, height) * 3, fill) {
+  if (width < 0 || height < 0) throw std::invalid_argument("Image: negative size");
+}
+
+unsigned char to_byte(float c) {
+  if (!(c > 0)) return 0;  // also NaN
+  if (c >= 1) return 255;
+  return static_cast<unsigned char>(std::lround(c * 255.0f));
+}
+
+void write_image(const Image& image, const std::string& path) {
+  if (image.width() <= 0 || image.height() <= 0)
+    throw std::runtime_error(path + ": cannot write an empty image");
+  std::vector<unsigned char> bytes(image.data().size());
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = to_byte(image.data()[i]);
+
+  write_via_temporary(path, [&](const std::string& tmp) {
+    // The temporary name hides the extension; tell OIIO the format explicitly.
+    const auto dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
+    auto out = OIIO::ImageOutput::create(ext.empty() ? path : ext);
+    if (!out) throw std::runtime_error(path + ": no image writer for this extension: " + OIIO::geterror());
+    OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
+    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) ||
+        !out->close())
+      throw std::runtime_error(path + ": writing failed: " + out->geterror());
+  });
+}
+
+}  // namespace beeview::render

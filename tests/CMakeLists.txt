@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+set(BEEVIEW_TEST_DEFS
+  BEEVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BEEVIEW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  BEEVIEW_EXE="$<TARGET_FILE:beeview>"
+  BEEVIEW_PYTHON="${BEEVIEW_PYTHON}")
+
+# Eye model: no OIIO in this binary, so each test process starts fast.
+add_executable(eyemodel_tests
+  test_border.cpp
+  test_species.cpp
+  test_zone_routine.cpp
+  test_hard_cases.cpp)
+target_link_libraries(eyemodel_tests PRIVATE beeview_eyemodel GTest::gtest_main)
+target_compile_definitions(eyemodel_tests PRIVATE ${BEEVIEW_TEST_DEFS})
+gtest_discover_tests(eyemodel_tests DISCOVERY_TIMEOUT 60)
+
+# The command line, run as a user would (exit codes, files, messages).
+add_executable(cli_tests test_cli.cpp)
+target_link_libraries(cli_tests PRIVATE beeview_eyemodel GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE ${BEEVIEW_TEST_DEFS})
+add_dependencies(cli_tests beeview)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(geo_tests test_geo.cpp)
+target_link_libraries(geo_tests PRIVATE beeview_geo GTest::gtest_main)
+gtest_discover_tests(geo_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(render_tests test_render.cpp)
+target_link_libraries(render_tests PRIVATE beeview_render OpenImageIO::OpenImageIO GTest::gtest_main)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,255 @@
+// Hard cases of the eye model (issue 2, acceptance 4): each either produces a
+// valid eye or a clear error naming the field; none emits NaN.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "beeview/eyemodel/zone_routine.h"
+#include "beeview/input_error.h"
+#include "species_builder.h"
+
+using namespace beeview;
+using namespace beeview::eye;
+
+namespace {
+
+// A valid eye: finite, no duplicates, inside the pole guard, borders and hard
+// limits, each point in its zone's quadrant, neighbours one rule angle apart.
+void expect_valid_eye(const Eye& eye, const Species& s, BorderMethod m, const ZoneRoutineOptions& opt) {
+  ASSERT_FALSE(eye.ommatidia.empty());
+  auto lateral = make_border(s.lateral, m, s.lateral_outside_deg);
+  auto frontal = make_border(s.frontal, m, s.frontal_outside_deg);
+  std::set<std::pair<double, double>> seen;
+  for (const auto& o : eye.ommatidia) {
+    ASSERT_TRUE(std::isfinite(o.azimuth_deg) && std::isfinite(o.elevation_deg));
+    ASSERT_TRUE(seen.insert({o.azimuth_deg, o.elevation_deg}).second)
+        << "duplicate " << o.azimuth_deg << "," << o.elevation_deg;
+    ASSERT_LE(std::fabs(o.elevation_deg), s.pole_guard_deg);
+    const bool lat = o.zone <= 2;
+    ASSERT_LE(std::fabs(o.azimuth_deg),
+              std::fabs((lat ? *lateral : *frontal).azimuth_deg(o.elevation_deg)));
+    if (lat) {
+      ASSERT_GE(o.azimuth_deg, 0);
+      ASSERT_LT(o.azimuth_deg, 270);
+    } else {
+      ASSERT_LT(o.azimuth_deg, 0);
+      ASSERT_GT(o.azimuth_deg, -90);
+    }
+    ASSERT_TRUE(o.zone == 1 || o.zone == 4 ? o.elevation_deg >= 0 : o.elevation_deg < 0);
+  }
+  constexpr double d2r = M_PI / 180;
+  for (std::size_t i = 1; i < eye.ommatidia.size(); ++i) {
+    const auto& p = eye.ommatidia[i - 1];
+    const auto& q = eye.ommatidia[i];
+    if (p.zone != q.zone || p.row != q.row) continue;
+    const double h = *horizontal_angle_deg(p.zone, p.azimuth_deg, p.elevation_deg, s.angles, opt);
+    const double dlon = (q.azimuth_deg - p.azimuth_deg) * d2r;
+    const double c = std::cos(p.elevation_deg * d2r);
+    const double dist = 2 * std::asin(std::min(1.0, c * std::fabs(std::sin(dlon / 2)))) / d2r;
+    ASSERT_NEAR(dist, h, 1e-8) << "zone " << p.zone << " row " << p.row;
+  }
+}
+
+Species species_from(const std::string& json) { return parse_species_json(json, "test.json"); }
+
+std::size_t bee_count() {
+  return generate_eye(honeybee(), BorderMethod::Linear, clean_profile()).ommatidia.size();
+}
+
+}  // namespace
+
+TEST(HardCases, ConstantsHalvedGiveAValidEyeWithAboutFourTimesTheOmmatidia) {
+  const Species s = species_from(test::species_json(test::scaled(0.5)));
+  for (BorderMethod m : {BorderMethod::Linear, BorderMethod::FritschCarlson}) {
+    const Eye eye = generate_eye(s, m, clean_profile());
+    expect_valid_eye(eye, s, m, clean_profile());
+    const double ratio = static_cast<double>(eye.ommatidia.size()) / bee_count();
+    EXPECT_GT(ratio, 3.6);
+    EXPECT_LT(ratio, 4.4);
+  }
+}
+
+// SPEC §1.10: all five constants x1.5: rows |e_k| = 45 (1.025^k - 1), k = 0..44,
+// e_44 = 88.3713634634652, where the a = 0 step needs asin(1.70). The thesis
+// routine (NaN ends the row) stores 1119/1072/163/149 points per zone.
+TEST(HardCases, ConstantsTimesOneAndAHalfEndPolarRowsCleanly) {
+  const Species s = species_from(test::species_json(test::scaled(1.5)));
+  const auto rows = row_elevations_deg(s.angles);
+  ASSERT_EQ(rows.size(), 45u);
+  EXPECT_NEAR(rows[44], 88.3713634634652, 1e-11);
+
+  const Eye thesis = generate_eye(s, BorderMethod::Linear, thesis_profile());
+  EXPECT_EQ(thesis.generated_per_zone, (std::array<std::size_t, 4>{1120, 1073, 164, 150}));
+  for (const auto& o : thesis.ommatidia) ASSERT_TRUE(std::isfinite(o.azimuth_deg));
+
+  const Eye clean = generate_eye(s, BorderMethod::Linear, clean_profile());
+  expect_valid_eye(clean, s, BorderMethod::Linear, clean_profile());
+  // The last row holds one ommatidium per hemisphere, at a = 0.
+  std::size_t top = 0, bottom = 0;
+  for (const auto& o : clean.ommatidia) {
+    if (std::fabs(o.elevation_deg) == rows[44]) {
+      EXPECT_EQ(o.azimuth_deg, 0.0);
+      (o.elevation_deg > 0 ? top : bottom)++;
+    }
+  }
+  EXPECT_EQ(top, 1u);
+  EXPECT_EQ(bottom, 1u);
+}
+
+TEST(HardCases, ConstantsTripledGiveAValidEyeWithAboutANinth) {
+  const Species s = species_from(test::species_json(test::scaled(3)));
+  const Eye eye = generate_eye(s, BorderMethod::FritschCarlson, clean_profile());
+  expect_valid_eye(eye, s, BorderMethod::FritschCarlson, clean_profile());
+  const double ratio = static_cast<double>(eye.ommatidia.size()) / bee_count();
+  EXPECT_GT(ratio, 1.0 / 11);
+  EXPECT_LT(ratio, 1.0 / 7);
+}
+
+// With the guard at 89.9 or 90 the bee's row 66 (e = ±88.967) is admitted; its
+// first step leaves asin's domain (threshold 90 - 3.7/2 = 88.15), so it holds
+// exactly its a = 0 ommatidium: two more than with the 88.9 guard, no NaN.
+TEST(HardCases, PoleGuardAt89_9And90AdmitsOnlyTheTwoPolarOmmatidia) {
+  for (double guard : {89.9, 90.0}) {
+    const Species s = species_from(test::species_json(honeybee().angles, guard));
+    const Eye eye = generate_eye(s, BorderMethod::Linear, clean_profile());
+    expect_valid_eye(eye, s, BorderMethod::Linear, clean_profile());
+    EXPECT_EQ(eye.ommatidia.size(), bee_count() + 2);
+    std::size_t polar = 0;
+    for (const auto& o : eye.ommatidia)
+      if (std::fabs(o.elevation_deg) > 88.9) {
+        EXPECT_NEAR(std::fabs(o.elevation_deg), 88.9673908606969, 1e-12);
+        EXPECT_EQ(o.azimuth_deg, 0.0);
+        ++polar;
+      }
+    EXPECT_EQ(polar, 2u);
+    // The thesis profile ends those rows the same way (no NaN).
+    const Eye thesis = generate_eye(s, BorderMethod::Linear, thesis_profile());
+    for (const auto& o : thesis.ommatidia) ASSERT_TRUE(std::isfinite(o.azimuth_deg));
+  }
+}
+
+TEST(HardCases, TwoPointBorderBoundsEveryRow) {
+  const std::vector<BorderPoint> lat = {{-90, 150}, {90, 150}}, fr = {{-90, -20}, {90, -20}};
+  const Species s = species_from(test::species_json(honeybee().angles, 88.9, &lat, &fr));
+  for (BorderMethod m : {BorderMethod::Linear, BorderMethod::FritschCarlson}) {
+    const Eye eye = generate_eye(s, m, clean_profile());
+    expect_valid_eye(eye, s, m, clean_profile());
+    double max_a = -1e9, min_a = 1e9;
+    for (const auto& o : eye.ommatidia) max_a = std::max(max_a, o.azimuth_deg), min_a = std::min(min_a, o.azimuth_deg);
+    EXPECT_LE(max_a, 150.0);
+    EXPECT_GT(max_a, 150.0 - 4.6);
+    EXPECT_GE(min_a, -20.0);
+    EXPECT_LT(min_a, -20.0 + 4.6);
+  }
+}
+
+TEST(HardCases, FlatBorderGivesTheSameBoundOnEveryRowOfTheFlatRun) {
+  const std::vector<BorderPoint> lat = {{-74.5, 270}, {-60, 150}, {60, 150}, {69, 270}};
+  const Species s = species_from(test::species_json(honeybee().angles, 88.9, &lat));
+  const Eye eye = generate_eye(s, BorderMethod::FritschCarlson, clean_profile());
+  expect_valid_eye(eye, s, BorderMethod::FritschCarlson, clean_profile());
+  FritschCarlsonBorder b(s.lateral, 300);
+  for (double e = -60; e <= 60; e += 0.5) EXPECT_DOUBLE_EQ(b.azimuth_deg(e), 150.0);
+}
+
+TEST(HardCases, UnsortedBorderTableGivesTheSameEyeAsSorted) {
+  std::vector<BorderPoint> lat = honeybee().lateral.points;
+  std::reverse(lat.begin(), lat.end());
+  std::swap(lat[3], lat[9]);
+  const Species s = species_from(test::species_json(honeybee().angles, 88.9, &lat));
+  const Eye a = generate_eye(s, BorderMethod::FritschCarlson, clean_profile());
+  const Eye b = generate_eye(honeybee(), BorderMethod::FritschCarlson, clean_profile());
+  ASSERT_EQ(a.ommatidia.size(), b.ommatidia.size());
+  for (std::size_t i = 0; i < a.ommatidia.size(); ++i) {
+    ASSERT_EQ(a.ommatidia[i].azimuth_deg, b.ommatidia[i].azimuth_deg);
+    ASSERT_EQ(a.ommatidia[i].elevation_deg, b.ommatidia[i].elevation_deg);
+  }
+}
+
+TEST(HardCases, DuplicateElevationsAreAClearError) {
+  std::vector<BorderPoint> fr = honeybee().frontal.points;
+  fr.push_back({9.9, -15.0});
+  try {
+    species_from(test::species_json(honeybee().angles, 88.9, nullptr, &fr));
+    FAIL() << "accepted a duplicate elevation";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "border.frontal");
+    EXPECT_EQ(std::string(e.what()),
+              "test.json: border.frontal: duplicate elevation 9.9000000000000004 deg (each "
+              "elevation may appear once)");
+  }
+}
+
+// SPEC §1.10 "NULL": the published rules have no angle for zone 3 at a < -45,
+// -50 < e <= 0 and zone 4 at a <= -45, 0 <= e < 50. A frontal border at -80
+// there reaches both regions.
+TEST(HardCases, BorderCrossingNullRegionsIsExtendedInCleanAndEndsRowsInThesis) {
+  const std::vector<BorderPoint> fr = {{-74.5, -90}, {-45, -80}, {45, -80}, {69, -90}};
+  const Species s = species_from(test::species_json(honeybee().angles, 88.9, nullptr, &fr));
+
+  const Eye clean = generate_eye(s, BorderMethod::Linear, clean_profile());
+  expect_valid_eye(clean, s, BorderMethod::Linear, clean_profile());
+  std::size_t deep3 = 0, deep4 = 0;
+  for (const auto& o : clean.ommatidia) {
+    if (o.zone == 3 && o.elevation_deg > -45 && o.azimuth_deg < -75) ++deep3;
+    if (o.zone == 4 && o.elevation_deg < 45 && o.azimuth_deg < -75) ++deep4;
+  }
+  EXPECT_GT(deep3, 20u);  // rows run on to the border near -80
+  EXPECT_GT(deep4, 20u);
+
+  // Thesis: the row ends after its first point in the NULL region.
+  const Eye thesis = generate_eye(s, BorderMethod::Linear, thesis_profile());
+  std::map<std::pair<int, int>, int> beyond;
+  for (const auto& o : thesis.ommatidia) {
+    ASSERT_TRUE(std::isfinite(o.azimuth_deg));
+    if (o.zone == 3 && o.elevation_deg > -50 && o.azimuth_deg < -45) ++beyond[{3, o.row}];
+    if (o.zone == 4 && o.elevation_deg < 50 && o.azimuth_deg <= -45) ++beyond[{4, o.row}];
+  }
+  EXPECT_FALSE(beyond.empty());
+  for (const auto& [key, n] : beyond) EXPECT_EQ(n, 1) << "zone " << key.first << " row " << key.second;
+
+  // The clean extension is continuous along the row at a = -45.
+  for (double e : {-40.0, -10.0, -0.5}) {
+    const double in = *horizontal_angle_deg(3, -45 + 1e-9, e, s.angles, clean_profile());
+    const double out = *horizontal_angle_deg(3, -45 - 1e-9, e, s.angles, clean_profile());
+    EXPECT_NEAR(in, out, 1e-8) << e;
+  }
+  for (double e : {0.0, 10.0, 49.0}) {
+    const double in = *horizontal_angle_deg(4, -45 + 1e-9, e, s.angles, clean_profile());
+    const double out = *horizontal_angle_deg(4, -45 - 1e-9, e, s.angles, clean_profile());
+    EXPECT_NEAR(in, out, 1e-8) << e;
+  }
+  // ... and meets zone 3's e <= -50 rule at e = -50.
+  for (double a : {-50.0, -70.0, -89.0}) {
+    const double below = *horizontal_angle_deg(3, a, -50, s.angles, clean_profile());
+    const double above = *horizontal_angle_deg(3, a, -50 + 1e-9, s.angles, clean_profile());
+    EXPECT_NEAR(below, above, 1e-8) << a;
+  }
+}
+
+TEST(HardCases, NaNInSpeciesJsonIsAClearError) {
+  std::string text = test::species_json(honeybee().angles);
+  const auto pos = text.find("\"pole_guard_deg\": ");
+  text.replace(pos, text.find(',', pos) - pos, "\"pole_guard_deg\": NaN");
+  try {
+    species_from(text);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "test.json");
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos);
+  }
+}
+
+TEST(HardCases, AbsurdlySmallAnglesAreRefusedNotLoopedOn) {
+  const Species s = species_from(test::species_json(test::scaled(0.001)));
+  ZoneRoutineOptions opt = clean_profile();
+  opt.max_ommatidia = 1'000'000;
+  try {
+    generate_eye(s, BorderMethod::Linear, opt);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "interommatidial_deg");
+  }
+}
