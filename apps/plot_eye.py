@@ -26,7 +26,7 @@ def main():
     curve = read(data_dir + "/border_curve.csv")
 
     fig = plt.figure(figsize=(12, 6.5), dpi=100)
-    ax = fig.add_axes([0.07, 0.10, 0.90, 0.80])
+    ax = fig.add_axes([0.055, 0.10, 0.74, 0.80])
     colours = {1: "#1f77b4", 2: "#2ca02c", 3: "#d62728", 4: "#9467bd"}
     for zone in (1, 2, 3, 4):
         a = [float(r["azimuth"]) for r in omm if int(r["zone"]) == zone]
@@ -41,10 +41,10 @@ def main():
             if -95.0 <= v <= 275.0:
                 es.append(float(r["elevation"]))
                 az.append(v)
-        ax.plot(az, es, style, color="black", linewidth=1.0, label="border, %s" % side)
+        ax.plot(az, es, style, color="black", linewidth=1.0, label="%s border" % side)
     pa = [float(r["azimuth"]) for r in pts]
     pe = [float(r["elevation"]) for r in pts]
-    ax.scatter(pa, pe, s=22, color="red", zorder=5, label="Seidl & Kaiser border points")
+    ax.scatter(pa, pe, s=22, color="red", zorder=5, label="Seidl & Kaiser 1981")
 
     ax.axvline(0, color="grey", linewidth=0.5)
     ax.axhline(0, color="grey", linewidth=0.5)
@@ -55,8 +55,12 @@ def main():
     ax.set_yticks(range(-90, 91, 30))
     ax.set_xlabel("azimuth (degrees; 0 = ahead, positive = lateral side of this eye)")
     ax.set_ylabel("elevation (degrees)")
-    ax.set_title(title + "  -  %d ommatidia (right eye)" % len(omm))
-    ax.legend(loc="lower right", fontsize=8, markerscale=3, framealpha=0.9)
+    ax.set_title(title + "\n%d ommatidia (right eye; the left eye is its mirror image)" % len(omm),
+                 fontsize=11)
+    legend = ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, framealpha=0.9)
+    for handle in legend.legend_handles if hasattr(legend, "legend_handles") else legend.legendHandles:
+        if hasattr(handle, "set_sizes"):
+            handle.set_sizes([30])
     ax.grid(True, linewidth=0.3, alpha=0.5)
     fig.savefig(out_png, format="png", dpi=100)
 

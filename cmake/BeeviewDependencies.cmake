@@ -4,6 +4,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)       # Eigen3::Eigen
 find_package(nlohmann_json 3 REQUIRED)            # nlohmann_json::nlohmann_json
 find_package(CLI11 REQUIRED)                      # CLI11::CLI11
 find_package(GTest REQUIRED)                      # GTest::gtest_main
+find_package(benchmark REQUIRED)                  # benchmark::benchmark
 find_package(embree 3 REQUIRED)                   # embree
 find_package(TBB REQUIRED)                        # TBB::tbb
 find_package(tinyobjloader REQUIRED)              # tinyobjloader::tinyobjloader
