@@ -10,10 +10,15 @@ add_executable(beeview
   cmd_eye_generate.cpp
   cmd_eye_border.cpp
   cmd_eye_plot.cpp
+  cmd_demo_scene.cpp
+  cmd_render.cpp
+  cmd_bench.cpp
+  view_setup.cpp
+  demo_cache.cpp
   run_python.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp)
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(beeview PRIVATE beeview_eyemodel CLI11::CLI11)
+target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")
 # CLI11 is header-only and heavy (~7 s per translation unit): precompile it once.
 target_precompile_headers(beeview PRIVATE <CLI/CLI.hpp>)

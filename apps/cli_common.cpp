@@ -1,5 +1,7 @@
 #include "cli_common.h"
 
+#include <cmath>
+
 #include "beeview/input_error.h"
 
 namespace beeview::app {
@@ -45,6 +47,13 @@ eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
       : o.profile == "thesis" ? eye::Zone3Factor::Thesis
                               : eye::Zone3Factor::Continuous;
   return eye::profile_by_name(o.profile, factor);
+}
+
+Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {
+  if (v.size() != 3) throw CLI::ValidationError(option, "expects three comma-separated numbers x,y,z");
+  for (double x : v)
+    if (!std::isfinite(x)) throw CLI::ValidationError(option, "must be three finite numbers");
+  return {v[0], v[1], v[2]};
 }
 
 std::string zone_summary(const eye::Eye& eye) {

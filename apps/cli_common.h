@@ -2,7 +2,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "beeview/eyemodel/zone_routine.h"
 
@@ -33,5 +35,11 @@ std::string zone_summary(const eye::Eye& eye);
 void add_eye_generate(CLI::App& eye);
 void add_eye_border(CLI::App& eye);
 void add_eye_plot(CLI::App& eye);
+void add_demo_scene(CLI::App& app);
+void add_render(CLI::App& app);
+void add_bench(CLI::App& app);
+
+// Parses "x,y,z" option values (three finite numbers); throws CLI::ValidationError.
+Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option);
 
 }  // namespace beeview::app

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   beeview::app::add_eye_generate(*eye);
   beeview::app::add_eye_border(*eye);
   beeview::app::add_eye_plot(*eye);
+  beeview::app::add_demo_scene(app);
+  beeview::app::add_render(app);
+  beeview::app::add_bench(app);
 
   try {
     app.parse(argc, argv);

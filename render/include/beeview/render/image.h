@@ -20,6 +20,7 @@ class Image {
     return data_[(static_cast<std::size_t>(y) * width_ + x) * 3 + c];
   }
   const std::vector<float>& data() const { return data_; }
+  std::vector<float>& data() { return data_; }
 
  private:
   int width_ = 0, height_ = 0;

@@ -1,0 +1,131 @@
+// beeview bench render: view time of the bee camera against the Embree limit
+// (the same rays, 16-wide coherent packets, no shading) in the same process.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <tbb/info.h>
+
+#include "beeview/atomic_file.h"
+#include "beeview/render/renderer.h"
+#include "view_setup.h"
+
+namespace beeview::app {
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Peak and current resident memory (MiB) from /proc/self/status.
+std::pair<double, double> memory_mib() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  double hwm = 0, rss = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) hwm = std::stod(line.substr(6)) / 1024;
+    if (line.rfind("VmRSS:", 0) == 0) rss = std::stod(line.substr(6)) / 1024;
+  }
+  return {hwm, rss};
+}
+
+struct Stats {
+  double median, min, max;
+};
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return {n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2, v.front(), v.back()};
+}
+
+}  // namespace
+
+void add_bench(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
+  bench->require_subcommand(1);
+  struct Opts {
+    ViewOptions view;
+    int views = 5;
+    std::string json;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = bench->add_subcommand(
+      "render", "Bee-view time vs. the pure-Embree limit on the same rays; scene load time and memory.");
+  add_view_options(cmd, o->view);
+  cmd->add_option("--views", o->views, "number of views (headings spread over 360 degrees), >= 1")->capture_default_str();
+  cmd->add_option("--json", o->json, "also write the results as JSON");
+  cmd->callback([o]() {
+    if (o->views < 1) throw CLI::ValidationError("--views", "must be at least 1");
+    const auto mem0 = memory_mib();
+    const LoadedScene scene = load_scene(o->view);
+    const auto mem_loaded = memory_mib();
+    const render::Sampler sampler = make_sampler(o->view);
+    const render::CompoundEye eye = make_eye(o->view);
+    render::Pose pose = make_pose(o->view, *scene.scene);
+    render::Renderer renderer(*scene.scene);
+    const std::size_t rays_per_view = eye.size() * static_cast<std::size_t>(sampler.sample_count());
+    std::fprintf(stderr, "beeview bench: %s, %zu triangles, loaded in %.2f s; %zu ommatidia x %d samples = %zu rays/view; %d threads\n",
+                 scene.path.c_str(), scene.scene->triangle_count(), scene.load_s, eye.size(), sampler.sample_count(),
+                 rays_per_view, tbb::info::default_concurrency());
+
+    renderer.render(eye, sampler, pose);  // warm-up (threads, caches)
+    std::vector<double> view_s, limit_s, ratio;
+    std::size_t hits = 0;
+    for (int v = 0; v < o->views; ++v) {
+      const render::Renderer::Rays rays = renderer.bee_rays(eye, sampler, pose);
+      renderer.trace_only(rays);  // warm this view's BVH path
+      const double t0 = now_s();
+      const auto colours = renderer.render(eye, sampler, pose);
+      const double t1 = now_s();
+      hits = renderer.trace_only(rays);
+      const double t2 = now_s();
+      view_s.push_back(t1 - t0);
+      limit_s.push_back(t2 - t1);
+      ratio.push_back((t2 - t1) / (t1 - t0));
+      std::fprintf(stderr, "  view %d: %.4f s (%.1f Mrays/s), limit %.4f s (%.1f Mrays/s), ratio %.3f, %.1f%% rays hit\n", v,
+                   t1 - t0, rays_per_view / (t1 - t0) / 1e6, t2 - t1, rays_per_view / (t2 - t1) / 1e6, (t2 - t1) / (t1 - t0),
+                   100.0 * hits / rays_per_view);
+      pose.yaw(360.0 / o->views);
+    }
+    const auto mem_end = memory_mib();
+    const Stats vs = stats(view_s), ls = stats(limit_s), rs = stats(ratio);
+    std::printf("rays per view        %zu (%zu ommatidia x %d %s samples)\n", rays_per_view, eye.size(),
+                sampler.sample_count(), o->view.sampler.c_str());
+    std::printf("view time            median %.4f s (min %.4f, max %.4f) over %d views\n", vs.median, vs.min, vs.max, o->views);
+    std::printf("renderer throughput  %.1f Mrays/s\n", rays_per_view / vs.median / 1e6);
+    std::printf("limit (Embree only)  median %.4f s (min %.4f, max %.4f), %.1f Mrays/s\n", ls.median, ls.min, ls.max,
+                rays_per_view / ls.median / 1e6);
+    std::printf("ratio limit/view     median %.3f (min %.3f, max %.3f)\n", rs.median, rs.min, rs.max);
+    std::printf("scene load           %.2f s (%zu triangles, %.1f MiB textures)\n", scene.load_s,
+                scene.scene->triangle_count(), scene.scene->texture_bytes() / 1048576.0);
+    std::printf("memory               peak %.0f MiB (before load %.0f, after load %.0f)\n", mem_end.first, mem0.second,
+                mem_loaded.second);
+    if (!o->json.empty()) {
+      nlohmann::json j = {
+          {"scene", scene.path},
+          {"triangles", scene.scene->triangle_count()},
+          {"scene_load_s", scene.load_s},
+          {"ommatidia", eye.size()},
+          {"samples_per_ommatidium", sampler.sample_count()},
+          {"sampler", o->view.sampler},
+          {"rays_per_view", rays_per_view},
+          {"threads", tbb::info::default_concurrency()},
+          {"view_s", view_s},
+          {"limit_s", limit_s},
+          {"view_s_median", vs.median},
+          {"limit_s_median", ls.median},
+          {"mrays_per_s", rays_per_view / vs.median / 1e6},
+          {"limit_mrays_per_s", rays_per_view / ls.median / 1e6},
+          {"ratio_median", rs.median},
+          {"peak_memory_mib", mem_end.first},
+          {"memory_after_load_mib", mem_loaded.second},
+      };
+      write_file_atomic(o->json, j.dump(2) + "\n");
+    }
+  });
+}
+
+}  // namespace beeview::app

@@ -1,0 +1,56 @@
+#include "demo_cache.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "beeview/render/demo_scene.h"
+
+namespace beeview::app {
+namespace fs = std::filesystem;
+
+std::string demo_scene_dir(long triangles) {
+  std::string base;
+  if (const char* c = std::getenv("BEEVIEW_CACHE_DIR"); c && *c) {
+    base = c;
+  } else if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) {
+    base = std::string(x) + "/beeview";
+  } else if (const char* h = std::getenv("HOME"); h && *h) {
+    base = std::string(h) + "/.cache/beeview";
+  } else {
+    base = (fs::temp_directory_path() / "beeview-cache").string();
+  }
+  return base + "/demo-scene-v1-" + std::to_string(triangles);
+}
+
+std::string ensure_demo_scene(long triangles) {
+  const std::string dir = demo_scene_dir(triangles);
+  const std::string obj = dir + "/scene.obj";
+  if (fs::exists(obj)) return obj;
+  std::cerr << "beeview: generating the demo scene (" << triangles << " triangles) in " << dir << " ...\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string tmp = dir + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  fs::remove_all(tmp);
+  render::DemoSceneOptions opt;
+  opt.triangles = triangles;
+  try {
+    render::write_demo_scene(tmp, opt);
+    fs::create_directories(fs::path(dir).parent_path());
+    std::error_code ec;
+    fs::rename(tmp, dir, ec);
+    if (ec && !fs::exists(obj)) throw fs::filesystem_error("cannot move the demo scene into place", tmp, dir, ec);
+    if (ec) fs::remove_all(tmp);  // another process finished first
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cerr << "beeview: demo scene ready (" << s << " s)\n";
+  return obj;
+}
+
+}  // namespace beeview::app

@@ -1,0 +1,110 @@
+#include "view_setup.h"
+
+#include <chrono>
+
+#include "beeview/eyemodel/ommatidia_csv.h"
+#include "beeview/input_error.h"
+#include "demo_cache.h"
+
+namespace beeview::app {
+
+void add_view_options(CLI::App* cmd, ViewOptions& o) {
+  cmd->add_option("--scene", o.scene, "Wavefront OBJ scene (default: the demo terrain, built once and cached)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--demo-triangles", o.demo_triangles, "triangles of the demo scene")->capture_default_str();
+  cmd->add_option("--axes", o.axes, "axis convention of the scene file")
+      ->check(CLI::IsMember({"y-up", "z-up", "left-handed"}))
+      ->capture_default_str();
+  cmd->add_option("--texture-filter", o.texture_filter, "texture lookup")
+      ->check(CLI::IsMember({"bilinear", "nearest"}))
+      ->capture_default_str();
+  cmd->add_option("--eye", o.eye_csv, "ommatidia CSV of the right eye (from 'beeview eye generate')")
+      ->check(CLI::ExistingFile);
+  add_eye_options(cmd, o.eye, true);
+  cmd->add_option("--position", o.position, "camera position x,y,z (scene metres)")->delimiter(',')->expected(3);
+  cmd->add_option("--height-above-ground", o.height_above_ground_m,
+                  "put the camera this many metres above the ground below it (default 5 without --position)");
+  cmd->add_option("--direction", o.direction, "viewing direction x,y,z")->delimiter(',')->expected(3);
+  cmd->add_option("--up", o.up, "up hint x,y,z")->delimiter(',')->expected(3)->capture_default_str();
+  cmd->add_option("--look-at", o.look_at, "look at the point x,y,z")->delimiter(',')->expected(3)->excludes("--direction");
+  cmd->add_option("--eye-offset", o.eye_offset,
+                  "right eye's offset from the head centre x,y,z in metres, camera frame (left eye mirrored)")
+      ->delimiter(',')
+      ->expected(3);
+  cmd->add_option("--samples", o.samples, "rays per ommatidium requested (disk/square: n² with n = round(sqrt N))")
+      ->capture_default_str();
+  cmd->add_option("--sampler", o.sampler, "acceptance-function sampling pattern")
+      ->check(CLI::IsMember({"disk", "square", "vogel"}))
+      ->capture_default_str();
+  cmd->add_option("--acceptance-deg", o.acceptance_deg, "acceptance angle (default: the species', 2.6 for the bee)");
+}
+
+LoadedScene load_scene(const ViewOptions& o) {
+  LoadedScene out;
+  out.demo = o.scene.empty();
+  out.path = out.demo ? ensure_demo_scene(o.demo_triangles) : o.scene;
+  render::SceneOptions so;
+  so.axes = o.axes == "z-up"          ? render::AxisConvention::ZUpRightHanded
+            : o.axes == "left-handed" ? render::AxisConvention::YUpLeftHanded
+                                      : render::AxisConvention::YUpRightHanded;
+  so.filter = o.texture_filter == "nearest" ? render::TextureFilter::Nearest : render::TextureFilter::Bilinear;
+  const auto t0 = std::chrono::steady_clock::now();
+  out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+  out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+render::CompoundEye make_eye(const ViewOptions& o) {
+  const eye::Species species = load_species(o.eye);
+  const double acceptance = o.acceptance_deg > 0 ? o.acceptance_deg : species.acceptance_deg;
+  if (o.acceptance_deg < 0 || !std::isfinite(o.acceptance_deg))
+    throw CLI::ValidationError("--acceptance-deg", "must be a positive number of degrees");
+  std::vector<eye::Direction> dirs;
+  if (!o.eye_csv.empty()) {
+    dirs = eye::load_ommatidia_csv(o.eye_csv);
+  } else {
+    for (const auto& om : eye::generate_eye(species, border_method(o.eye), routine_options(o.eye)).ommatidia)
+      dirs.push_back({om.azimuth_deg, om.elevation_deg});
+  }
+  render::CompoundEye eye(dirs, acceptance);
+  if (!o.eye_offset.empty()) {
+    const Eigen::Vector3d r = vec3(o.eye_offset, "--eye-offset");
+    eye.set_offset_m(1, r);
+    eye.set_offset_m(0, Eigen::Vector3d(-r.x(), r.y(), r.z()));
+  }
+  return eye;
+}
+
+render::Sampler make_sampler(const ViewOptions& o) {
+  return render::Sampler(render::parse_sampler_kind(o.sampler), o.samples);
+}
+
+render::Pose make_pose(const ViewOptions& o, const render::Scene& scene) {
+  render::Pose pose;
+  Eigen::Vector3d p;
+  double hag = o.height_above_ground_m;
+  if (!o.position.empty()) {
+    p = vec3(o.position, "--position");
+  } else {
+    const Eigen::Vector3d c = (scene.bounds_min() + scene.bounds_max()) / 2;
+    p = {o.scene.empty() ? 0.0 : c.x(), c.y(), o.scene.empty() ? 0.0 : c.z()};
+    if (hag < 0) hag = 5.0;
+  }
+  if (hag >= 0) {
+    if (!std::isfinite(hag)) throw CLI::ValidationError("--height-above-ground", "must be finite");
+    const Eigen::Vector3d above(p.x(), scene.bounds_max().y() + 10, p.z());
+    const auto d = scene.distance(above, Eigen::Vector3d(0, -1, 0));
+    if (!d) throw InputError("", 0, "--height-above-ground", "no ground below the camera position");
+    p.y() = above.y() - *d + hag;
+  }
+  pose.set_position(p);
+  if (!o.look_at.empty())
+    pose.look_at(vec3(o.look_at, "--look-at"), vec3(o.up, "--up"));
+  else if (!o.direction.empty())
+    pose.set_direction(vec3(o.direction, "--direction"), vec3(o.up, "--up"));
+  else
+    pose.set_direction(Eigen::Vector3d(0, 0, -1), vec3(o.up, "--up"));
+  return pose;
+}
+
+}  // namespace beeview::app

@@ -1,0 +1,48 @@
+// What `beeview render` and `beeview bench render` share: the scene, the eye
+// and the camera pose, built from command-line options.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "beeview/render/camera.h"
+#include "beeview/render/compound_eye.h"
+#include "beeview/render/sampler.h"
+#include "beeview/render/scene.h"
+#include "cli_common.h"
+
+namespace beeview::app {
+
+struct ViewOptions {
+  std::string scene;  // empty: the cached demo scene
+  long demo_triangles = 1'000'000;
+  std::string axes = "y-up";
+  std::string texture_filter = "bilinear";
+  std::string eye_csv;  // ommatidia CSV of the right eye; empty: generate from the species
+  EyeOptions eye;
+  std::vector<double> position, direction, up{0, 1, 0}, look_at, eye_offset;
+  double height_above_ground_m = -1;  // < 0: not given
+  int samples = 462;
+  std::string sampler = "disk";
+  double acceptance_deg = 0;  // 0: the species' value
+};
+
+void add_view_options(CLI::App* cmd, ViewOptions& o);
+
+struct LoadedScene {
+  std::unique_ptr<render::Scene> scene;
+  std::string path;
+  double load_s = 0;
+  bool demo = false;
+};
+LoadedScene load_scene(const ViewOptions& o);
+render::CompoundEye make_eye(const ViewOptions& o);
+render::Sampler make_sampler(const ViewOptions& o);
+// Position: --position, else the scene's centre (x, z); height: with
+// --height-above-ground (default 5 m when no --position is given) measured
+// with a downward ray. Direction: --look-at, else --direction, else -z.
+render::Pose make_pose(const ViewOptions& o, const render::Scene& scene);
+
+}  // namespace beeview::app

@@ -1,0 +1,35 @@
+// A procedural stand-in for the thesis' photogrammetry model: a textured
+// terrain of about 1 km² (rolling hills, a patchwork of fields with paths
+// between them) with trees and bushes as simple textured meshes, written as
+// Wavefront OBJ + MTL + textures. Deterministic for a given seed.
+//
+// Frame: x east, y up, z south (metres); the terrain is centred on the origin.
+#pragma once
+
+#include <string>
+
+namespace beeview::render {
+
+struct DemoSceneOptions {
+  long triangles = 1'000'000;  // total, approximately (terrain gets what trees leave)
+  double size_m = 1000;        // side of the square terrain
+  int texture_px = 4096;       // ground texture resolution (square)
+  int trees = 300, bushes = 250;
+  unsigned seed = 2017;
+};
+
+struct DemoSceneInfo {
+  std::string obj_path;
+  long triangles = 0;
+  int grid_cells = 0;  // per side
+};
+
+// Ground height (metres) of the demo terrain at (x, z); the OBJ follows it
+// exactly at the grid vertices.
+double demo_ground_height_m(double x_m, double z_m, unsigned seed = 2017);
+
+// Writes scene.obj, scene.mtl and the textures into `dir` (created if needed;
+// files written atomically). Throws std::runtime_error / InputError.
+DemoSceneInfo write_demo_scene(const std::string& dir, const DemoSceneOptions& options = {});
+
+}  // namespace beeview::render

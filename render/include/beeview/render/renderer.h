@@ -1,0 +1,52 @@
+// Ray casting with Embree: pinhole and panoramic images, and the colours a
+// compound eye sees (each ommatidium integrates its sampler's rays, weighted
+// by the Gaussian acceptance function).
+//
+// Threads: TBB over pixels tiles / ommatidia; each ommatidium's rays go to
+// Embree as coherent 16-wide packets (a 4x4 pixel tile for the cameras).
+#pragma once
+
+#include <vector>
+
+#include "beeview/render/camera.h"
+#include "beeview/render/compound_eye.h"
+#include "beeview/render/image.h"
+#include "beeview/render/sampler.h"
+#include "beeview/render/scene.h"
+
+namespace beeview::render {
+
+class Renderer {
+ public:
+  // The scene must outlive the renderer.
+  explicit Renderer(const Scene& scene) : scene_(scene) {}
+
+  // Colour of rays that hit nothing (linear RGB in [0, 1]).
+  void set_background(const Rgb& c) { background_ = c; }
+  const Rgb& background() const { return background_; }
+
+  Image render(const PinholeCamera& camera, const Pose& pose) const;
+  Image render(const PanoramicCamera& camera, const Pose& pose) const;
+  // One colour per ommatidium: left eye, then right eye (CompoundEye order).
+  std::vector<Rgb> render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const;
+
+  // Rays of a bee view exactly as render() traces them (origin and unit
+  // direction in the BVH's local float frame), for the benchmark's limit.
+  struct Rays {
+    std::vector<float> ox, oy, oz, dx, dy, dz;
+  };
+  Rays bee_rays(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const;
+  // Traces rays with 16-wide coherent packets and no shading; returns the hit count.
+  std::size_t trace_only(const Rays& rays) const;
+
+  // Distance from position along direction to the first hit (metres), or empty.
+  std::optional<double> measure_distance(const Eigen::Vector3d& position_m, const Eigen::Vector3d& direction) const {
+    return scene_.distance(position_m, direction);
+  }
+
+ private:
+  const Scene& scene_;
+  Rgb background_{0.5f, 0.5f, 0.5f};
+};
+
+}  // namespace beeview::render

@@ -1,0 +1,136 @@
+// A scene for ray casting: triangle meshes with materials (diffuse colour or
+// diffuse texture), in an Embree 3 BVH built once.
+//
+// Frames: world coordinates are the scene file's (metres, double precision),
+// right-handed with +y up (other conventions are converted on load, see
+// SceneOptions). The BVH holds float coordinates relative to a local origin
+// near the scene's centre, so scenes at UTM-magnitude coordinates lose no
+// precision; callers always speak world coordinates.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "beeview/render/texture.h"
+
+namespace beeview::render {
+
+// How the scene file's axes map to beeview's right-handed, y-up world.
+enum class AxisConvention {
+  YUpRightHanded,  // OBJ default: taken as is
+  ZUpRightHanded,  // (x, y, z) -> (x, z, -y)  (e.g. GIS / Blender z-up exports)
+  YUpLeftHanded,   // (x, y, z) -> (x, y, -z)
+};
+
+struct SceneOptions {
+  AxisConvention axes = AxisConvention::YUpRightHanded;
+  TextureFilter filter = TextureFilter::Bilinear;  // for every textured material
+};
+
+struct Material {
+  std::string name;
+  Rgb diffuse{0.8f, 0.8f, 0.8f};  // Kd; used where there is no texture
+  int texture = -1;               // index into Scene textures, -1 = none
+  TextureWrap wrap = TextureWrap::Repeat;
+};
+
+// Builds a Scene from meshes given in world coordinates (already in beeview's
+// frame). Used by the OBJ loader, the demo-scene generator and tests.
+class SceneBuilder {
+ public:
+  int add_texture(Texture texture);
+  int add_material(Material material);
+  // Positions (x, y, z per vertex, world metres) and optional uv pairs; each
+  // triangle has 3 position indices and 3 uv indices (-1 = no uv).
+  // Throws std::invalid_argument on out-of-range indices or non-finite values.
+  void add_mesh(const std::vector<double>& positions, const std::vector<float>& uvs,
+                const std::vector<std::uint32_t>& triangles, const std::vector<std::int32_t>& uv_triangles,
+                int material);
+  // Optionally fixes the local origin (world metres); default: the centre of
+  // the bounding box rounded to whole metres.
+  void set_origin(const Eigen::Vector3d& origin_m) { origin_ = origin_m; }
+  class Scene build(TextureFilter filter) &&;
+
+ private:
+  friend class Scene;
+  struct MeshData {
+    std::vector<double> positions;
+    std::vector<float> uvs;
+    std::vector<std::uint32_t> triangles;
+    std::vector<std::int32_t> uv_triangles;
+    int material;
+  };
+  std::vector<Texture> textures_;
+  std::vector<Material> materials_;
+  std::vector<MeshData> meshes_;
+  std::optional<Eigen::Vector3d> origin_;
+};
+
+class Scene {
+ public:
+  // Loads a Wavefront OBJ (+ MTL, textures relative to the files) with
+  // tinyobjloader. Throws InputError naming the file (and line/field where known).
+  static Scene load_obj(const std::string& path, const SceneOptions& options = {});
+
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+  ~Scene();
+
+  RTCScene embree() const;
+  // Local origin (world metres): BVH coordinates are world - origin.
+  const Eigen::Vector3d& origin() const;
+  // Axis-aligned bounds in world metres; empty scene: min > max.
+  Eigen::Vector3d bounds_min() const;
+  Eigen::Vector3d bounds_max() const;
+  std::size_t triangle_count() const;
+  std::size_t vertex_count() const;
+  std::size_t texture_bytes() const;
+
+  // Colour of a hit (Embree's geomID, primID and barycentrics u, v): the
+  // texture at the interpolated uv, else the material's diffuse colour. (Kd
+  // does not tint textures: photogrammetry textures carry their own colour.)
+  Rgb shade(unsigned geom_id, unsigned prim_id, float u, float v) const {
+    const Mesh& m = meshes_[geom_id];
+    const Material& mat = materials_[m.material];
+    if (mat.texture < 0 || m.uv_triangles.empty()) return mat.diffuse;
+    const std::int32_t* t = &m.uv_triangles[3 * static_cast<std::size_t>(prim_id)];
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0) return mat.diffuse;
+    const float w = 1.0f - u - v;
+    const float* a = &m.uvs[2 * static_cast<std::size_t>(t[0])];
+    const float* b = &m.uvs[2 * static_cast<std::size_t>(t[1])];
+    const float* c = &m.uvs[2 * static_cast<std::size_t>(t[2])];
+    return textures_[mat.texture].sample(w * a[0] + u * b[0] + v * c[0], w * a[1] + u * b[1] + v * c[1],
+                                         filter_, mat.wrap);
+  }
+
+  // Distance (metres) from position_m (world) along direction to the first
+  // hit; empty when nothing is hit or the input is not finite / zero.
+  std::optional<double> distance(const Eigen::Vector3d& position_m, const Eigen::Vector3d& direction) const;
+
+  const std::vector<Material>& materials() const { return materials_; }
+  const std::vector<Texture>& textures() const { return textures_; }
+
+  struct Impl;
+
+ private:
+  friend class SceneBuilder;
+  struct Mesh {
+    std::vector<float> uvs;                  // u, v pairs
+    std::vector<std::int32_t> uv_triangles;  // 3 per triangle; empty = no uvs
+    int material;
+  };
+  Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
+        std::vector<Texture> textures, TextureFilter filter);
+  std::unique_ptr<Impl> impl_;
+  std::vector<Mesh> meshes_;
+  std::vector<Material> materials_;
+  std::vector<Texture> textures_;
+  TextureFilter filter_;
+};
+
+}  // namespace beeview::render

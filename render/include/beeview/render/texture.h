@@ -1,0 +1,93 @@
+// Textures: 8-bit RGB images sampled with (u, v) texture coordinates.
+//
+// Convention (Wavefront OBJ): u = 0 is the left edge of the image, u = 1 the
+// right; v = 0 is the BOTTOM row, v = 1 the top. Texel centres sit at
+// ((i + 0.5)/W, 1 - (j + 0.5)/H) for column i and row j (row 0 = top).
+// Colours are returned as stored (no gamma conversion), in [0, 1].
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace beeview::render {
+
+enum class TextureFilter { Nearest, Bilinear };
+// Wrap: coordinates repeat (u = 1.25 reads like 0.25). Clamp: coordinates
+// outside [0, 1] read the edge texels (MTL "-clamp on").
+enum class TextureWrap { Repeat, Clamp };
+
+struct Rgb {
+  float r, g, b;
+};
+
+class Texture {
+ public:
+  // width, height >= 1; texels row-major from the top row, RGB bytes.
+  Texture(int width, int height, std::vector<std::uint8_t> rgb);
+  // Reads any image OpenImageIO can read (PNG, JPEG, TIFF, EXR, PPM, ...);
+  // grey images are expanded, alpha dropped, float images clamped to [0, 1].
+  // Throws InputError(path, 0, "", ...) if it cannot be read.
+  static Texture load(const std::string& path);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Texel (i, j), j = 0 top row; unchecked.
+  Rgb texel(int i, int j) const {
+    const std::uint32_t t = tiles_[tile_index(i, j)];
+    return {(t & 0xFF) * (1.0f / 255), ((t >> 8) & 0xFF) * (1.0f / 255), ((t >> 16) & 0xFF) * (1.0f / 255)};
+  }
+  // Colour at (u, v). Non-finite coordinates give black. Inline: this is the
+  // renderer's innermost shading step.
+  Rgb sample(float u, float v, TextureFilter filter, TextureWrap wrap) const {
+    if (!(std::fabs(u) < 1e6f) || !(std::fabs(v) < 1e6f)) return {0, 0, 0};  // also NaN
+    if (wrap == TextureWrap::Repeat) {
+      u -= fast_floor(u);
+      v -= fast_floor(v);
+    } else {
+      u = std::clamp(u, -1.0f, 2.0f);
+      v = std::clamp(v, -1.0f, 2.0f);
+    }
+    // Continuous texel coordinates: x in [0, W] left to right, y in [0, H] top to bottom.
+    const float x = u * width_, y = (1.0f - v) * height_;
+    if (filter == TextureFilter::Nearest)
+      return texel(wrap_index(fast_floor(x), width_, wrap), wrap_index(fast_floor(y), height_, wrap));
+    // Bilinear between the four nearest texel centres.
+    const float fx = x - 0.5f, fy = y - 0.5f;
+    const int x0 = fast_floor(fx), y0 = fast_floor(fy);
+    const float tx = fx - x0, ty = fy - y0;
+    const int i0 = wrap_index(x0, width_, wrap), i1 = wrap_index(x0 + 1, width_, wrap);
+    const int j0 = wrap_index(y0, height_, wrap), j1 = wrap_index(y0 + 1, height_, wrap);
+    const Rgb a = texel(i0, j0), b = texel(i1, j0), c = texel(i0, j1), d = texel(i1, j1);
+    const float w00 = (1 - tx) * (1 - ty), w10 = tx * (1 - ty), w01 = (1 - tx) * ty, w11 = tx * ty;
+    return {w00 * a.r + w10 * b.r + w01 * c.r + w11 * d.r, w00 * a.g + w10 * b.g + w01 * c.g + w11 * d.g,
+            w00 * a.b + w10 * b.b + w01 * c.b + w11 * d.b};
+  }
+
+ private:
+  // floor for |x| < 2^31 without a libm call (baseline x86-64 has no roundss).
+  static int fast_floor(float x) {
+    const int i = static_cast<int>(x);
+    return i - (x < static_cast<float>(i));
+  }
+  // Index of texel i under the wrap mode; i is within one texel of [0, n)
+  // (coordinates are reduced first), so no division is needed.
+  static int wrap_index(int i, int n, TextureWrap wrap) {
+    if (wrap == TextureWrap::Clamp) return std::clamp(i, 0, n - 1);
+    return i < 0 ? i + n : (i >= n ? i - n : i);
+  }
+
+  // Texels are stored in 4 x 4 tiles of RGBA8 (64 bytes, one cache line), so
+  // that a bilinear lookup usually touches a single cache line.
+  std::size_t tile_index(int i, int j) const {
+    return ((static_cast<std::size_t>(j >> 2) * tiles_x_ + static_cast<std::size_t>(i >> 2)) << 4) +
+           static_cast<std::size_t>(((j & 3) << 2) | (i & 3));
+  }
+  int width_, height_;
+  std::size_t tiles_x_;
+  std::vector<std::uint32_t> tiles_;
+};
+
+}  // namespace beeview::render

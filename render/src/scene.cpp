@@ -1,0 +1,300 @@
+#include "beeview/render/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#ifndef TINYOBJLOADER_USE_DOUBLE
+#define TINYOBJLOADER_USE_DOUBLE
+#endif
+#include <tiny_obj_loader.h>
+
+#include "beeview/input_error.h"
+
+namespace beeview::render {
+
+struct Scene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bmin, bmax;
+  // One position buffer per mesh (float, relative to origin, padded by one
+  // float: Embree may read 16 bytes at the last vertex).
+  std::vector<std::vector<float>> positions;
+  std::vector<std::vector<std::uint32_t>> triangles;
+  std::size_t triangle_count = 0, vertex_count = 0;
+  std::string error;  // last Embree error
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+void embree_error(void* user, RTCError code, const char* str) {
+  auto* impl = static_cast<Scene::Impl*>(user);
+  impl->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (str ? str : "");
+}
+}  // namespace
+
+int SceneBuilder::add_texture(Texture texture) {
+  textures_.push_back(std::move(texture));
+  return static_cast<int>(textures_.size()) - 1;
+}
+
+int SceneBuilder::add_material(Material material) {
+  if (material.texture >= static_cast<int>(textures_.size()))
+    throw std::invalid_argument("add_material: texture index out of range");
+  materials_.push_back(std::move(material));
+  return static_cast<int>(materials_.size()) - 1;
+}
+
+void SceneBuilder::add_mesh(const std::vector<double>& positions, const std::vector<float>& uvs,
+                            const std::vector<std::uint32_t>& triangles,
+                            const std::vector<std::int32_t>& uv_triangles, int material) {
+  if (positions.size() % 3 != 0 || uvs.size() % 2 != 0 || triangles.size() % 3 != 0)
+    throw std::invalid_argument("add_mesh: array sizes are not multiples of 3 / 2 / 3");
+  if (!uv_triangles.empty() && uv_triangles.size() != triangles.size())
+    throw std::invalid_argument("add_mesh: uv_triangles must match triangles");
+  if (material < 0 || material >= static_cast<int>(materials_.size()))
+    throw std::invalid_argument("add_mesh: material index out of range");
+  const std::size_t nv = positions.size() / 3, nuv = uvs.size() / 2;
+  if (nv > std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("add_mesh: too many vertices");
+  for (double p : positions)
+    if (!std::isfinite(p)) throw std::invalid_argument("add_mesh: non-finite vertex coordinate");
+  for (float t : uvs)
+    if (!std::isfinite(t)) throw std::invalid_argument("add_mesh: non-finite texture coordinate");
+  for (std::uint32_t i : triangles)
+    if (i >= nv) throw std::invalid_argument("add_mesh: triangle refers to vertex " + std::to_string(i) +
+                                             " of " + std::to_string(nv));
+  for (std::int32_t i : uv_triangles)
+    if (i >= static_cast<std::int64_t>(nuv))
+      throw std::invalid_argument("add_mesh: triangle refers to texture coordinate " + std::to_string(i));
+  meshes_.push_back({positions, uvs, triangles, uv_triangles, material});
+}
+
+Scene SceneBuilder::build(TextureFilter filter) && {
+  auto impl = std::make_unique<Scene::Impl>();
+  impl->bmin = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  impl->bmax = -impl->bmin;
+  for (const auto& m : meshes_)
+    for (std::size_t i = 0; i < m.positions.size(); i += 3) {
+      const Eigen::Vector3d p(m.positions[i], m.positions[i + 1], m.positions[i + 2]);
+      impl->bmin = impl->bmin.cwiseMin(p);
+      impl->bmax = impl->bmax.cwiseMax(p);
+    }
+  if (origin_) {
+    impl->origin = *origin_;
+  } else if (impl->bmin.x() <= impl->bmax.x()) {
+    impl->origin = ((impl->bmin + impl->bmax) / 2).array().round().matrix();
+  }
+
+  impl->device = rtcNewDevice(nullptr);
+  if (!impl->device) throw std::runtime_error("cannot create an Embree device");
+  rtcSetDeviceErrorFunction(impl->device, embree_error, impl.get());
+  impl->scene = rtcNewScene(impl->device);
+  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
+
+  std::vector<Scene::Mesh> shading;
+  for (auto& m : meshes_) {
+    const std::size_t nv = m.positions.size() / 3, nt = m.triangles.size() / 3;
+    std::vector<float> local(m.positions.size() + 1, 0.0f);
+    for (std::size_t i = 0; i < nv; ++i)
+      for (int c = 0; c < 3; ++c)
+        local[3 * i + c] = static_cast<float>(m.positions[3 * i + c] - impl->origin[c]);
+    impl->positions.push_back(std::move(local));
+    impl->triangles.push_back(std::move(m.triangles));
+    RTCGeometry g = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, impl->positions.back().data(), 0,
+                               3 * sizeof(float), nv);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, impl->triangles.back().data(), 0,
+                               3 * sizeof(std::uint32_t), nt);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(impl->scene, g);  // ids 0, 1, ... in order: geomID indexes `shading`
+    rtcReleaseGeometry(g);
+    impl->triangle_count += nt;
+    impl->vertex_count += nv;
+    shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material});
+    std::vector<double>().swap(m.positions);
+  }
+  rtcCommitScene(impl->scene);
+  if (!impl->error.empty()) throw std::runtime_error("building the scene failed: " + impl->error);
+  return Scene(std::move(impl), std::move(shading), std::move(materials_), std::move(textures_), filter);
+}
+
+Scene::Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
+             std::vector<Texture> textures, TextureFilter filter)
+    : impl_(std::move(impl)),
+      meshes_(std::move(meshes)),
+      materials_(std::move(materials)),
+      textures_(std::move(textures)),
+      filter_(filter) {}
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+Scene::~Scene() = default;
+
+RTCScene Scene::embree() const { return impl_->scene; }
+const Eigen::Vector3d& Scene::origin() const { return impl_->origin; }
+Eigen::Vector3d Scene::bounds_min() const { return impl_->bmin; }
+Eigen::Vector3d Scene::bounds_max() const { return impl_->bmax; }
+std::size_t Scene::triangle_count() const { return impl_->triangle_count; }
+std::size_t Scene::vertex_count() const { return impl_->vertex_count; }
+std::size_t Scene::texture_bytes() const {
+  std::size_t n = 0;
+  for (const auto& t : textures_) n += static_cast<std::size_t>(t.width()) * t.height() * 3;
+  return n;
+}
+
+std::optional<double> Scene::distance(const Eigen::Vector3d& position_m, const Eigen::Vector3d& direction) const {
+  if (!position_m.allFinite() || !direction.allFinite() || !(direction.norm() > 0)) return std::nullopt;
+  const Eigen::Vector3d d = direction.normalized();
+  const Eigen::Vector3d o = position_m - impl_->origin;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray.org_x = static_cast<float>(o.x());
+  rh.ray.org_y = static_cast<float>(o.y());
+  rh.ray.org_z = static_cast<float>(o.z());
+  rh.ray.dir_x = static_cast<float>(d.x());
+  rh.ray.dir_y = static_cast<float>(d.y());
+  rh.ray.dir_z = static_cast<float>(d.z());
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !std::isfinite(rh.ray.tfar) || rh.ray.tfar < 0)
+    return std::nullopt;
+  return static_cast<double>(rh.ray.tfar);
+}
+
+// ---------------------------------------------------------------- OBJ
+
+namespace {
+
+Eigen::Vector3d convert_axes(double x, double y, double z, AxisConvention axes) {
+  switch (axes) {
+    case AxisConvention::YUpRightHanded: return {x, y, z};
+    case AxisConvention::ZUpRightHanded: return {x, z, -y};
+    case AxisConvention::YUpLeftHanded: return {x, y, -z};
+  }
+  return {x, y, z};
+}
+
+}  // namespace
+
+Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
+  namespace fs = std::filesystem;
+  if (!fs::is_regular_file(path)) throw InputError(path, 0, "", "no such scene file");
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  config.mtl_search_path = fs::path(path).parent_path().string();
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config)) {
+    std::string msg = reader.Error();
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+    throw InputError(path, 0, "", "cannot parse OBJ: " + msg);
+  }
+  // tinyobjloader reports a missing or unreadable MTL file only as a warning.
+  const std::string& warn = reader.Warning();
+  if (warn.find("not found") != std::string::npos || warn.find("Failed to load material") != std::string::npos) {
+    std::string msg = warn;
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+    throw InputError(path, 0, "mtllib", msg);
+  }
+  const auto& attrib = reader.GetAttrib();
+  const auto& shapes = reader.GetShapes();
+  const auto& mats = reader.GetMaterials();
+
+  SceneBuilder b;
+  const fs::path base = fs::path(path).parent_path();
+  std::vector<int> texture_of_file;  // material index -> builder material
+  std::map<std::string, int> loaded;
+  for (const auto& m : mats) {
+    Material out;
+    out.name = m.name;
+    out.diffuse = {static_cast<float>(m.diffuse[0]), static_cast<float>(m.diffuse[1]),
+                   static_cast<float>(m.diffuse[2])};
+    if (!m.diffuse_texname.empty()) {
+      const std::string tex = (base / m.diffuse_texname).string();
+      auto it = loaded.find(tex);
+      if (it == loaded.end()) {
+        try {
+          it = loaded.emplace(tex, b.add_texture(Texture::load(tex))).first;
+        } catch (const InputError& e) {
+          throw InputError(path, 0, "material '" + m.name + "' map_Kd", e.what());
+        }
+      }
+      out.texture = it->second;
+      out.wrap = m.diffuse_texopt.clamp ? TextureWrap::Clamp : TextureWrap::Repeat;
+    }
+    texture_of_file.push_back(b.add_material(out));
+  }
+  const int default_material = b.add_material(Material{"(default)", {0.8f, 0.8f, 0.8f}, -1, TextureWrap::Repeat});
+
+  // World positions of all vertices (shared by every mesh).
+  const std::size_t nv = attrib.vertices.size() / 3;
+  std::vector<double> positions(attrib.vertices.size());
+  for (std::size_t i = 0; i < nv; ++i) {
+    const double x = attrib.vertices[3 * i], y = attrib.vertices[3 * i + 1], z = attrib.vertices[3 * i + 2];
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      throw InputError(path, 0, "v", "vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
+    const Eigen::Vector3d p = convert_axes(x, y, z, options.axes);
+    positions[3 * i] = p.x();
+    positions[3 * i + 1] = p.y();
+    positions[3 * i + 2] = p.z();
+  }
+  std::vector<float> uvs(attrib.texcoords.begin(), attrib.texcoords.end());
+  for (std::size_t i = 0; i < uvs.size(); ++i)
+    if (!std::isfinite(uvs[i]))
+      throw InputError(path, 0, "vt", "texture coordinate " + std::to_string(i / 2 + 1) + " is not finite");
+
+  // Group triangles by material: one Embree geometry per material.
+  const int n_groups = static_cast<int>(mats.size()) + 1;
+  std::vector<std::vector<std::uint32_t>> tris(n_groups);
+  std::vector<std::vector<std::int32_t>> uv_tris(n_groups);
+  std::vector<char> has_uv(n_groups, 0);
+  std::size_t face_no = 0;
+  for (const auto& shape : shapes) {
+    const auto& mesh = shape.mesh;
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++face_no) {
+      const int fv = mesh.num_face_vertices[f];
+      if (fv != 3) {  // triangulation leaves only triangles; lines/points are skipped
+        offset += fv;
+        continue;
+      }
+      int mid = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      const int group = (mid >= 0 && mid < static_cast<int>(mats.size())) ? mid : n_groups - 1;
+      for (int k = 0; k < 3; ++k) {
+        const tinyobj::index_t idx = mesh.indices[offset + k];
+        if (idx.vertex_index < 0 || static_cast<std::size_t>(idx.vertex_index) >= nv)
+          throw InputError(path, 0, "f", "face " + std::to_string(face_no + 1) + " of shape '" + shape.name +
+                                             "' refers to a vertex that does not exist");
+        if (idx.texcoord_index >= static_cast<int>(uvs.size() / 2))
+          throw InputError(path, 0, "f", "face " + std::to_string(face_no + 1) + " of shape '" + shape.name +
+                                             "' refers to a texture coordinate that does not exist");
+        tris[group].push_back(static_cast<std::uint32_t>(idx.vertex_index));
+        uv_tris[group].push_back(idx.texcoord_index);
+        if (idx.texcoord_index >= 0) has_uv[group] = 1;
+      }
+      offset += 3;
+    }
+  }
+  // All meshes share the positions and uv arrays (copied per mesh by the
+  // builder; scenes are built once, so simplicity wins over the copy).
+  for (int g = 0; g < n_groups; ++g) {
+    if (tris[g].empty()) continue;
+    const int material = g < static_cast<int>(mats.size()) ? texture_of_file[g] : default_material;
+    b.add_mesh(positions, has_uv[g] ? uvs : std::vector<float>{}, tris[g],
+               has_uv[g] ? uv_tris[g] : std::vector<std::int32_t>{}, material);
+  }
+  return std::move(b).build(options.filter);
+}
+
+}  // namespace beeview::render

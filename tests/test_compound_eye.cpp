@@ -1,0 +1,111 @@
+// The two-eye layout of the bee image and the agent output.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <set>
+
+#include "beeview/eyemodel/ommatidia_csv.h"
+#include "beeview/eyemodel/zone_routine.h"
+#include "beeview/render/compound_eye.h"
+
+using namespace beeview;
+using namespace beeview::render;
+
+namespace {
+std::vector<eye::Direction> published() {
+  return eye::load_ommatidia_csv(std::string(BEEVIEW_TEST_DATA_DIR) + "/ommatidia_reference_linear.csv");
+}
+std::vector<eye::Direction> directions(const eye::Eye& e) {
+  std::vector<eye::Direction> d;
+  for (const auto& o : e.ommatidia) d.push_back({o.azimuth_deg, o.elevation_deg});
+  return d;
+}
+}  // namespace
+
+// SPEC §4.5: the published eye gives 452 x 524 at s = 4 and 112 x 131 at s = 1
+// (columns -8..46, rows -65..65).
+TEST(CompoundEye, PublishedEyeHasTheThesisImageSize) {
+  const CompoundEye eye(published(), 2.6);
+  EXPECT_EQ(eye.image_width(4), 452);
+  EXPECT_EQ(eye.image_height(4), 524);
+  EXPECT_EQ(eye.image_width(1), 112);
+  EXPECT_EQ(eye.image_height(1), 131);
+  EXPECT_EQ(eye.size(), 2 * 5440u);
+}
+
+TEST(CompoundEye, LeftEyeIsTheMirrorOfTheRight) {
+  const CompoundEye eye(published(), 2.6);
+  for (std::size_t i = 0; i < eye.ommatidia(1).size(); ++i) {
+    EXPECT_EQ(eye.ommatidia(0)[i].azimuth_deg, -eye.ommatidia(1)[i].azimuth_deg);
+    EXPECT_EQ(eye.ommatidia(0)[i].elevation_deg, eye.ommatidia(1)[i].elevation_deg);
+    EXPECT_EQ(eye.ommatidia(0)[i].column, -eye.ommatidia(1)[i].column);
+  }
+}
+
+// Every ommatidium gets its own square, inside its half of the image, and
+// odd rows (by ROW INDEX, SPEC §4.5 bug fixed) are shifted half a square
+// towards the lateral side; checked for an eye with an even number of rows
+// above the equator (the 1.5x species: rows -44..44).
+TEST(CompoundEye, SquaresAreDisjointAndHexOffsetFollowsTheRowIndex) {
+  eye::Species s = eye::honeybee();
+  s.angles = {3.6, 5.55, 6.9, 2.25, 6.75};
+  const eye::Eye e = eye::generate_eye(s, eye::BorderMethod::Linear, eye::clean_profile());
+  const CompoundEye eye(directions(e), 2.6);
+  const int px = 4, w = eye.image_width(px);
+  for (int side = 0; side < 2; ++side) {
+    std::set<std::pair<int, int>> used;
+    for (std::size_t i = 0; i < eye.ommatidia(side).size(); ++i) {
+      int x0, y0;
+      eye.pixel(side, i, px, x0, y0);
+      const auto& o = eye.ommatidia(side)[i];
+      EXPECT_TRUE(used.insert({x0, y0}).second);
+      EXPECT_EQ(y0 % px, 0);
+      const bool odd = o.row % 2 != 0;
+      // Right eye: odd rows +s/2; left eye: even rows +s/2 (odd rows sit s/2 further left).
+      const int rel = x0 - (side == 1 ? w / 2 + px : 0);  // from the eye's left edge
+      EXPECT_EQ(rel % px, side == 1 ? (odd ? px / 2 : 0) : (odd ? 0 : px / 2)) << side << " row " << o.row;
+      if (side == 0) {
+        EXPECT_LE(x0 + px, w / 2 - px);
+      } else {
+        EXPECT_GE(x0, w / 2 + px);
+      }
+      EXPECT_LE(x0 + px, w);
+    }
+  }
+  // The equator row is row 0 and the top row is row 0 of the image.
+  int x0, y0;
+  eye.pixel(1, 0, px, x0, y0);  // (0, 0)
+  EXPECT_EQ(eye.ommatidia(1)[0].row, 0);
+  EXPECT_EQ(y0, 44 * px);
+}
+
+TEST(CompoundEye, PaintFillsSquaresAndAgentOutputHasOneRecordEach) {
+  const eye::Eye e = eye::generate_eye(eye::honeybee(), eye::BorderMethod::Linear, eye::clean_profile());
+  const CompoundEye eye(directions(e), 2.6);
+  std::vector<Rgb> colours(eye.size());
+  for (std::size_t i = 0; i < colours.size(); ++i) colours[i] = {i < eye.ommatidia(0).size() ? 1.0f : 0.0f, 0.5f, 0.25f};
+  const Image img = eye.paint(colours, 2);
+  int x0, y0;
+  eye.pixel(0, 10, 2, x0, y0);
+  EXPECT_EQ(img.at(x0 + 1, y0 + 1, 0), 1.0f);
+  eye.pixel(1, 10, 2, x0, y0);
+  EXPECT_EQ(img.at(x0, y0, 0), 0.0f);
+  EXPECT_EQ(img.at(x0, y0, 1), 0.5f);
+  EXPECT_EQ(img.at(img.width() / 2, 0, 1), 0.0f);  // the gap stays black
+
+  const std::string csv = agent_csv(eye, colours);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "eye,index,azimuth_deg,elevation_deg,r,g,b");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), eye.size() + 1);
+  const std::string npy = agent_npy(eye, colours);
+  ASSERT_EQ(npy.compare(0, 6, "\x93NUMPY"), 0);
+  const std::size_t header = 10 + static_cast<unsigned char>(npy[8]) + 256 * static_cast<unsigned char>(npy[9]);
+  EXPECT_EQ(header % 64, 0u);
+  EXPECT_NE(npy.find("'shape': (" + std::to_string(eye.size()) + ", 7)"), std::string::npos);
+  ASSERT_EQ(npy.size(), header + eye.size() * 7 * 8);
+  double row[7];
+  std::memcpy(row, npy.data() + header + 8 * 7 * eye.ommatidia(0).size(), sizeof row);  // first right-eye record
+  EXPECT_EQ(row[0], 1.0);
+  EXPECT_EQ(row[1], 0.0);
+  EXPECT_EQ(row[2], 0.0);  // (0, 0)
+  EXPECT_EQ(row[6], 0.25);
+}

@@ -1,0 +1,350 @@
+// Rendering against geometry: every expected colour is computed in the test
+// from the ray, the surface and the texture function.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <random>
+
+#include "beeview/eyemodel/ommatidia_csv.h"
+#include "beeview/input_error.h"
+#include "beeview/render/renderer.h"
+#include "test_util.h"
+
+using namespace beeview::render;
+
+namespace {
+constexpr double kPi = M_PI;
+
+// A smooth colour function of the texture coordinates.
+Rgb smooth(double u, double v) {
+  return {static_cast<float>(0.5 + 0.35 * std::sin(2 * kPi * u + 0.3)),
+          static_cast<float>(0.5 + 0.35 * std::cos(2 * kPi * v)),
+          static_cast<float>(0.5 + 0.2 * std::sin(2 * kPi * (u + v)))};
+}
+
+// Texture sampled from `smooth` at texel centres (v = 0 at the bottom row).
+Texture smooth_texture(int n) {
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(n) * n * 3);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Rgb c = smooth((i + 0.5) / n, 1 - (j + 0.5) / n);
+      std::uint8_t* p = &rgb[(static_cast<std::size_t>(j) * n + i) * 3];
+      p[0] = static_cast<std::uint8_t>(std::lround(c.r * 255));
+      p[1] = static_cast<std::uint8_t>(std::lround(c.g * 255));
+      p[2] = static_cast<std::uint8_t>(std::lround(c.b * 255));
+    }
+  return Texture(n, n, std::move(rgb));
+}
+
+// The plane z = z0 over [-h, h]², uv = ((x + h)/2h, (y + h)/2h), shifted by `offset`.
+Scene plane_scene(double z0, double h, const Eigen::Vector3d& offset, TextureFilter filter, int texture_px = 512) {
+  SceneBuilder b;
+  const int t = b.add_texture(smooth_texture(texture_px));
+  const int m = b.add_material({"plane", {1, 0, 1}, t, TextureWrap::Clamp});
+  std::vector<double> pos = {-h, -h, z0, h, -h, z0, h, h, z0, -h, h, z0};
+  for (std::size_t i = 0; i < pos.size(); ++i) pos[i] += offset[i % 3];
+  b.add_mesh(pos, {0, 0, 1, 0, 1, 1, 0, 1}, {0, 1, 2, 0, 2, 3}, {0, 1, 2, 0, 2, 3}, m);
+  return std::move(b).build(filter);
+}
+
+struct Mesh {
+  std::vector<double> pos;
+  std::vector<float> uv;
+  std::vector<std::uint32_t> tri;
+};
+// A UV sphere of radius r at c: uv = (longitude / 2pi, (latitude + pi/2) / pi).
+Mesh uv_sphere(const Eigen::Vector3d& c, double r, int nlon, int nlat) {
+  Mesh m;
+  for (int j = 0; j <= nlat; ++j)
+    for (int i = 0; i <= nlon; ++i) {
+      const double lon = 2 * kPi * i / nlon, lat = -kPi / 2 + kPi * j / nlat;
+      m.pos.insert(m.pos.end(), {c.x() + r * std::cos(lat) * std::sin(lon), c.y() + r * std::sin(lat),
+                                 c.z() + r * std::cos(lat) * std::cos(lon)});
+      m.uv.insert(m.uv.end(), {static_cast<float>(static_cast<double>(i) / nlon), static_cast<float>(static_cast<double>(j) / nlat)});
+    }
+  for (int j = 0; j < nlat; ++j)
+    for (int i = 0; i < nlon; ++i) {
+      const std::uint32_t a = j * (nlon + 1) + i, b = a + 1, cc = a + nlon + 1, d = cc + 1;
+      m.tri.insert(m.tri.end(), {a, b, d, a, d, cc});
+    }
+  return m;
+}
+
+// Double-precision ray-triangle intersection (Möller–Trumbore).
+bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+               const Eigen::Vector3d& c, double& t, double& u, double& v) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::fabs(det) < 1e-15) return false;
+  const Eigen::Vector3d s = o - a;
+  u = s.dot(p) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  v = d.dot(q) / det;
+  if (v < 0 || u + v > 1) return false;
+  t = e2.dot(q) / det;
+  return t > 0;
+}
+
+double channel_error(const Rgb& a, const Rgb& b) {
+  return (std::fabs(a.r - b.r) + std::fabs(a.g - b.g) + std::fabs(a.b - b.b)) / 3;
+}
+Rgb pixel(const Image& img, int x, int y) { return {img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2)}; }
+
+}  // namespace
+
+// Pinhole view of a textured plane, bilinear lookup of a smooth texture:
+// mean abs error against the texture function <= 0.5/255.
+TEST(Render, PinholeViewOfTexturedPlaneMatchesGeometry) {
+  const Scene scene = plane_scene(-2, 4, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
+  Renderer r(scene);
+  PinholeCamera cam;
+  cam.width = 96;
+  cam.height = 64;
+  cam.hfov_deg = 100;
+  Pose pose;
+  pose.set_position({0.3, -0.2, 0});
+  pose.set_direction({0.1, 0.05, -1});
+  const Image img = r.render(cam, pose);
+  double sum = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Eigen::Vector3d d = pose.rotation() * cam.direction(x, y);
+      const double t = (-2 - pose.position().z()) / d.z();
+      const Eigen::Vector3d p = pose.position() + t * d;
+      sum += channel_error(pixel(img, x, y), smooth((p.x() + 4) / 8, (p.y() + 4) / 8));
+    }
+  const double mae = sum / (cam.width * cam.height);
+  RecordProperty("mae_255", std::to_string(mae * 255));
+  EXPECT_LE(mae, 0.5 / 255);
+}
+
+// Nearest lookup returns exactly the texel the hit point falls in (away from
+// texel edges, where float rounding may pick the neighbour).
+TEST(Render, NearestLookupIsExactAwayFromTexelEdges) {
+  const int n = 64;
+  const Scene scene = plane_scene(-1, 1, Eigen::Vector3d::Zero(), TextureFilter::Nearest, n);
+  const Texture tex = smooth_texture(n);
+  Renderer r(scene);
+  PinholeCamera cam;
+  cam.width = cam.height = 80;
+  cam.hfov_deg = 90;
+  const Image img = r.render(cam, Pose());
+  int checked = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Eigen::Vector3d d = cam.direction(x, y);
+      const Eigen::Vector3d p = d * (-1 / d.z());
+      const double tx = (p.x() + 1) / 2 * n, ty = (1 - (p.y() + 1) / 2) * n;
+      if (std::fabs(tx - std::round(tx)) < 1e-3 || std::fabs(ty - std::round(ty)) < 1e-3) continue;
+      const Rgb e = tex.texel(static_cast<int>(tx), static_cast<int>(ty));
+      const Rgb g = pixel(img, x, y);
+      ASSERT_EQ(g.r, e.r) << x << "," << y;
+      ASSERT_EQ(g.g, e.g);
+      ASSERT_EQ(g.b, e.b);
+      ++checked;
+    }
+  EXPECT_GT(checked, 4000);  // pixel centres of 16 columns/rows fall on texel edges
+}
+
+// A textured (tessellated) sphere: the expected hit is found in the test by
+// intersecting every triangle in double precision.
+TEST(Render, PinholeViewOfTexturedSphereMatchesGeometry) {
+  const Eigen::Vector3d centre(0.2, 0.1, -4);
+  const Mesh m = uv_sphere(centre, 1.0, 32, 16);
+  SceneBuilder b;
+  const int t = b.add_texture(smooth_texture(512));
+  const int mat = b.add_material({"ball", {1, 0, 1}, t, TextureWrap::Repeat});
+  std::vector<std::int32_t> uvt(m.tri.begin(), m.tri.end());
+  b.add_mesh(m.pos, m.uv, m.tri, uvt, mat);
+  const Scene scene = std::move(b).build(TextureFilter::Bilinear);
+  Renderer r(scene);
+  r.set_background({0, 0, 0});
+  PinholeCamera cam;
+  cam.width = cam.height = 64;
+  cam.hfov_deg = 40;
+  const Image img = r.render(cam, Pose());
+  double sum = 0;
+  int hits = 0, disagree = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Eigen::Vector3d d = cam.direction(x, y);
+      double best = 1e30, bu = 0, bv = 0;
+      std::size_t bt = 0;
+      for (std::size_t k = 0; k < m.tri.size(); k += 3) {
+        double tt, u, v;
+        auto vtx = [&](std::uint32_t i) { return Eigen::Vector3d(m.pos[3 * i], m.pos[3 * i + 1], m.pos[3 * i + 2]); };
+        if (intersect(Eigen::Vector3d::Zero(), d, vtx(m.tri[k]), vtx(m.tri[k + 1]), vtx(m.tri[k + 2]), tt, u, v) && tt < best)
+          best = tt, bu = u, bv = v, bt = k;
+      }
+      const Rgb g = pixel(img, x, y);
+      const bool rendered_hit = g.r + g.g + g.b > 0;
+      if ((best < 1e30) != rendered_hit) {
+        ++disagree;  // a silhouette pixel decided differently by float vs double
+        continue;
+      }
+      if (best == 1e30) continue;
+      auto uv = [&](std::uint32_t i, int c) { return static_cast<double>(m.uv[2 * i + c]); };
+      const double w = 1 - bu - bv;
+      const double u = w * uv(m.tri[bt], 0) + bu * uv(m.tri[bt + 1], 0) + bv * uv(m.tri[bt + 2], 0);
+      const double v = w * uv(m.tri[bt], 1) + bu * uv(m.tri[bt + 1], 1) + bv * uv(m.tri[bt + 2], 1);
+      sum += channel_error(g, smooth(u, v));
+      ++hits;
+    }
+  EXPECT_GT(hits, 1000);
+  EXPECT_LE(disagree, 3);
+  EXPECT_LE(sum / hits, 0.5 / 255);
+}
+
+// Panoramic view of a textured ground plane for arbitrary orientations.
+TEST(Render, PanoramicViewOfTexturedPlaneMatchesGeometry) {
+  SceneBuilder b;
+  const int t = b.add_texture(smooth_texture(512));
+  const int m = b.add_material({"ground", {1, 0, 1}, t, TextureWrap::Clamp});
+  b.add_mesh({-20, -1, -20, 20, -1, -20, 20, -1, 20, -20, -1, 20}, {0, 0, 1, 0, 1, 1, 0, 1}, {0, 2, 1, 0, 3, 2},
+             {0, 2, 1, 0, 3, 2}, m);
+  const Scene scene = std::move(b).build(TextureFilter::Bilinear);
+  Renderer r(scene);
+  r.set_background({0, 0, 0});
+  PanoramicCamera cam;
+  cam.width = 120;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 4; ++trial) {
+    Pose pose;
+    pose.set_rotation(Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix());
+    const Image img = r.render(cam, pose);
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < cam.height(); ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const Eigen::Vector3d d = pose.rotation() * cam.direction(x, y);
+        if (d.y() > -0.1) continue;  // misses the plane, or grazes it
+        const Eigen::Vector3d p = d * (-1 / d.y());
+        if (std::fabs(p.x()) > 19.9 || std::fabs(p.z()) > 19.9) continue;
+        // uv: u = (x + 20)/40, v = (z + 20)/40 (vertex order above).
+        sum += channel_error(pixel(img, x, y), smooth((p.x() + 20) / 40, (p.z() + 20) / 40));
+        ++n;
+      }
+    EXPECT_GT(n, 1500);
+    EXPECT_LE(sum / n, 0.5 / 255) << "trial " << trial;
+  }
+}
+
+TEST(Render, MissesGetTheBackgroundAndDistanceIsMeasured) {
+  const Scene scene = plane_scene(-2, 1, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
+  Renderer r(scene);
+  r.set_background({0.1f, 0.2f, 0.3f});
+  PinholeCamera cam;
+  cam.width = cam.height = 8;
+  cam.hfov_deg = 10;
+  Pose back;
+  back.set_direction({0, 0, 1});
+  const Image img = r.render(cam, back);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      EXPECT_EQ(img.at(x, y, 0), 0.1f);
+      EXPECT_EQ(img.at(x, y, 2), 0.3f);
+    }
+  EXPECT_NEAR(*r.measure_distance({0, 0, 0}, {0, 0, -5}), 2.0, 1e-6);
+  EXPECT_NEAR(*r.measure_distance({0.5, 0.5, 1}, {0, 0, -1}), 3.0, 1e-6);
+  EXPECT_FALSE(r.measure_distance({0, 0, 0}, {0, 0, 1}).has_value());
+  EXPECT_FALSE(r.measure_distance({0, 0, 0}, {0, 0, 0}).has_value());
+  EXPECT_FALSE(r.measure_distance({NAN, 0, 0}, {0, 0, -1}).has_value());
+}
+
+// The BVH is built relative to a local origin: a scene at UTM-magnitude
+// coordinates renders like the same scene at the origin (<= 1/255).
+TEST(Render, SceneAtUtmMagnitudeRendersLikeAtTheOrigin) {
+  const Eigen::Vector3d far(491419.0, 250.0, -5629293.0);
+  const Scene a = plane_scene(-2, 4, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
+  const Scene b = plane_scene(-2, 4, far, TextureFilter::Bilinear);
+  PinholeCamera cam;
+  cam.width = 64;
+  cam.height = 48;
+  cam.hfov_deg = 90;
+  Pose pa, pb;
+  pb.set_position(far);
+  const Image ia = Renderer(a).render(cam, pa), ib = Renderer(b).render(cam, pb);
+  double worst = 0;
+  for (std::size_t i = 0; i < ia.data().size(); ++i) worst = std::max(worst, static_cast<double>(std::fabs(ia.data()[i] - ib.data()[i])));
+  EXPECT_LE(worst, 1.0 / 255);
+  EXPECT_NEAR(*Renderer(b).measure_distance(far, {0, 0, -1}), 2.0, 1e-4);
+}
+
+// Axis of every ommatidium of the published eye (right eye, and the mirrored
+// left eye) equals its azimuth/elevation to 1e-6 rad.
+TEST(Render, BeeEyeAxesMatchThePublishedEye) {
+  const auto dirs = beeview::eye::load_ommatidia_csv(std::string(BEEVIEW_TEST_DATA_DIR) + "/ommatidia_reference_linear.csv");
+  const CompoundEye eye(dirs, 2.6);
+  const Scene scene = plane_scene(-2, 1, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
+  Renderer r(scene);
+  Pose pose;
+  pose.set_direction({1, 0.5, -0.2});  // any orientation: compare in the camera frame
+  const auto rays = r.bee_rays(eye, Sampler(SamplerKind::Disk, 1), pose);
+  ASSERT_EQ(rays.dx.size(), 2 * dirs.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < rays.dx.size(); ++i) {
+    const Eigen::Vector3d local = pose.rotation().transpose() * Eigen::Vector3d(rays.dx[i], rays.dy[i], rays.dz[i]);
+    const auto& d = dirs[i % dirs.size()];
+    const double a = (i < dirs.size() ? -d.azimuth_deg : d.azimuth_deg) * kPi / 180, e = d.elevation_deg * kPi / 180;
+    const Eigen::Vector3d expected(std::cos(e) * std::sin(a), std::sin(e), -std::cos(e) * std::cos(a));
+    worst = std::max(worst, std::atan2(local.cross(expected).norm(), local.dot(expected)));
+  }
+  EXPECT_LE(worst, 1e-6);
+}
+
+// The test canvas of the thesis (SPEC §9), pinhole at (0, 0, 0.5) looking at
+// -z: the texture appears turned back upright, unmirrored: the top row reads
+// 1..8 left to right and the red "1" cells run down the main diagonal.
+TEST(Render, TestCanvasRendersUprightAndUnmirrored) {
+  const std::string dir = std::string(BEEVIEW_SOURCE_DIR) + "/data/test_canvas";
+  const Scene scene = Scene::load_obj(dir + "/test_scene.obj");
+  const Texture tex = Texture::load(dir + "/test_image.ppm");
+  // Digit k's colour: the texture's bottom row holds digits 1..8 left to right.
+  auto median_colour = [](auto get, int x0, int y0, int size) {
+    std::vector<float> r, g, b;
+    for (int y = y0 + size / 8; y < y0 + size - size / 8; ++y)
+      for (int x = x0 + size / 8; x < x0 + size - size / 8; ++x) {
+        const Rgb c = get(x, y);
+        r.push_back(c.r), g.push_back(c.g), b.push_back(c.b);
+      }
+    auto med = [](std::vector<float>& v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    return Rgb{med(r), med(g), med(b)};
+  };
+  std::vector<Rgb> digit(9);
+  for (int k = 1; k <= 8; ++k)
+    digit[k] = median_colour([&](int x, int y) { return tex.texel(x, y); }, (k - 1) * 64, 7 * 64, 64);
+  PinholeCamera cam;
+  cam.width = cam.height = 512;
+  cam.hfov_deg = 2 * std::atan(1 / 0.5) * 180 / kPi;  // the canvas fills the view
+  Pose pose;
+  pose.set_position({0, 0, 0.5});
+  const Image img = Renderer(scene).render(cam, pose);
+  auto cell = [&](int col, int row) {
+    return median_colour([&](int x, int y) { return pixel(img, x, y); }, col * 64, row * 64, 64);
+  };
+  for (int col = 0; col < 8; ++col) EXPECT_LT(channel_error(cell(col, 0), digit[col + 1]), 0.03) << "top row cell " << col;
+  for (int i = 0; i < 8; ++i) EXPECT_LT(channel_error(cell(i, i), digit[1]), 0.03) << "diagonal cell " << i;
+  EXPECT_GT(channel_error(cell(7, 0), digit[1]), 0.1);  // not mirrored: the top-right cell is not a "1"
+}
+
+TEST(Texture, EdgesWrapOrClampAndTheLastTexelIsRead) {
+  std::vector<std::uint8_t> rgb = {10, 0, 0, 20, 0, 0, 30, 0, 0, 40, 0, 0};  // 2 x 2: top row 10 20, bottom 30 40
+  const Texture t(2, 2, rgb);
+  auto red = [&](float u, float v, TextureFilter f, TextureWrap w) { return std::lround(t.sample(u, v, f, w).r * 255); };
+  EXPECT_EQ(red(0.99f, 0.01f, TextureFilter::Nearest, TextureWrap::Clamp), 40);   // last column, bottom row
+  EXPECT_EQ(red(1.0f, 1.0f, TextureFilter::Bilinear, TextureWrap::Clamp), 20);    // top-right corner, not black
+  EXPECT_EQ(red(1.25f, 0.75f, TextureFilter::Nearest, TextureWrap::Repeat), 10);  // wraps to u = 0.25
+  EXPECT_EQ(red(-0.25f, 0.75f, TextureFilter::Nearest, TextureWrap::Repeat), 20);
+  EXPECT_EQ(red(5.0f, 0.75f, TextureFilter::Nearest, TextureWrap::Clamp), 20);    // clamps to the last column
+  EXPECT_EQ(red(0.5f, 0.5f, TextureFilter::Bilinear, TextureWrap::Clamp), 25);    // centre: mean of four
+  EXPECT_EQ(red(NAN, 0.5f, TextureFilter::Bilinear, TextureWrap::Clamp), 0);
+  // Repeat: the seam interpolates between the last and the first column.
+  EXPECT_EQ(red(1.0f, 0.75f, TextureFilter::Bilinear, TextureWrap::Repeat), 15);
+}
