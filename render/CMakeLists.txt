@@ -5,6 +5,8 @@ add_library(beeview_render STATIC
   src/directions.cpp
   src/image.cpp
   src/texture.cpp
+  src/kernels_avx2.cpp
+  src/kernels_avx512.cpp
   src/scene.cpp
   src/camera.cpp
   src/sampler.cpp
@@ -15,3 +17,9 @@ target_include_directories(beeview_render PUBLIC include)
 target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embree
   PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double TBB::tbb)
 target_compile_definitions(beeview_render PRIVATE TINYOBJLOADER_USE_DOUBLE)
+# Only the shading kernels are built for AVX2 / AVX-512; each runs only where the CPU has it.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  # (GCC 12 headers trip -Wuninitialized on _mm512_undefined_*: a known false positive.)
+  set_source_files_properties(src/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
+endif()

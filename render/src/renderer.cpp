@@ -29,30 +29,39 @@ inline RTCIntersectContext coherent_context() {
   return ctx;
 }
 
-// A 16-wide packet being filled lane by lane.
+// A 16-wide packet. Fields Embree does not write (origin, tnear, time, mask,
+// flags) are set once per ommatidium / tile; per packet only the directions
+// and the fields Embree overwrites (tfar, hit ids) are reset, in loops the
+// compiler vectorises.
 struct Packet {
   alignas(64) RTCRayHit16 rh;
   alignas(64) int valid[16];
 
-  void set(int lane, float ox, float oy, float oz, float dx, float dy, float dz) {
-    rh.ray.org_x[lane] = ox;
-    rh.ray.org_y[lane] = oy;
-    rh.ray.org_z[lane] = oz;
-    rh.ray.dir_x[lane] = dx;
-    rh.ray.dir_y[lane] = dy;
-    rh.ray.dir_z[lane] = dz;
-    rh.ray.tnear[lane] = 0.0f;
-    rh.ray.tfar[lane] = std::numeric_limits<float>::infinity();
-    rh.ray.time[lane] = 0.0f;
-    rh.ray.mask[lane] = 0xFFFFFFFFu;
-    rh.ray.id[lane] = static_cast<unsigned>(lane);
-    rh.ray.flags[lane] = 0;
-    rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
-    valid[lane] = -1;
+  void set_origin(float ox, float oy, float oz) {
+    for (int l = 0; l < 16; ++l) {
+      rh.ray.org_x[l] = ox;
+      rh.ray.org_y[l] = oy;
+      rh.ray.org_z[l] = oz;
+      rh.ray.tnear[l] = 0.0f;
+      rh.ray.time[l] = 0.0f;
+      rh.ray.mask[l] = 0xFFFFFFFFu;
+      rh.ray.id[l] = static_cast<unsigned>(l);
+      rh.ray.flags[l] = 0;
+    }
   }
-  void finish(int used) {
-    for (int l = used; l < 16; ++l) valid[l] = 0;
+  // Resets the per-packet fields; lanes >= used are switched off.
+  void reset(int used) {
+    for (int l = 0; l < 16; ++l) {
+      rh.ray.tfar[l] = std::numeric_limits<float>::infinity();
+      rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+      valid[l] = l < used ? -1 : 0;
+    }
+  }
+  void set_dir(int l, float dx, float dy, float dz) {
+    rh.ray.dir_x[l] = dx;
+    rh.ray.dir_y[l] = dy;
+    rh.ray.dir_z[l] = dz;
   }
 };
 
@@ -60,6 +69,58 @@ inline Rgb shade_lane(const Scene& scene, const Packet& p, int l, const Rgb& bac
   if (p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) return background;
   return scene.shade(p.rh.hit.geomID[l], p.rh.hit.primID[l], p.rh.hit.u[l], p.rh.hit.v[l]);
 }
+
+// Weighted sum of the shaded rays of one ommatidium. Per-lane float
+// accumulators (no loop-carried scalar sums); the common packet, all hits on
+// one fully textured mesh, is shaded by one vectorised kernel call.
+struct EyeAccumulator {
+  alignas(64) float r[16] = {}, g[16] = {}, b[16] = {}, miss[16] = {};
+  double other_r = 0, other_g = 0, other_b = 0;  // lane-by-lane fallback
+
+  // w: the 16 weights of this packet (0 for padding lanes, whose geomID is invalid).
+  void add(const Scene& scene, const Packet& p, const float* w) {
+    const unsigned* gid = p.rh.hit.geomID;
+    unsigned g0 = RTC_INVALID_GEOMETRY_ID;
+    for (int l = 0; l < 16; ++l)
+      if (gid[l] != RTC_INVALID_GEOMETRY_ID) {
+        g0 = gid[l];
+        break;
+      }
+    if (g0 == RTC_INVALID_GEOMETRY_ID) {  // the whole packet sees the background
+      for (int l = 0; l < 16; ++l) miss[l] += w[l];
+      return;
+    }
+    unsigned mixed = 0;  // branch-free so that it vectorises
+    for (int l = 0; l < 16; ++l)
+      mixed |= static_cast<unsigned>(gid[l] != RTC_INVALID_GEOMETRY_ID) & static_cast<unsigned>(gid[l] != g0);
+    TextureWrap wrap;
+    if (!mixed && scene.packet_texture(g0, wrap)) {
+      alignas(64) float sw[16];
+      for (int l = 0; l < 16; ++l) {
+        const float hit = gid[l] != RTC_INVALID_GEOMETRY_ID ? 1.0f : 0.0f;
+        sw[l] = hit * w[l];
+        miss[l] += (1.0f - hit) * w[l];
+      }
+      scene.accumulate16(g0, p.rh.hit.primID, p.rh.hit.u, p.rh.hit.v, sw, r, g, b);
+      return;
+    }
+    for (int l = 0; l < 16; ++l) {
+      if (gid[l] == RTC_INVALID_GEOMETRY_ID) {
+        miss[l] += w[l];
+        continue;
+      }
+      const Rgb c = scene.shade(gid[l], p.rh.hit.primID[l], p.rh.hit.u[l], p.rh.hit.v[l]);
+      other_r += w[l] * c.r, other_g += w[l] * c.g, other_b += w[l] * c.b;
+    }
+  }
+
+  Rgb colour(const Rgb& background) const {
+    double cr = other_r, cg = other_g, cb = other_b, m = 0;
+    for (int l = 0; l < 16; ++l) cr += r[l], cg += g[l], cb += b[l], m += miss[l];
+    return {static_cast<float>(cr + m * background.r), static_cast<float>(cg + m * background.g),
+            static_cast<float>(cb + m * background.b)};
+  }
+};
 
 // Per-sampler table of (cos rho, sin rho x̂, sin rho ŷ) for one acceptance angle.
 struct OffsetTable {
@@ -74,6 +135,8 @@ struct OffsetTable {
       sy.push_back(r > 0 ? static_cast<float>(std::sin(rho) * y / r) : 0.0f);
       w.push_back(static_cast<float>(s.weights()[i]));
     }
+    // Padded to whole packets (axis direction, weight 0) so packet loops never read past the end.
+    while (c.size() % 16) c.push_back(1.0f), sx.push_back(0.0f), sy.push_back(0.0f), w.push_back(0.0f);
   }
 };
 
@@ -106,6 +169,7 @@ Image render_camera(const Scene& scene, const Cam& cam, int width, int height, c
     set_ftz_daz();
     RTCIntersectContext ctx = coherent_context();
     Packet p;
+    p.set_origin(ox, oy, oz);
     int px[16], py[16];
     for (int t = range.begin(); t < range.end(); ++t) {
       const int tx = (t % tiles_x) * 4, ty = (t / tiles_x) * 4;
@@ -113,12 +177,13 @@ Image render_camera(const Scene& scene, const Cam& cam, int width, int height, c
       for (int y = ty; y < std::min(ty + 4, height); ++y)
         for (int x = tx; x < std::min(tx + 4, width); ++x) {
           const Eigen::Vector3d d = r * cam.direction(x, y);
-          p.set(n, ox, oy, oz, static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()));
+          p.set_dir(n, static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()));
           px[n] = x;
           py[n] = y;
           ++n;
         }
-      p.finish(n);
+      for (int l = n; l < 16; ++l) p.set_dir(l, 0, 0, -1);
+      p.reset(n);
       rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
       for (int l = 0; l < n; ++l) {
         const Rgb c = shade_lane(scene, p, l, background);
@@ -158,32 +223,29 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
       set_ftz_daz();
       RTCIntersectContext ctx = coherent_context();
       Packet p;
+      p.set_origin(ox, oy, oz);
       for (std::size_t i = range.begin(); i < range.end(); ++i) {
         // Ommatidia with their own acceptance angle get their own table.
         std::unique_ptr<OffsetTable> own;
         if (omm[i].acceptance_deg != acceptance) own = std::make_unique<OffsetTable>(sampler, omm[i].acceptance_deg, e == 0);
         const OffsetTable& t = own ? *own : table;
         const OmmatidiumFrame f = world_frame(omm[i], r);
-        float acc_r = 0, acc_g = 0, acc_b = 0;
+        EyeAccumulator acc;
         for (int k0 = 0; k0 < n; k0 += 16) {
-          const int m = std::min(16, n - k0);
-          for (int l = 0; l < m; ++l) {
-            const int k = k0 + l;
-            const float c = t.c[k], sx = t.sx[k], sy = t.sy[k];
-            p.set(l, ox, oy, oz, c * f.d[0] + sx * f.ea[0] + sy * f.ee[0], c * f.d[1] + sx * f.ea[1] + sy * f.ee[1],
-                  c * f.d[2] + sx * f.ea[2] + sy * f.ee[2]);
+          // Sample directions: cos(rho) axis + sin(rho) (x e_az + y e_el), 16 at a time.
+          const float* c = &t.c[k0];
+          const float* sx = &t.sx[k0];
+          const float* sy = &t.sy[k0];
+          for (int l = 0; l < 16; ++l) {
+            p.rh.ray.dir_x[l] = c[l] * f.d[0] + sx[l] * f.ea[0] + sy[l] * f.ee[0];
+            p.rh.ray.dir_y[l] = c[l] * f.d[1] + sx[l] * f.ea[1] + sy[l] * f.ee[1];
+            p.rh.ray.dir_z[l] = c[l] * f.d[2] + sx[l] * f.ea[2] + sy[l] * f.ee[2];
           }
-          p.finish(m);
+          p.reset(std::min(16, n - k0));
           rtcIntersect16(p.valid, scene_.embree(), &ctx, &p.rh);
-          for (int l = 0; l < m; ++l) {
-            const Rgb col = shade_lane(scene_, p, l, background_);
-            const float w = t.w[k0 + l];
-            acc_r += w * col.r;
-            acc_g += w * col.g;
-            acc_b += w * col.b;
-          }
+          acc.add(scene_, p, &t.w[k0]);
         }
-        out[base + i] = {acc_r, acc_g, acc_b};
+        out[base + i] = acc.colour(background_);
       }
     });
   }
@@ -220,13 +282,18 @@ std::size_t Renderer::trace_only(const Rays& rays) const {
     set_ftz_daz();
     RTCIntersectContext ctx = coherent_context();
     Packet p;
+    p.set_origin(0, 0, 0);
     std::size_t local = 0;
     for (std::size_t q = range.begin(); q < range.end(); ++q) {
       const std::size_t k0 = q * 16;
       const int m = static_cast<int>(std::min<std::size_t>(16, n - k0));
-      for (int l = 0; l < m; ++l)
-        p.set(l, rays.ox[k0 + l], rays.oy[k0 + l], rays.oz[k0 + l], rays.dx[k0 + l], rays.dy[k0 + l], rays.dz[k0 + l]);
-      p.finish(m);
+      for (int l = 0; l < m; ++l) {
+        p.rh.ray.org_x[l] = rays.ox[k0 + l];
+        p.rh.ray.org_y[l] = rays.oy[k0 + l];
+        p.rh.ray.org_z[l] = rays.oz[k0 + l];
+        p.set_dir(l, rays.dx[k0 + l], rays.dy[k0 + l], rays.dz[k0 + l]);
+      }
+      p.reset(m);
       rtcIntersect16(p.valid, scene_.embree(), &ctx, &p.rh);
       for (int l = 0; l < m; ++l) local += p.rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
     }

@@ -1,5 +1,6 @@
 #include "beeview/render/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -118,7 +119,20 @@ Scene SceneBuilder::build(TextureFilter filter) && {
     rtcReleaseGeometry(g);
     impl->triangle_count += nt;
     impl->vertex_count += nv;
-    shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material});
+    const bool full_uv = !m.uv_triangles.empty() &&
+                         std::all_of(m.uv_triangles.begin(), m.uv_triangles.end(), [](std::int32_t i) { return i >= 0; });
+    std::vector<float> triangle_uv;
+    if (full_uv) {
+      triangle_uv.resize(2 * m.uv_triangles.size());
+      for (std::size_t t = 0; t < nt; ++t) {
+        const float* a = &m.uvs[2 * static_cast<std::size_t>(m.uv_triangles[3 * t])];
+        const float* b = &m.uvs[2 * static_cast<std::size_t>(m.uv_triangles[3 * t + 1])];
+        const float* c = &m.uvs[2 * static_cast<std::size_t>(m.uv_triangles[3 * t + 2])];
+        float* o = &triangle_uv[6 * t];
+        o[0] = a[0], o[1] = a[1], o[2] = b[0] - a[0], o[3] = b[1] - a[1], o[4] = c[0] - a[0], o[5] = c[1] - a[1];
+      }
+    }
+    shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv)});
     std::vector<double>().swap(m.positions);
   }
   rtcCommitScene(impl->scene);
@@ -136,6 +150,50 @@ Scene::Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<M
 Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 Scene::~Scene() = default;
+
+#if defined(__x86_64__)
+void interpolate_uv16_avx2(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
+                           const float* w, float* su, float* sv);
+void interpolate_uv16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
+                             const float* w, float* su, float* sv);
+void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
+                           const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
+                           bool bilinear, bool repeat, float* acc_r, float* acc_g, float* acc_b);
+#endif
+
+void Scene::accumulate16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
+                         float* acc_r, float* acc_g, float* acc_b) const {
+  TextureWrap wrap;
+  const Texture* tex = packet_texture(geom_id, wrap);
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512)
+    return shade_packet16_avx512(meshes_[geom_id].triangle_uv.data(), prim_id, bu, bv, w, tex->tiles(), tex->width(),
+                                 tex->height(), tex->tiles_x(), filter_ == TextureFilter::Bilinear,
+                                 wrap == TextureWrap::Repeat, acc_r, acc_g, acc_b);
+#endif
+  alignas(64) float su[16], sv[16];
+  interpolate_uv16(geom_id, prim_id, bu, bv, w, su, sv);
+  tex->accumulate16(su, sv, w, filter_, wrap, acc_r, acc_g, acc_b);
+}
+
+void Scene::interpolate_uv16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
+                             const float* w, float* su, float* sv) const {
+  const Mesh& m = meshes_[geom_id];
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx512) return interpolate_uv16_avx512(m.triangle_uv.data(), prim_id, bu, bv, w, su, sv);
+  if (avx2) return interpolate_uv16_avx2(m.triangle_uv.data(), prim_id, bu, bv, w, su, sv);
+#endif
+  for (int l = 0; l < 16; ++l) {
+    su[l] = sv[l] = 0.0f;
+    if (!(w[l] > 0)) continue;
+    const float* t = &m.triangle_uv[6 * static_cast<std::size_t>(prim_id[l])];
+    su[l] = t[0] + bu[l] * t[2] + bv[l] * t[4];
+    sv[l] = t[1] + bu[l] * t[3] + bv[l] * t[5];
+  }
+}
 
 RTCScene Scene::embree() const { return impl_->scene; }
 const Eigen::Vector3d& Scene::origin() const { return impl_->origin; }

@@ -10,6 +10,15 @@
 
 namespace beeview::render {
 
+#if defined(__x86_64__)
+// kernels_avx2.cpp (compiled with -mavx2 -mfma; called only where the CPU has them).
+void accumulate16_avx2(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
+                       const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b);
+// kernels_avx512.cpp (-mavx512f).
+void accumulate16_avx512(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
+                         const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b);
+#endif
+
 Texture::Texture(int width, int height, std::vector<std::uint8_t> rgb) : width_(width), height_(height) {
   if (width < 1 || height < 1 || rgb.size() != static_cast<std::size_t>(width) * height * 3)
     throw std::invalid_argument("Texture: size does not match the data");
@@ -38,6 +47,82 @@ Texture Texture::load(const std::string& path) {
   for (std::size_t p = 0; p < static_cast<std::size_t>(w) * h; ++p)
     for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = src[p * nc + std::min(c, nc >= 3 ? c : 0)];
   return Texture(w, h, std::move(rgb));
+}
+
+namespace {
+
+// One 16-lane pass, written branch-free so that the compiler vectorises it
+// (gathers for the texel loads). Coordinates must be finite, |u|, |v| < 1e6.
+template <bool kBilinear, bool kRepeat>
+inline void accumulate_lanes(const std::uint32_t* tiles, int width, int height, int tiles_x, const float* u,
+                             const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
+  const float fw = static_cast<float>(width), fh = static_cast<float>(height);
+  for (int l = 0; l < 16; ++l) {
+    float uu = u[l], vv = v[l];
+    // Arithmetic instead of branches throughout, so the loop if-converts.
+    if (kRepeat) {
+      const int iu = static_cast<int>(uu), iv = static_cast<int>(vv);
+      uu -= static_cast<float>(iu - static_cast<int>(uu < static_cast<float>(iu)));
+      vv -= static_cast<float>(iv - static_cast<int>(vv < static_cast<float>(iv)));
+    } else {
+      uu = std::min(std::max(uu, -1.0f), 2.0f);
+      vv = std::min(std::max(vv, -1.0f), 2.0f);
+    }
+    const float x = uu * fw - (kBilinear ? 0.5f : 0.0f);
+    const float y = (1.0f - vv) * fh - (kBilinear ? 0.5f : 0.0f);
+    const int xi = static_cast<int>(x), yi = static_cast<int>(y);
+    const int x0 = xi - static_cast<int>(x < static_cast<float>(xi));
+    const int y0 = yi - static_cast<int>(y < static_cast<float>(yi));
+    // Indices are within one texel of [0, n): one conditional add/subtract wraps them.
+    auto wrap_x = [&](int i) {
+      return kRepeat ? i + width * (static_cast<int>(i < 0) - static_cast<int>(i >= width))
+                     : std::min(std::max(i, 0), width - 1);
+    };
+    auto wrap_y = [&](int j) {
+      return kRepeat ? j + height * (static_cast<int>(j < 0) - static_cast<int>(j >= height))
+                     : std::min(std::max(j, 0), height - 1);
+    };
+    auto index = [&](int i, int j) { return (((j >> 2) * tiles_x + (i >> 2)) << 4) + (((j & 3) << 2) | (i & 3)); };
+    auto red = [](std::uint32_t t) { return static_cast<float>(static_cast<int>(t & 0xFFu)); };
+    auto green = [](std::uint32_t t) { return static_cast<float>(static_cast<int>((t >> 8) & 0xFFu)); };
+    auto blue = [](std::uint32_t t) { return static_cast<float>(static_cast<int>((t >> 16) & 0xFFu)); };
+    const float k = w[l] * (1.0f / 255);
+    if (kBilinear) {
+      const float tx = x - static_cast<float>(x0), ty = y - static_cast<float>(y0);
+      const int i0 = wrap_x(x0), i1 = wrap_x(x0 + 1), j0 = wrap_y(y0), j1 = wrap_y(y0 + 1);
+      const std::uint32_t a = tiles[index(i0, j0)], b = tiles[index(i1, j0)];
+      const std::uint32_t c = tiles[index(i0, j1)], d = tiles[index(i1, j1)];
+      const float w00 = (1 - tx) * (1 - ty) * k, w10 = tx * (1 - ty) * k, w01 = (1 - tx) * ty * k, w11 = tx * ty * k;
+      acc_r[l] += w00 * red(a) + w10 * red(b) + w01 * red(c) + w11 * red(d);
+      acc_g[l] += w00 * green(a) + w10 * green(b) + w01 * green(c) + w11 * green(d);
+      acc_b[l] += w00 * blue(a) + w10 * blue(b) + w01 * blue(c) + w11 * blue(d);
+    } else {
+      const std::uint32_t a = tiles[index(wrap_x(x0), wrap_y(y0))];
+      acc_r[l] += k * red(a);
+      acc_g[l] += k * green(a);
+      acc_b[l] += k * blue(a);
+    }
+  }
+}
+
+
+}  // namespace
+
+void Texture::accumulate16(const float* u, const float* v, const float* w, TextureFilter filter, TextureWrap wrap,
+                           float* acc_r, float* acc_g, float* acc_b) const {
+  const std::uint32_t* t = tiles_.data();
+  const int tx = static_cast<int>(tiles_x_);
+  const bool bilinear = filter == TextureFilter::Bilinear, repeat = wrap == TextureWrap::Repeat;
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx512) return accumulate16_avx512(t, width_, height_, tx, bilinear, repeat, u, v, w, acc_r, acc_g, acc_b);
+  if (avx2) return accumulate16_avx2(t, width_, height_, tx, bilinear, repeat, u, v, w, acc_r, acc_g, acc_b);
+#endif
+  if (bilinear && repeat) return accumulate_lanes<true, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  if (bilinear) return accumulate_lanes<true, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  if (repeat) return accumulate_lanes<false, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  return accumulate_lanes<false, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
 }
 
 }  // namespace beeview::render

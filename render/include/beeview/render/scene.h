@@ -91,21 +91,52 @@ class Scene {
   std::size_t vertex_count() const;
   std::size_t texture_bytes() const;
 
-  // Colour of a hit (Embree's geomID, primID and barycentrics u, v): the
-  // texture at the interpolated uv, else the material's diffuse colour. (Kd
-  // does not tint textures: photogrammetry textures carry their own colour.)
-  Rgb shade(unsigned geom_id, unsigned prim_id, float u, float v) const {
+  // What a hit sees: a texture at (u, v), or (texture == nullptr) a plain
+  // diffuse colour. Embree's geomID, primID and barycentrics bu, bv.
+  struct Surface {
+    const Texture* texture;
+    TextureWrap wrap;
+    float u, v;
+    Rgb diffuse;
+  };
+  Surface surface(unsigned geom_id, unsigned prim_id, float bu, float bv) const {
     const Mesh& m = meshes_[geom_id];
     const Material& mat = materials_[m.material];
-    if (mat.texture < 0 || m.uv_triangles.empty()) return mat.diffuse;
+    if (mat.texture < 0 || m.uv_triangles.empty()) return {nullptr, mat.wrap, 0, 0, mat.diffuse};
     const std::int32_t* t = &m.uv_triangles[3 * static_cast<std::size_t>(prim_id)];
-    if (t[0] < 0 || t[1] < 0 || t[2] < 0) return mat.diffuse;
-    const float w = 1.0f - u - v;
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0) return {nullptr, mat.wrap, 0, 0, mat.diffuse};
+    const float w = 1.0f - bu - bv;
     const float* a = &m.uvs[2 * static_cast<std::size_t>(t[0])];
     const float* b = &m.uvs[2 * static_cast<std::size_t>(t[1])];
     const float* c = &m.uvs[2 * static_cast<std::size_t>(t[2])];
-    return textures_[mat.texture].sample(w * a[0] + u * b[0] + v * c[0], w * a[1] + u * b[1] + v * c[1],
-                                         filter_, mat.wrap);
+    return {&textures_[mat.texture], mat.wrap, w * a[0] + bu * b[0] + bv * c[0], w * a[1] + bu * b[1] + bv * c[1],
+            mat.diffuse};
+  }
+  TextureFilter filter() const { return filter_; }
+
+  // For the packet kernel: the texture of mesh geom_id if every one of its
+  // triangles has texture coordinates (wrap set too), else nullptr.
+  const Texture* packet_texture(unsigned geom_id, TextureWrap& wrap) const {
+    const Mesh& m = meshes_[geom_id];
+    const Material& mat = materials_[m.material];
+    wrap = mat.wrap;
+    return (m.full_uv && mat.texture >= 0) ? &textures_[mat.texture] : nullptr;
+  }
+  // Interpolated texture coordinates of 16 hits on mesh geom_id (which must
+  // have a packet_texture); lanes with w == 0 are ignored (their output is 0).
+  void interpolate_uv16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
+                        float* su, float* sv) const;
+  // acc[c][l] += w[l] * colour of hit l, for 16 hits on mesh geom_id (which
+  // must have a packet_texture); lanes with w == 0 are ignored.
+  void accumulate16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
+                    float* acc_r, float* acc_g, float* acc_b) const;
+
+  // Colour of a hit: the texture at the interpolated uv, else the material's
+  // diffuse colour. (Kd does not tint textures: photogrammetry textures carry
+  // their own colour.)
+  Rgb shade(unsigned geom_id, unsigned prim_id, float bu, float bv) const {
+    const Surface s = surface(geom_id, prim_id, bu, bv);
+    return s.texture ? s.texture->sample(s.u, s.v, filter_, s.wrap) : s.diffuse;
   }
 
   // Distance (metres) from position_m (world) along direction to the first
@@ -123,6 +154,10 @@ class Scene {
     std::vector<float> uvs;                  // u, v pairs
     std::vector<std::int32_t> uv_triangles;  // 3 per triangle; empty = no uvs
     int material;
+    bool full_uv = false;  // every triangle has 3 valid uv indices
+    // With full_uv: per triangle u0, v0, u1 - u0, v1 - v0, u2 - u0, v2 - v0, so
+    // that the packet kernel interpolates with one independent load per value.
+    std::vector<float> triangle_uv;
   };
   Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
         std::vector<Texture> textures, TextureFilter filter);

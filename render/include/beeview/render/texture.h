@@ -65,6 +65,15 @@ class Texture {
     return {w00 * a.r + w10 * b.r + w01 * c.r + w11 * d.r, w00 * a.g + w10 * b.g + w01 * c.g + w11 * d.g,
             w00 * a.b + w10 * b.b + w01 * c.b + w11 * d.b};
   }
+  // The renderer's packet kernel: for 16 lanes, acc[c][l] += w[l] * colour(u[l], v[l]).
+  // Lanes to skip carry w = 0 (their u, v must still be finite). Compiled for
+  // AVX-512, AVX2 and baseline x86-64 and chosen at run time, so the 16 lanes
+  // are shaded with vector gathers where the CPU has them.
+  void accumulate16(const float* u, const float* v, const float* w, TextureFilter filter, TextureWrap wrap,
+                    float* acc_r, float* acc_g, float* acc_b) const;
+  // Raw tiled texels for the fused packet kernel of Scene.
+  const std::uint32_t* tiles() const { return tiles_.data(); }
+  int tiles_x() const { return static_cast<int>(tiles_x_); }
 
  private:
   // floor for |x| < 2^31 without a libm call (baseline x86-64 has no roundss).

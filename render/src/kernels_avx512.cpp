@@ -1,0 +1,124 @@
+// The AVX-512 shading kernels (this file alone is compiled with -mavx512f;
+// they are called only on CPUs that have it): one packet = one register.
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace beeview::render {
+namespace {
+
+template <bool kBilinear, bool kRepeat>
+inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, __m512 uu, __m512 vv,
+                            __m512 ww, float* acc_r, float* acc_g, float* acc_b) {
+  const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(kBilinear ? 0.5f : 0.0f);
+  const __m512i iw = _mm512_set1_epi32(width), ih = _mm512_set1_epi32(height);
+  const __m512i iw1 = _mm512_set1_epi32(width - 1), ih1 = _mm512_set1_epi32(height - 1);
+  const __m512i zero = _mm512_setzero_si512(), m255 = _mm512_set1_epi32(0xFF), three = _mm512_set1_epi32(3);
+  auto wrap = [&](__m512i i, __m512i n, __m512i n1) {
+    if (kRepeat) {
+      i = _mm512_mask_add_epi32(i, _mm512_cmplt_epi32_mask(i, zero), i, n);
+      return _mm512_mask_sub_epi32(i, _mm512_cmpgt_epi32_mask(i, n1), i, n);
+    }
+    return _mm512_min_epi32(_mm512_max_epi32(i, zero), n1);
+  };
+  auto index = [&](__m512i i, __m512i j) {
+    const __m512i tile = _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srai_epi32(j, 2), _mm512_set1_epi32(tiles_x)),
+                                          _mm512_srai_epi32(i, 2));
+    const __m512i in = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, three), 2), _mm512_and_si512(i, three));
+    return _mm512_add_epi32(_mm512_slli_epi32(tile, 4), in);
+  };
+  auto gather = [&](__m512i idx) { return _mm512_i32gather_epi32(idx, reinterpret_cast<const int*>(tiles), 4); };
+  auto channel = [&](__m512i t, int shift) {
+    return _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(t, shift), m255));
+  };
+  uu = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(uu, uu, _CMP_ORD_Q), uu);  // NaN -> 0: indices stay in range
+  vv = _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(vv, vv, _CMP_ORD_Q), vv);
+  const __m512 k = _mm512_mul_ps(ww, _mm512_set1_ps(1.0f / 255));
+  if (kRepeat) {
+    uu = _mm512_sub_ps(uu, _mm512_roundscale_ps(uu, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+    vv = _mm512_sub_ps(vv, _mm512_roundscale_ps(vv, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+  } else {
+    uu = _mm512_min_ps(_mm512_max_ps(uu, _mm512_set1_ps(-1.0f)), _mm512_set1_ps(2.0f));
+    vv = _mm512_min_ps(_mm512_max_ps(vv, _mm512_set1_ps(-1.0f)), _mm512_set1_ps(2.0f));
+  }
+  const __m512 x = _mm512_sub_ps(_mm512_mul_ps(uu, _mm512_set1_ps(static_cast<float>(width))), half);
+  const __m512 y = _mm512_sub_ps(_mm512_mul_ps(_mm512_sub_ps(one, vv), _mm512_set1_ps(static_cast<float>(height))), half);
+  const __m512 fx = _mm512_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  const __m512 fy = _mm512_roundscale_ps(y, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  const __m512i x0 = _mm512_cvttps_epi32(fx), y0 = _mm512_cvttps_epi32(fy);
+  __m512 r, g, b;
+  if (kBilinear) {
+    const __m512 tx = _mm512_sub_ps(x, fx), ty = _mm512_sub_ps(y, fy);
+    const __m512 sx = _mm512_sub_ps(one, tx), sy = _mm512_sub_ps(one, ty);
+    const __m512i i0 = wrap(x0, iw, iw1), i1 = wrap(_mm512_add_epi32(x0, _mm512_set1_epi32(1)), iw, iw1);
+    const __m512i j0 = wrap(y0, ih, ih1), j1 = wrap(_mm512_add_epi32(y0, _mm512_set1_epi32(1)), ih, ih1);
+    const __m512i ta = gather(index(i0, j0)), tb = gather(index(i1, j0));
+    const __m512i tc = gather(index(i0, j1)), td = gather(index(i1, j1));
+    const __m512 w00 = _mm512_mul_ps(_mm512_mul_ps(sx, sy), k), w10 = _mm512_mul_ps(_mm512_mul_ps(tx, sy), k);
+    const __m512 w01 = _mm512_mul_ps(_mm512_mul_ps(sx, ty), k), w11 = _mm512_mul_ps(_mm512_mul_ps(tx, ty), k);
+    auto blend = [&](int shift) {
+      __m512 c = _mm512_mul_ps(w00, channel(ta, shift));
+      c = _mm512_fmadd_ps(w10, channel(tb, shift), c);
+      c = _mm512_fmadd_ps(w01, channel(tc, shift), c);
+      return _mm512_fmadd_ps(w11, channel(td, shift), c);
+    };
+    r = blend(0), g = blend(8), b = blend(16);
+  } else {
+    const __m512i t = gather(index(wrap(x0, iw, iw1), wrap(y0, ih, ih1)));
+    r = _mm512_mul_ps(k, channel(t, 0)), g = _mm512_mul_ps(k, channel(t, 8)), b = _mm512_mul_ps(k, channel(t, 16));
+  }
+  _mm512_storeu_ps(acc_r, _mm512_add_ps(_mm512_loadu_ps(acc_r), r));
+  _mm512_storeu_ps(acc_g, _mm512_add_ps(_mm512_loadu_ps(acc_g), g));
+  _mm512_storeu_ps(acc_b, _mm512_add_ps(_mm512_loadu_ps(acc_b), b));
+}
+
+template <bool kBilinear, bool kRepeat>
+void accumulate_avx512(const std::uint32_t* tiles, int width, int height, int tiles_x, const float* u, const float* v,
+                       const float* w, float* acc_r, float* acc_g, float* acc_b) {
+  accumulate_regs<kBilinear, kRepeat>(tiles, width, height, tiles_x, _mm512_loadu_ps(u), _mm512_loadu_ps(v),
+                                      _mm512_loadu_ps(w), acc_r, acc_g, acc_b);
+}
+
+// Interpolated uv of 16 hits (lanes with w <= 0 give 0, without loading).
+inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv, __m512 ww,
+                    __m512& u, __m512& v) {
+  const __mmask16 on = _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ);
+  const __m512i base = _mm512_mullo_epi32(_mm512_loadu_si512(prim_id), _mm512_set1_epi32(6));
+  auto get = [&](int k) { return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, base, triangle_uv + k, 4); };
+  const __m512 b1 = _mm512_loadu_ps(bu), b2 = _mm512_loadu_ps(bv);
+  u = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, get(4), _mm512_fmadd_ps(b1, get(2), get(0))));
+  v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, get(5), _mm512_fmadd_ps(b1, get(3), get(1))));
+}
+
+}  // namespace
+
+// uv interpolation and texture lookup of a packet in one pass.
+void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
+                           const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
+                           bool bilinear, bool repeat, float* acc_r, float* acc_g, float* acc_b) {
+  const __m512 ww = _mm512_loadu_ps(w);
+  __m512 u, v;
+  uv_regs(triangle_uv, prim_id, bu, bv, ww, u, v);
+  if (bilinear && repeat) return accumulate_regs<true, true>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
+  if (bilinear) return accumulate_regs<true, false>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
+  if (repeat) return accumulate_regs<false, true>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
+  return accumulate_regs<false, false>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
+}
+
+void interpolate_uv16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
+                             const float* w, float* su, float* sv) {
+  __m512 u, v;
+  uv_regs(triangle_uv, prim_id, bu, bv, _mm512_loadu_ps(w), u, v);
+  _mm512_storeu_ps(su, u);
+  _mm512_storeu_ps(sv, v);
+}
+
+void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tiles_x, bool bilinear, bool repeat,
+                         const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
+  if (bilinear && repeat) return accumulate_avx512<true, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (bilinear) return accumulate_avx512<true, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (repeat) return accumulate_avx512<false, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  return accumulate_avx512<false, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+}
+
+}  // namespace beeview::render
