@@ -19,6 +19,7 @@ void add_render(CLI::App& app) {
     std::vector<double> background{0.62, 0.76, 0.94};
     std::string out, agent;
     bool force = false;
+    CLI::Option *width_opt = nullptr, *height_opt = nullptr, *hfov_opt = nullptr, *vfov_opt = nullptr;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
@@ -27,10 +28,10 @@ void add_render(CLI::App& app) {
   add_view_options(cmd, o->view);
   cmd->add_option("--camera", o->camera, "camera")->check(CLI::IsMember({"bee", "pinhole", "panoramic"}))->capture_default_str();
   cmd->add_option("--ommatidium-px", o->ommatidium_px, "pixels per ommatidium in the bee image")->capture_default_str();
-  cmd->add_option("--width", o->width, "image width (pinhole default 500, panoramic 1000)");
-  cmd->add_option("--height", o->height, "image height (pinhole; default 400)");
-  cmd->add_option("--hfov", o->hfov, "horizontal field of view, degrees (panoramic default 360)");
-  cmd->add_option("--vfov", o->vfov, "vertical field of view, degrees (pinhole default 50, panoramic 180)");
+  o->width_opt = cmd->add_option("--width", o->width, "image width (pinhole default 500, panoramic 1000)");
+  o->height_opt = cmd->add_option("--height", o->height, "image height (pinhole; default 400)");
+  o->hfov_opt = cmd->add_option("--hfov", o->hfov, "horizontal field of view, degrees (panoramic default 360)");
+  o->vfov_opt = cmd->add_option("--vfov", o->vfov, "vertical field of view, degrees (pinhole default 50, panoramic 180)");
   cmd->add_option("--background", o->background, "colour of rays that hit nothing r,g,b in [0,1]")
       ->delimiter(',')
       ->expected(3)
@@ -54,15 +55,16 @@ void add_render(CLI::App& app) {
     render::PinholeCamera pin;
     render::PanoramicCamera pano;
     if (o->camera == "pinhole") {
-      if (o->width) pin.width = o->width;
-      if (o->height) pin.height = o->height;
-      if (o->hfov) pin.hfov_deg = o->hfov;
-      if (o->vfov) pin.vfov_deg = o->vfov;
+      if (*o->width_opt) pin.width = o->width;
+      if (*o->height_opt) pin.height = o->height;
+      if (*o->hfov_opt) pin.hfov_deg = o->hfov;
+      if (*o->vfov_opt) pin.vfov_deg = o->vfov;
+      if (*o->hfov_opt && !(o->hfov > 0)) throw CLI::ValidationError("--hfov", "must be in (0, 180) degrees");
       pin.validate();
     } else if (o->camera == "panoramic") {
-      if (o->width) pano.width = o->width;
-      if (o->hfov) pano.hfov_deg = o->hfov;
-      if (o->vfov) pano.vfov_deg = o->vfov;
+      if (*o->width_opt) pano.width = o->width;
+      if (*o->hfov_opt) pano.hfov_deg = o->hfov;
+      if (*o->vfov_opt) pano.vfov_deg = o->vfov;
       pano.validate();
     } else if (o->ommatidium_px < 1 || o->ommatidium_px > 64) {
       throw CLI::ValidationError("--ommatidium-px", "must be in [1, 64]");

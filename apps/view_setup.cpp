@@ -1,5 +1,7 @@
 #include "view_setup.h"
 
+#include <malloc.h>
+
 #include <chrono>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
@@ -51,6 +53,7 @@ LoadedScene load_scene(const ViewOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  malloc_trim(0);  // hand the loader's temporary memory back to the system
   return out;
 }
 

@@ -158,3 +158,100 @@ TEST(Cli, ShippedSpeciesFileGivesTheBuiltInEye) {
             0);
   EXPECT_EQ(read_text(dir.file("a.csv")), read_text(dir.file("b.csv")));
 }
+
+// ---------------------------------------------------------------- render
+
+namespace {
+// A small demo scene shared by the render tests of this process.
+const std::string& small_demo(const TempDir& keep) {
+  static std::string obj;
+  if (obj.empty()) {
+    const CliRun r = run_cli("demo-scene --out demo --triangles 20000 --texture-px 256", keep.path());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    obj = keep.file("demo/scene.obj");
+  }
+  return obj;
+}
+TempDir& shared_dir() {
+  static TempDir dir;
+  return dir;
+}
+}  // namespace
+
+TEST(Cli, DemoSceneWritesObjMtlAndTextures) {
+  const std::string obj = small_demo(shared_dir());
+  for (const char* f : {"scene.obj", "scene.mtl", "ground.jpg", "leaves.png", "bark.png"})
+    EXPECT_TRUE(std::filesystem::exists(shared_dir().file(std::string("demo/") + f))) << f;
+  const std::string text = read_text(obj);
+  std::size_t faces = 0;
+  for (std::size_t at = text.find("\nf "); at != std::string::npos; at = text.find("\nf ", at + 1)) ++faces;
+  EXPECT_GT(faces, 18000u);  // "about" the requested 20000 triangles
+  EXPECT_LT(faces, 22000u);
+}
+
+TEST(Cli, RenderBeeViewWithAgentOutput) {
+  TempDir dir;
+  const CliRun r = run_cli("render --scene '" + small_demo(shared_dir()) +
+                               "' --height-above-ground 5 --samples 16 -o bee.png --agent agent.csv",
+                           dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(png_size(read_text(dir.file("bee.png"))), std::make_pair(452, 524));  // clean honeybee, 4 px
+  const std::string csv = read_text(dir.file("agent.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 * 5464 + 1);
+  ASSERT_EQ(run_cli("render --scene '" + small_demo(shared_dir()) + "' --samples 4 -o b2.png --agent agent.npy",
+                    dir.path()).exit_code, 0);
+  const std::string npy = read_text(dir.file("agent.npy"));
+  EXPECT_EQ(npy.compare(0, 6, "\x93NUMPY"), 0);
+  EXPECT_GE(npy.size(), 2u * 5464 * 7 * 8);
+}
+
+TEST(Cli, RenderPinholeAndPanoramicSizes) {
+  TempDir dir;
+  const std::string scene = "--scene '" + small_demo(shared_dir()) + "'";
+  ASSERT_EQ(run_cli("render " + scene + " --camera pinhole --width 64 --height 32 -o p.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(png_size(read_text(dir.file("p.png"))), std::make_pair(64, 32));
+  ASSERT_EQ(run_cli("render " + scene + " --camera panoramic --width 90 --hfov 360 --vfov 120 -o q.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(png_size(read_text(dir.file("q.png"))), std::make_pair(90, 30));
+}
+
+TEST(Cli, RenderWithoutArgumentsUsesTheCachedDemoScene) {
+  TempDir dir;
+  const std::string env = "BEEVIEW_CACHE_DIR='" + dir.file("cache") + "' ";
+  // --demo-triangles keeps the test small; everything else is the default.
+  const std::string cmd = "cd '" + dir.path() + "' && " + env + "'" BEEVIEW_EXE "' render --demo-triangles 20000 2> err.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir.file("err.txt"));
+  EXPECT_EQ(png_size(read_text(dir.file("bee-view.png"))), std::make_pair(452, 524));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("cache/demo-scene-v1-20000/scene.obj")));
+  EXPECT_NE(read_text(dir.file("err.txt")).find("generating the demo scene"), std::string::npos);
+  // Second run: the scene is reused, and the existing default output is kept.
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  EXPECT_NE(read_text(dir.file("err.txt")).find("exists"), std::string::npos);
+  EXPECT_EQ(read_text(dir.file("err.txt")).find("generating"), std::string::npos);
+}
+
+TEST(Cli, RenderBadInputGivesClearErrorsAndNoOutput) {
+  TempDir dir;
+  const std::string scene = "--scene '" + small_demo(shared_dir()) + "'";
+  struct Case {
+    std::string args, expect;
+  };
+  write_text(dir.file("bad.obj"), "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl m\nf 1/1 2/1 3/1\n");
+  write_text(dir.file("bad.mtl"), "newmtl m\nmap_Kd missing.png\n");
+  write_text(dir.file("idx.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 7\n");
+  const Case cases[] = {
+      {scene + " --position nan,0,0", "--position"},
+      {scene + " --camera pinhole --width 0", "width"},
+      {scene + " --camera panoramic --vfov 200", "vfov"},
+      {scene + " --samples 0", "samples"},
+      {scene + " --look-at 0,0,0 --position 0,0,0", "look_at"},
+      {"--scene bad.obj", "missing.png"},
+      {"--scene idx.obj --position 0,0,1", "idx.obj"},
+      {"--scene nowhere.obj", "nowhere.obj"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run_cli("render " + c.args + " -o out.png", dir.path());
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << " -> " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out.png"))) << c.args;
+  }
+}

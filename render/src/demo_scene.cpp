@@ -101,7 +101,7 @@ void ground_colour(double x, double z, unsigned seed, std::uint8_t* rgb) {
     // Crop rows in a per-parcel direction.
     const double angle = kPi * hash01(p.id, 3, seed);
     const double along = x * std::cos(angle) + z * std::sin(angle);
-    const double rows = 0.08 * std::sin(2 * kPi * along / 1.6);
+    const double rows = 0.045 * std::sin(2 * kPi * along / 1.6);
     const double shade = 1 + 0.12 * n + rows * (static_cast<unsigned>(p.id) % 3 == 0 ? 0 : 1);
     r = c[0] * shade;
     g = c[1] * shade;
@@ -229,11 +229,14 @@ DemoSceneInfo write_demo_scene(const std::string& dir, const DemoSceneOptions& o
       plants.push_back({x, z, 0.7 + 0.6 * uni(rng), tree});
     }
   };
+  // Plants take at most ~5 % of the triangles (a tree has 92, a bush 80).
+  const int trees = static_cast<int>(std::min<long>(o.trees, o.triangles / 20 * 55 / 100 / 92));
+  const int bushes = static_cast<int>(std::min<long>(o.bushes, o.triangles / 20 * 45 / 100 / 80));
   // A few plants near the centre (the default viewpoint), the rest anywhere.
-  place(o.trees / 10, true, 25, 120);
-  place(o.bushes / 10, false, 10, 80);
-  place(o.trees - o.trees / 10, true, 40, half * 1.4);
-  place(o.bushes - o.bushes / 10, false, 30, half * 1.4);
+  place(trees / 10, true, 25, 120);
+  place(bushes / 10, false, 10, 80);
+  place(trees - trees / 10, true, 40, half * 1.4);
+  place(bushes - bushes / 10, false, 30, half * 1.4);
 
   w.text += "usemtl bark\n";
   for (const auto& p : plants)

@@ -53,9 +53,8 @@ int SceneBuilder::add_material(Material material) {
   return static_cast<int>(materials_.size()) - 1;
 }
 
-void SceneBuilder::add_mesh(const std::vector<double>& positions, const std::vector<float>& uvs,
-                            const std::vector<std::uint32_t>& triangles,
-                            const std::vector<std::int32_t>& uv_triangles, int material) {
+void SceneBuilder::add_mesh(std::vector<double> positions, std::vector<float> uvs, std::vector<std::uint32_t> triangles,
+                            std::vector<std::int32_t> uv_triangles, int material) {
   if (positions.size() % 3 != 0 || uvs.size() % 2 != 0 || triangles.size() % 3 != 0)
     throw std::invalid_argument("add_mesh: array sizes are not multiples of 3 / 2 / 3");
   if (!uv_triangles.empty() && uv_triangles.size() != triangles.size())
@@ -75,7 +74,7 @@ void SceneBuilder::add_mesh(const std::vector<double>& positions, const std::vec
   for (std::int32_t i : uv_triangles)
     if (i >= static_cast<std::int64_t>(nuv))
       throw std::invalid_argument("add_mesh: triangle refers to texture coordinate " + std::to_string(i));
-  meshes_.push_back({positions, uvs, triangles, uv_triangles, material});
+  meshes_.push_back({std::move(positions), std::move(uvs), std::move(triangles), std::move(uv_triangles), material});
 }
 
 Scene SceneBuilder::build(TextureFilter filter) && {
@@ -203,7 +202,7 @@ std::size_t Scene::triangle_count() const { return impl_->triangle_count; }
 std::size_t Scene::vertex_count() const { return impl_->vertex_count; }
 std::size_t Scene::texture_bytes() const {
   std::size_t n = 0;
-  for (const auto& t : textures_) n += static_cast<std::size_t>(t.width()) * t.height() * 3;
+  for (const auto& t : textures_) n += t.bytes();
   return n;
 }
 
@@ -295,28 +294,27 @@ Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
   }
   const int default_material = b.add_material(Material{"(default)", {0.8f, 0.8f, 0.8f}, -1, TextureWrap::Repeat});
 
-  // World positions of all vertices (shared by every mesh).
-  const std::size_t nv = attrib.vertices.size() / 3;
-  std::vector<double> positions(attrib.vertices.size());
-  for (std::size_t i = 0; i < nv; ++i) {
-    const double x = attrib.vertices[3 * i], y = attrib.vertices[3 * i + 1], z = attrib.vertices[3 * i + 2];
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-      throw InputError(path, 0, "v", "vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
-    const Eigen::Vector3d p = convert_axes(x, y, z, options.axes);
-    positions[3 * i] = p.x();
-    positions[3 * i + 1] = p.y();
-    positions[3 * i + 2] = p.z();
-  }
-  std::vector<float> uvs(attrib.texcoords.begin(), attrib.texcoords.end());
-  for (std::size_t i = 0; i < uvs.size(); ++i)
-    if (!std::isfinite(uvs[i]))
+  const std::size_t nv = attrib.vertices.size() / 3, nuv = attrib.texcoords.size() / 2;
+  for (std::size_t i = 0; i < attrib.vertices.size(); ++i)
+    if (!std::isfinite(attrib.vertices[i]))
+      throw InputError(path, 0, "v", "vertex " + std::to_string(i / 3 + 1) + " has a non-finite coordinate");
+  for (std::size_t i = 0; i < attrib.texcoords.size(); ++i)
+    if (!std::isfinite(attrib.texcoords[i]))
       throw InputError(path, 0, "vt", "texture coordinate " + std::to_string(i / 2 + 1) + " is not finite");
 
-  // Group triangles by material: one Embree geometry per material.
+  // One mesh (Embree geometry) per material, each with only the vertices and
+  // texture coordinates its triangles use.
   const int n_groups = static_cast<int>(mats.size()) + 1;
-  std::vector<std::vector<std::uint32_t>> tris(n_groups);
-  std::vector<std::vector<std::int32_t>> uv_tris(n_groups);
-  std::vector<char> has_uv(n_groups, 0);
+  struct Group {
+    std::vector<double> positions;
+    std::vector<float> uvs;
+    std::vector<std::uint32_t> tris;
+    std::vector<std::int32_t> uv_tris;
+    bool has_uv = false;
+  };
+  std::vector<Group> groups(n_groups);
+  std::vector<std::int32_t> vmap(nv, -1), tmap(nuv, -1);
+  std::vector<int> last_group_v(nv, -1), last_group_t(nuv, -1);
   std::size_t face_no = 0;
   for (const auto& shape : shapes) {
     const auto& mesh = shape.mesh;
@@ -327,30 +325,49 @@ Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
         offset += fv;
         continue;
       }
-      int mid = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
-      const int group = (mid >= 0 && mid < static_cast<int>(mats.size())) ? mid : n_groups - 1;
+      const int mid = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      const int gi = (mid >= 0 && mid < static_cast<int>(mats.size())) ? mid : n_groups - 1;
+      Group& g = groups[gi];
       for (int k = 0; k < 3; ++k) {
         const tinyobj::index_t idx = mesh.indices[offset + k];
         if (idx.vertex_index < 0 || static_cast<std::size_t>(idx.vertex_index) >= nv)
           throw InputError(path, 0, "f", "face " + std::to_string(face_no + 1) + " of shape '" + shape.name +
                                              "' refers to a vertex that does not exist");
-        if (idx.texcoord_index >= static_cast<int>(uvs.size() / 2))
+        if (idx.texcoord_index >= static_cast<int>(nuv))
           throw InputError(path, 0, "f", "face " + std::to_string(face_no + 1) + " of shape '" + shape.name +
                                              "' refers to a texture coordinate that does not exist");
-        tris[group].push_back(static_cast<std::uint32_t>(idx.vertex_index));
-        uv_tris[group].push_back(idx.texcoord_index);
-        if (idx.texcoord_index >= 0) has_uv[group] = 1;
+        const std::size_t v = static_cast<std::size_t>(idx.vertex_index);
+        if (last_group_v[v] != gi) {  // first use of this vertex in this group
+          last_group_v[v] = gi;
+          vmap[v] = static_cast<std::int32_t>(g.positions.size() / 3);
+          const Eigen::Vector3d p = convert_axes(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
+                                                 attrib.vertices[3 * v + 2], options.axes);
+          g.positions.insert(g.positions.end(), {p.x(), p.y(), p.z()});
+        }
+        g.tris.push_back(static_cast<std::uint32_t>(vmap[v]));
+        std::int32_t t = -1;
+        if (idx.texcoord_index >= 0) {
+          const std::size_t ti = static_cast<std::size_t>(idx.texcoord_index);
+          if (last_group_t[ti] != gi) {
+            last_group_t[ti] = gi;
+            tmap[ti] = static_cast<std::int32_t>(g.uvs.size() / 2);
+            g.uvs.push_back(static_cast<float>(attrib.texcoords[2 * ti]));
+            g.uvs.push_back(static_cast<float>(attrib.texcoords[2 * ti + 1]));
+          }
+          t = tmap[ti];
+          g.has_uv = true;
+        }
+        g.uv_tris.push_back(t);
       }
       offset += 3;
     }
   }
-  // All meshes share the positions and uv arrays (copied per mesh by the
-  // builder; scenes are built once, so simplicity wins over the copy).
-  for (int g = 0; g < n_groups; ++g) {
-    if (tris[g].empty()) continue;
-    const int material = g < static_cast<int>(mats.size()) ? texture_of_file[g] : default_material;
-    b.add_mesh(positions, has_uv[g] ? uvs : std::vector<float>{}, tris[g],
-               has_uv[g] ? uv_tris[g] : std::vector<std::int32_t>{}, material);
+  for (int gi = 0; gi < n_groups; ++gi) {
+    Group& g = groups[gi];
+    if (g.tris.empty()) continue;
+    const int material = gi < static_cast<int>(mats.size()) ? texture_of_file[gi] : default_material;
+    if (!g.has_uv) g.uv_tris.clear();
+    b.add_mesh(std::move(g.positions), std::move(g.uvs), std::move(g.tris), std::move(g.uv_tris), material);
   }
   return std::move(b).build(options.filter);
 }

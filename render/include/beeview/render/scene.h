@@ -48,9 +48,8 @@ class SceneBuilder {
   // Positions (x, y, z per vertex, world metres) and optional uv pairs; each
   // triangle has 3 position indices and 3 uv indices (-1 = no uv).
   // Throws std::invalid_argument on out-of-range indices or non-finite values.
-  void add_mesh(const std::vector<double>& positions, const std::vector<float>& uvs,
-                const std::vector<std::uint32_t>& triangles, const std::vector<std::int32_t>& uv_triangles,
-                int material);
+  void add_mesh(std::vector<double> positions, std::vector<float> uvs, std::vector<std::uint32_t> triangles,
+                std::vector<std::int32_t> uv_triangles, int material);
   // Optionally fixes the local origin (world metres); default: the centre of
   // the bounding box rounded to whole metres.
   void set_origin(const Eigen::Vector3d& origin_m) { origin_ = origin_m; }

@@ -33,6 +33,8 @@ class Texture {
   static Texture load(const std::string& path);
 
   int width() const { return width_; }
+  // Memory held by the texels (bytes).
+  std::size_t bytes() const { return tiles_.size() * sizeof(std::uint32_t); }
   int height() const { return height_; }
   // Texel (i, j), j = 0 top row; unchecked.
   Rgb texel(int i, int j) const {

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Regenerates the pictures in docs/ that the README shows (needs a build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=./build/apps/beeview
+C=data/test_canvas/test_scene.obj
+# The thesis test canvas (2 m x 2 m, z = 0): pinhole from 0.5 m, and bee views
+# from 2, 1, 0.5, 0.25 and 0.1 m (thesis Illustration 5.6).
+$B render --scene $C --camera pinhole --position 0,0,0.5 --direction 0,0,-1 --width 512 --height 512 \
+  --hfov 126.8699 --background 0.5,0.5,0.5 -o docs/test_canvas_pinhole.png
+for d in 2 1 0.5 0.25 0.1; do
+  $B render --scene $C --position 0,0,$d --direction 0,0,-1 --background 0.5,0.5,0.5 -o docs/test_canvas_bee_${d}m.png
+done
+# The demo terrain (the default of `beeview render`): bee view and panorama from 5 m.
+$B render -o docs/demo_bee_view.png --force
+$B render --camera panoramic --width 1200 -o docs/demo_panorama.png
