@@ -29,6 +29,9 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--direction", o.direction, "viewing direction x,y,z")->delimiter(',')->expected(3);
   cmd->add_option("--up", o.up, "up hint x,y,z")->delimiter(',')->expected(3)->capture_default_str();
   cmd->add_option("--look-at", o.look_at, "look at the point x,y,z")->delimiter(',')->expected(3)->excludes("--direction");
+  cmd->add_option("--yaw", o.yaw_deg, "turn left by this many degrees (about the camera's up axis)");
+  cmd->add_option("--pitch", o.pitch_deg, "look up by this many degrees (about the camera's right axis)");
+  cmd->add_option("--roll", o.roll_deg, "roll clockwise by this many degrees (about the viewing direction)");
   cmd->add_option("--eye-offset", o.eye_offset,
                   "right eye's offset from the head centre x,y,z in metres, camera frame (left eye mirrored)")
       ->delimiter(',')
@@ -107,6 +110,9 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene) {
     pose.set_direction(vec3(o.direction, "--direction"), vec3(o.up, "--up"));
   else
     pose.set_direction(Eigen::Vector3d(0, 0, -1), vec3(o.up, "--up"));
+  pose.yaw(o.yaw_deg);
+  pose.pitch(o.pitch_deg);
+  pose.roll(o.roll_deg);
   return pose;
 }
 

@@ -24,6 +24,7 @@ struct ViewOptions {
   EyeOptions eye;
   std::vector<double> position, direction, up{0, 1, 0}, look_at, eye_offset;
   double height_above_ground_m = -1;  // < 0: not given
+  double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;  // applied after the direction, about the camera's axes
   int samples = 462;
   std::string sampler = "disk";
   double acceptance_deg = 0;  // 0: the species' value
@@ -42,7 +43,8 @@ render::CompoundEye make_eye(const ViewOptions& o);
 render::Sampler make_sampler(const ViewOptions& o);
 // Position: --position, else the scene's centre (x, z); height: with
 // --height-above-ground (default 5 m when no --position is given) measured
-// with a downward ray. Direction: --look-at, else --direction, else -z.
+// with a downward ray. Direction: --look-at, else --direction, else -z; then
+// --yaw, --pitch, --roll about the camera's own axes.
 render::Pose make_pose(const ViewOptions& o, const render::Scene& scene);
 
 }  // namespace beeview::app

@@ -348,3 +348,36 @@ TEST(Texture, EdgesWrapOrClampAndTheLastTexelIsRead) {
   // Repeat: the seam interpolates between the last and the first column.
   EXPECT_EQ(red(1.0f, 0.75f, TextureFilter::Bilinear, TextureWrap::Repeat), 15);
 }
+
+// Scenes authored z-up or left-handed are converted on load (--axes).
+TEST(Scene, AxisConventionsAreConvertedOnLoad) {
+  beeview::test::TempDir dir;
+  beeview::test::write_text(dir.file("t.obj"), "v 1 2 3\nv 4 5 6\nv 7 8 10\nf 1 2 3\n");
+  const auto check = [&](AxisConvention a, Eigen::Vector3d lo, Eigen::Vector3d hi) {
+    SceneOptions o;
+    o.axes = a;
+    const Scene s = Scene::load_obj(dir.file("t.obj"), o);
+    EXPECT_TRUE(s.bounds_min().isApprox(lo)) << s.bounds_min().transpose();
+    EXPECT_TRUE(s.bounds_max().isApprox(hi)) << s.bounds_max().transpose();
+    EXPECT_EQ(s.triangle_count(), 1u);
+  };
+  check(AxisConvention::YUpRightHanded, {1, 2, 3}, {7, 8, 10});
+  check(AxisConvention::ZUpRightHanded, {1, 3, -8}, {7, 10, -2});  // (x, y, z) -> (x, z, -y)
+  check(AxisConvention::YUpLeftHanded, {1, 2, -10}, {7, 8, -3});   // (x, y, z) -> (x, y, -z)
+}
+
+TEST(Scene, MalformedObjFilesNameTheFileAndTheProblem) {
+  beeview::test::TempDir dir;
+  beeview::test::write_text(dir.file("nan.obj"), "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+  beeview::test::write_text(dir.file("notex.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl a\nf 1/1 2/1 3/1\n");
+  beeview::test::write_text(dir.file("m.mtl"), "newmtl a\nmap_Kd not_an_image.png\n");
+  beeview::test::write_text(dir.file("not_an_image.png"), "hello");
+  for (const char* f : {"nan.obj", "notex.obj", "missing.obj"}) {
+    try {
+      Scene::load_obj(dir.file(f));
+      ADD_FAILURE() << f << " loaded";
+    } catch (const beeview::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+    }
+  }
+}

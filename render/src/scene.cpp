@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -242,11 +243,51 @@ Eigen::Vector3d convert_axes(double x, double y, double z, AxisConvention axes) 
   return {x, y, z};
 }
 
+// tinyobjloader reads an unparsable number ("nan", "1.2.3", "abc") as 0
+// without a word. Scan the numeric records (v, vt, vn) first: only digits,
+// signs, '.', 'e'/'E' and blanks may appear there. Names line and field.
+void check_obj_numbers(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open scene file for reading");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.size() < 2 || line[0] != 'v') continue;
+    std::size_t start;
+    const char* field;
+    if (line[1] == ' ' || line[1] == '\t') {
+      start = 1, field = "v";
+    } else if ((line[1] == 't' || line[1] == 'n') && line.size() > 2 && (line[2] == ' ' || line[2] == '\t')) {
+      start = 2, field = line[1] == 't' ? "vt" : "vn";
+    } else {
+      continue;
+    }
+    int values = 0;
+    bool in_token = false;
+    for (std::size_t i = start; i < line.size(); ++i) {
+      const char c = line[i];
+      if (c == ' ' || c == '\t' || c == '\r') {
+        in_token = false;
+        continue;
+      }
+      if (c == '#') break;
+      if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E'))
+        throw InputError(path, n, field, "not a number: '" + line.substr(start + 1) + "'");
+      if (!in_token) ++values, in_token = true;
+    }
+    if (values < (field[1] == 't' ? 1 : 3))
+      throw InputError(path, n, field, "expects " + std::string(field[1] == 't' ? "at least 1" : "3") +
+                                           " numbers, got " + std::to_string(values));
+  }
+}
+
 }  // namespace
 
 Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
   namespace fs = std::filesystem;
   if (!fs::is_regular_file(path)) throw InputError(path, 0, "", "no such scene file");
+  check_obj_numbers(path);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
