@@ -23,7 +23,7 @@ target_compile_definitions(cli_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 add_dependencies(cli_tests beeview)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(geo_tests test_geo.cpp)
+add_executable(geo_tests test_geo.cpp test_georeference.cpp)
 target_link_libraries(geo_tests PRIVATE beeview_geo GTest::gtest_main)
 gtest_discover_tests(geo_tests DISCOVERY_TIMEOUT 60)
 
