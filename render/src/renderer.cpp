@@ -65,8 +65,22 @@ struct Packet {
   }
 };
 
-inline Rgb shade_lane(const Scene& scene, const Packet& p, int l, const Rgb& background) {
-  if (p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) return background;
+// What the miss rays see: a constant colour, or the skydome from the ray
+// origin (o_rel: origin relative to the skydome centre, scene axes).
+struct Miss {
+  Rgb background;
+  const Skydome* skydome;
+  float o_rel[3];
+  Miss(const Rgb& bg, const Skydome* sky, const Eigen::Vector3d& origin_world) : background(bg), skydome(sky) {
+    const Eigen::Vector3d o = sky ? Eigen::Vector3d(origin_world - sky->centre()) : Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) o_rel[k] = static_cast<float>(o[k]);
+  }
+  Rgb colour(float dx, float dy, float dz) const { return skydome ? skydome->colour_from(o_rel, dx, dy, dz) : background; }
+};
+
+inline Rgb shade_lane(const Scene& scene, const Packet& p, int l, const Miss& miss) {
+  if (p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID)
+    return miss.colour(p.rh.ray.dir_x[l], p.rh.ray.dir_y[l], p.rh.ray.dir_z[l]);
   return scene.shade(p.rh.hit.geomID[l], p.rh.hit.primID[l], p.rh.hit.u[l], p.rh.hit.v[l]);
 }
 
@@ -75,11 +89,12 @@ inline Rgb shade_lane(const Scene& scene, const Packet& p, int l, const Rgb& bac
 // one fully textured mesh, is shaded by one vectorised kernel call.
 struct EyeAccumulator {
   alignas(64) float r[16] = {}, g[16] = {}, b[16] = {}, miss[16] = {};
-  double other_r = 0, other_g = 0, other_b = 0;  // lane-by-lane fallback
+  double other_r = 0, other_g = 0, other_b = 0;  // lane-by-lane fallback (and skydome)
 
   // w: the 16 weights of this packet (0 for padding lanes, whose geomID is invalid).
-  void add(const Scene& scene, const Packet& p, const float* w) {
+  void add(const Scene& scene, const Packet& p, const float* w, const Miss& sky) {
     const unsigned* gid = p.rh.hit.geomID;
+    if (sky.skydome) add_skydome(p, w, sky);
     unsigned g0 = RTC_INVALID_GEOMETRY_ID;
     for (int l = 0; l < 16; ++l)
       if (gid[l] != RTC_INVALID_GEOMETRY_ID) {
@@ -112,6 +127,16 @@ struct EyeAccumulator {
       const Rgb c = scene.shade(gid[l], p.rh.hit.primID[l], p.rh.hit.u[l], p.rh.hit.v[l]);
       other_r += w[l] * c.r, other_g += w[l] * c.g, other_b += w[l] * c.b;
     }
+  }
+
+  // Misses see the skydome: its colour is added here, weighted; their weights
+  // still land in `miss`, which colour() then multiplies by black.
+  void add_skydome(const Packet& p, const float* w, const Miss& sky) {
+    for (int l = 0; l < 16; ++l)
+      if (p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID && w[l] > 0) {
+        const Rgb c = sky.colour(p.rh.ray.dir_x[l], p.rh.ray.dir_y[l], p.rh.ray.dir_z[l]);
+        other_r += w[l] * c.r, other_g += w[l] * c.g, other_b += w[l] * c.b;
+      }
   }
 
   Rgb colour(const Rgb& background) const {
@@ -159,7 +184,8 @@ inline OmmatidiumFrame world_frame(const EyeOmmatidium& o, const Eigen::Matrix3d
 
 template <class Cam>
 Image render_camera(const Scene& scene, const Cam& cam, int width, int height, const Pose& pose,
-                    const Rgb& background) {
+                    const Rgb& background, const Skydome* skydome) {
+  const Miss background_or_sky(background, skydome, pose.position());
   Image img(width, height);
   const Eigen::Vector3d o = pose.position() - scene.origin();
   const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
@@ -186,7 +212,7 @@ Image render_camera(const Scene& scene, const Cam& cam, int width, int height, c
       p.reset(n);
       rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
       for (int l = 0; l < n; ++l) {
-        const Rgb c = shade_lane(scene, p, l, background);
+        const Rgb c = shade_lane(scene, p, l, background_or_sky);
         img.at(px[l], py[l], 0) = c.r;
         img.at(px[l], py[l], 1) = c.g;
         img.at(px[l], py[l], 2) = c.b;
@@ -200,12 +226,12 @@ Image render_camera(const Scene& scene, const Cam& cam, int width, int height, c
 
 Image Renderer::render(const PinholeCamera& camera, const Pose& pose) const {
   camera.validate();
-  return render_camera(scene_, camera, camera.width, camera.height, pose, background_);
+  return render_camera(scene_, camera, camera.width, camera.height, pose, background_, skydome_);
 }
 
 Image Renderer::render(const PanoramicCamera& camera, const Pose& pose) const {
   camera.validate();
-  return render_camera(scene_, camera, camera.width, camera.height(), pose, background_);
+  return render_camera(scene_, camera, camera.width, camera.height(), pose, background_, skydome_);
 }
 
 std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const {
@@ -214,8 +240,10 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
   for (int e = 0; e < 2; ++e) {
     const auto& omm = eye.ommatidia(e);
     const std::size_t base = e == 0 ? 0 : eye.ommatidia(0).size();
-    const Eigen::Vector3d o = pose.position() + r * eye.offset_m(e) - scene_.origin();
+    const Eigen::Vector3d eye_world = pose.position() + r * eye.offset_m(e);
+    const Eigen::Vector3d o = eye_world - scene_.origin();
     const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
+    const Miss sky(background_, skydome_, eye_world);
     const double acceptance = omm.empty() ? 1.0 : omm[0].acceptance_deg;
     const OffsetTable table(sampler, acceptance, e == 0);
     const int n = sampler.sample_count();
@@ -243,9 +271,9 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
           }
           p.reset(std::min(16, n - k0));
           rtcIntersect16(p.valid, scene_.embree(), &ctx, &p.rh);
-          acc.add(scene_, p, &t.w[k0]);
+          acc.add(scene_, p, &t.w[k0], sky);
         }
-        out[base + i] = acc.colour(background_);
+        out[base + i] = acc.colour(skydome_ ? Rgb{0, 0, 0} : background_);
       }
     });
   }

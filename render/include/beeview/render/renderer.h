@@ -13,6 +13,7 @@
 #include "beeview/render/image.h"
 #include "beeview/render/sampler.h"
 #include "beeview/render/scene.h"
+#include "beeview/render/skydome.h"
 
 namespace beeview::render {
 
@@ -24,6 +25,9 @@ class Renderer {
   // Colour of rays that hit nothing (linear RGB in [0, 1]).
   void set_background(const Rgb& c) { background_ = c; }
   const Rgb& background() const { return background_; }
+  // With a skydome, rays that miss the scene see it instead of the background
+  // colour (evaluated only for those rays). The skydome must outlive the renderer.
+  void set_skydome(const Skydome* skydome) { skydome_ = skydome; }
 
   Image render(const PinholeCamera& camera, const Pose& pose) const;
   Image render(const PanoramicCamera& camera, const Pose& pose) const;
@@ -47,6 +51,7 @@ class Renderer {
  private:
   const Scene& scene_;
   Rgb background_{0.5f, 0.5f, 0.5f};
+  const Skydome* skydome_ = nullptr;
 };
 
 }  // namespace beeview::render

@@ -1,0 +1,62 @@
+// An analytic skydome: a 360° panorama in cylindrical projection on a vertical
+// cylinder around a centre, with a sky above it. Evaluated only for rays that
+// miss the scene geometry (no triangles, no BVH cost), by intersecting the ray
+// with the cylinder, so parallax is physical: walking towards one side of the
+// cylinder makes the features there appear larger.
+//
+// Frame: scene coordinates (metres). `up` and `north` are unit scene vectors
+// (from the georeference); headings are degrees clockwise from north.
+// Panorama: column 0 is at `heading0_deg`, columns advance clockwise (to the
+// east) over the full 360°, row 0 is the top (height top_m above the centre),
+// the last row the bottom (bottom_m, negative = below the centre).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+
+#include "beeview/render/texture.h"
+
+namespace beeview::render {
+
+struct SkyColours {
+  Rgb horizon{0.80f, 0.86f, 0.95f};  // colour of the sky at the horizon
+  Rgb zenith{0.35f, 0.55f, 0.90f};   // straight up; linear blend in sin(elevation)
+  Rgb ground{0.30f, 0.33f, 0.22f};   // rays below the panorama's bottom edge
+};
+
+class Skydome {
+ public:
+  // radius_m > 0; top_m > bottom_m; panorama at least 2 x 2. `sky_image`
+  // (optional) is an equirectangular image of the whole sky (row 0 = zenith,
+  // column 0 = heading0_deg) used above the cylinder instead of the gradient.
+  // Throws InputError for invalid values.
+  Skydome(Texture panorama, const Eigen::Vector3d& centre_m, double radius_m, double bottom_m, double top_m,
+          double heading0_deg, const Eigen::Vector3d& up, const Eigen::Vector3d& north, SkyColours sky = {},
+          std::optional<Texture> sky_image = std::nullopt);
+
+  // Colour seen along `direction` (scene frame, any length > 0) from `origin_m`.
+  Rgb colour(const Eigen::Vector3d& origin_m, const Eigen::Vector3d& direction) const;
+
+  // Fast path for the renderer: origin relative to the centre (float, scene
+  // axes) and a direction; same result as colour().
+  Rgb colour_from(const float o_rel[3], float dx, float dy, float dz) const;
+
+  const Eigen::Vector3d& centre() const { return centre_; }
+  double radius_m() const { return radius_; }
+  double bottom_m() const { return bottom_; }
+  double top_m() const { return top_; }
+  double heading0_deg() const { return heading0_; }
+  const Texture& panorama() const { return panorama_; }
+
+ private:
+  Rgb sky(float dot_up, float dot_north, float dot_east) const;
+  Texture panorama_;
+  Eigen::Vector3d centre_;
+  double radius_, bottom_, top_, heading0_;
+  float up_[3], north_[3], east_[3];
+  SkyColours sky_;
+  std::optional<Texture> sky_image_;
+};
+
+}  // namespace beeview::render

@@ -1,0 +1,96 @@
+#include "beeview/render/skydome.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "beeview/input_error.h"
+
+namespace beeview::render {
+namespace {
+constexpr float kTwoPi = 6.28318530717958647692f;
+inline float dot3(const float* a, float x, float y, float z) { return a[0] * x + a[1] * y + a[2] * z; }
+}  // namespace
+
+Skydome::Skydome(Texture panorama, const Eigen::Vector3d& centre, double radius, double bottom, double top,
+                 double heading0, const Eigen::Vector3d& up, const Eigen::Vector3d& north, SkyColours sky,
+                 std::optional<Texture> sky_image)
+    : panorama_(std::move(panorama)),
+      centre_(centre),
+      radius_(radius),
+      bottom_(bottom),
+      top_(top),
+      heading0_(heading0),
+      sky_(sky),
+      sky_image_(std::move(sky_image)) {
+  if (!centre.allFinite()) throw InputError("", 0, "skydome.centre", "must be finite");
+  if (!std::isfinite(radius) || !(radius > 0)) throw InputError("", 0, "skydome.radius_m", "must be positive");
+  if (!std::isfinite(bottom) || !std::isfinite(top) || !(top > bottom))
+    throw InputError("", 0, "skydome.top_m", "must be above bottom_m");
+  if (!std::isfinite(heading0)) throw InputError("", 0, "skydome.heading_deg", "must be finite");
+  if (panorama_.width() < 2 || panorama_.height() < 2)
+    throw InputError("", 0, "skydome.panorama", "must be at least 2 x 2 pixels");
+  if (!up.allFinite() || !north.allFinite() || !(up.norm() > 0))
+    throw InputError("", 0, "skydome", "up and north must be finite, non-zero vectors");
+  const Eigen::Vector3d u = up.normalized();
+  const Eigen::Vector3d horizontal_north = north - north.dot(u) * u;
+  if (!(horizontal_north.norm() > 1e-9 * north.norm()))
+    throw InputError("", 0, "skydome", "north must not be parallel to up");
+  const Eigen::Vector3d n = horizontal_north.normalized();
+  const Eigen::Vector3d e = n.cross(u);  // ENU: east = north x up
+  for (int k = 0; k < 3; ++k) {
+    up_[k] = static_cast<float>(u[k]);
+    north_[k] = static_cast<float>(n[k]);
+    east_[k] = static_cast<float>(e[k]);
+  }
+}
+
+Rgb Skydome::sky(float du, float dn, float de) const {
+  const float len = std::sqrt(du * du + dn * dn + de * de);
+  const float s = du / len;  // sin(elevation)
+  if (sky_image_) {
+    float heading = std::atan2(de, dn) / kTwoPi * 360.0f;
+    const float u = (heading - static_cast<float>(heading0_)) / 360.0f;
+    const float elev = std::asin(std::fmin(1.0f, std::fmax(-1.0f, s)));
+    const float v = 0.5f + elev / 3.14159265f;  // zenith at the top row (v = 1)
+    return sky_image_->sample(u, v, TextureFilter::Bilinear, TextureWrap::Repeat);
+  }
+  const float t = std::fmax(0.0f, s);
+  return {sky_.horizon.r + (sky_.zenith.r - sky_.horizon.r) * t, sky_.horizon.g + (sky_.zenith.g - sky_.horizon.g) * t,
+          sky_.horizon.b + (sky_.zenith.b - sky_.horizon.b) * t};
+}
+
+Rgb Skydome::colour_from(const float o[3], float dx, float dy, float dz) const {
+  // Components along up / north / east of the origin (relative to the centre) and direction.
+  const float ou = dot3(up_, o[0], o[1], o[2]), on = dot3(north_, o[0], o[1], o[2]), oe = dot3(east_, o[0], o[1], o[2]);
+  const float du = dot3(up_, dx, dy, dz), dn = dot3(north_, dx, dy, dz), de = dot3(east_, dx, dy, dz);
+  const float a = dn * dn + de * de;
+  if (!(a > 1e-12f * (a + du * du))) return du > 0 ? sky(du, dn, de) : sky_.ground;  // vertical ray
+  const float b = on * dn + oe * de;
+  const float c = on * on + oe * oe - static_cast<float>(radius_ * radius_);
+  const float disc = b * b - a * c;
+  if (disc < 0) return du > 0 ? sky(du, dn, de) : sky_.ground;  // outside, passing by
+  const float t = (-b + std::sqrt(disc)) / a;  // the far (exit) intersection
+  if (!(t > 0)) return du > 0 ? sky(du, dn, de) : sky_.ground;
+  const float h = ou + t * du;
+  if (h > static_cast<float>(top_)) return sky(du, dn, de);
+  if (h < static_cast<float>(bottom_)) return sky_.ground;
+  const float pn = on + t * dn, pe = oe + t * de;
+  const float heading = std::atan2(pe, pn) * (360.0f / kTwoPi);
+  const float u = (heading - static_cast<float>(heading0_)) * (1.0f / 360.0f);
+  // Rows: top (v = 1) to bottom (v = 0); keep v half a texel inside so the
+  // repeat mode only wraps horizontally (the panorama's seam).
+  const float H = static_cast<float>(panorama_.height());
+  float v = (h - static_cast<float>(bottom_)) / static_cast<float>(top_ - bottom_);
+  v = std::fmin(std::fmax(v, 0.5f / H), 1.0f - 0.5f / H);
+  return panorama_.sample(u, v, TextureFilter::Bilinear, TextureWrap::Repeat);
+}
+
+Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) const {
+  if (!origin.allFinite() || !d.allFinite() || !(d.norm() > 0)) return {0, 0, 0};
+  const Eigen::Vector3d o = origin - centre_;
+  const float of[3] = {static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())};
+  const Eigen::Vector3d n = d.normalized();
+  return colour_from(of, static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z()));
+}
+
+}  // namespace beeview::render

@@ -1,0 +1,131 @@
+// The analytic cylindrical skydome: resampling at the centre, heading of
+// column 0, and physical parallax away from the centre.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "beeview/input_error.h"
+#include "beeview/render/renderer.h"
+
+using namespace beeview::render;
+
+namespace {
+constexpr double kPi = M_PI;
+const Eigen::Vector3d kUp(0, 1, 0), kNorth(0, 0, -1);  // beeview's default: x east, y up, z south
+
+Rgb smooth(double u, double v) {  // periodic in u (the panorama is tileable)
+  return {static_cast<float>(0.5 + 0.4 * std::sin(2 * kPi * u)), static_cast<float>(0.5 + 0.4 * std::cos(4 * kPi * u) * v),
+          static_cast<float>(0.2 + 0.6 * v)};
+}
+
+// A W x H panorama sampled from f(u, v) at pixel centres (v = 1 at the top row).
+template <class F>
+Texture panorama(int w, int h, F f) {
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const Rgb c = f((i + 0.5) / w, 1 - (j + 0.5) / h);
+      std::uint8_t* p = &rgb[(static_cast<std::size_t>(j) * w + i) * 3];
+      p[0] = static_cast<std::uint8_t>(std::lround(c.r * 255));
+      p[1] = static_cast<std::uint8_t>(std::lround(c.g * 255));
+      p[2] = static_cast<std::uint8_t>(std::lround(c.b * 255));
+    }
+  return Texture(w, h, std::move(rgb));
+}
+
+Scene empty_scene() { return std::move(SceneBuilder()).build(TextureFilter::Bilinear); }
+
+Pose looking_north(const Eigen::Vector3d& at) {
+  Pose p;
+  p.set_position(at);
+  p.set_direction(kNorth);
+  return p;
+}
+}  // namespace
+
+// At the centre, a panoramic view of an empty scene is the panorama itself,
+// resampled: heading = azimuth, height on the wall = R tan(elevation).
+TEST(Skydome, ViewFromTheCentreResamplesThePanorama) {
+  const double R = 1000, bottom = -120, top = 150, heading0 = 25;
+  const Skydome sky(panorama(1440, 270, smooth), {0, 5, 0}, R, bottom, top, heading0, kUp, kNorth);
+  const Scene scene = empty_scene();
+  Renderer r(scene);
+  r.set_skydome(&sky);
+  PanoramicCamera cam;
+  cam.width = 720;
+  cam.hfov_deg = 360;
+  cam.vfov_deg = 12;  // within the wall's +-6.8 degrees
+  const Image img = r.render(cam, looking_north({0, 5, 0}));
+  double sum = 0;
+  for (int y = 0; y < cam.height(); ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const double heading = cam.azimuth_deg(x), el = cam.elevation_deg(y) * kPi / 180;
+      const double h = R * std::tan(el);
+      const Rgb e = smooth((heading - heading0) / 360 - std::floor((heading - heading0) / 360), (h - bottom) / (top - bottom));
+      sum += (std::fabs(img.at(x, y, 0) - e.r) + std::fabs(img.at(x, y, 1) - e.g) + std::fabs(img.at(x, y, 2) - e.b)) / 3;
+    }
+  EXPECT_LE(sum / (cam.width * cam.height()), 1.0 / 255);
+  // Above the wall: the sky gradient; straight up: the zenith colour.
+  PinholeCamera up;
+  up.width = up.height = 1;
+  up.vfov_deg = 1;
+  Pose zenith;
+  zenith.set_direction({0, 1, 0});
+  const Image z = r.render(up, zenith);
+  EXPECT_NEAR(z.at(0, 0, 2), SkyColours{}.zenith.b, 1e-3);
+}
+
+TEST(Skydome, ColumnZeroAppearsAtTheConfiguredHeading) {
+  const double heading0 = 37;
+  const int W = 720;
+  // Only the first column is bright.
+  const Skydome sky(panorama(W, 8, [&](double u, double) { return u < 1.0 / W ? Rgb{1, 1, 1} : Rgb{0, 0, 0}; }),
+                    {0, 0, 0}, 500, -50, 50, heading0, kUp, kNorth);
+  double best = -1, best_heading = 0;
+  for (double hd = 0; hd < 360; hd += 0.01) {
+    const double a = hd * kPi / 180;
+    const Rgb c = sky.colour({0, 0, 0}, Eigen::Vector3d(std::sin(a), 0, -std::cos(a)));
+    if (c.r > best) best = c.r, best_heading = hd;
+  }
+  // The column's centre is half a column (0.25 degrees) after heading0.
+  EXPECT_NEAR(best_heading, heading0 + 0.5 * 360.0 / W, 0.02);
+}
+
+// Moving towards the wall enlarges what is painted there by the factor that
+// geometry predicts (thesis Illustration 3.8): within 2 %.
+TEST(Skydome, ParallaxEnlargesTheNearSideAsPredicted) {
+  const double R = 800;
+  // A band 4 degrees wide centred on east (heading 90).
+  const Skydome sky(panorama(7200, 16, [](double u, double) { return std::fabs(u * 360 - 90) < 2 ? Rgb{1, 1, 1} : Rgb{0, 0, 0}; }),
+                    {0, 0, 0}, R, -200, 200, 0, kUp, kNorth);
+  const Scene scene = empty_scene();
+  Renderer r(scene);
+  r.set_skydome(&sky);
+  PanoramicCamera cam;
+  cam.width = 36000;  // 0.01 degree per pixel
+  cam.hfov_deg = 360;
+  cam.vfov_deg = 0.1;
+  auto band_width_deg = [&](const Eigen::Vector3d& at) {
+    const Image img = r.render(cam, looking_north(at));
+    int bright = 0;
+    for (int x = 0; x < cam.width; ++x) bright += img.at(x, cam.height() / 2, 0) > 0.5f;
+    return bright * 360.0 / cam.width;
+  };
+  const double at_centre = band_width_deg({0, 0, 0});
+  const double near = band_width_deg({R / 2, 0, 0});  // halfway to the eastern wall
+  // Predicted: the band's edges (headings 88, 92 on the wall) seen from (R/2, 0).
+  auto seen = [&](double heading_deg) {
+    const double a = heading_deg * kPi / 180;
+    return std::atan2(R * std::cos(a), R * std::sin(a) - R / 2);  // angle from east
+  };
+  const double predicted = std::fabs(seen(88) - seen(92)) * 180 / kPi;
+  EXPECT_NEAR(at_centre, 4.0, 0.02);
+  EXPECT_NEAR(near / predicted, 1.0, 0.02);
+  EXPECT_GT(near / at_centre, 1.9);  // about twice as large
+}
+
+TEST(Skydome, BadParametersAreRejected) {
+  EXPECT_THROW(Skydome(panorama(4, 4, smooth), {0, 0, 0}, 0, -1, 1, 0, kUp, kNorth), beeview::InputError);
+  EXPECT_THROW(Skydome(panorama(4, 4, smooth), {0, 0, 0}, 10, 1, -1, 0, kUp, kNorth), beeview::InputError);
+  EXPECT_THROW(Skydome(panorama(4, 4, smooth), {0, 0, 0}, 10, -1, 1, 0, kUp, kUp), beeview::InputError);
+}
