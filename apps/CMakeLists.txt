@@ -18,7 +18,7 @@ add_executable(beeview
   run_python.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp)
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")
 # CLI11 is header-only and heavy (~7 s per translation unit): precompile it once.
 target_precompile_headers(beeview PRIVATE <CLI/CLI.hpp>)

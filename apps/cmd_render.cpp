@@ -48,6 +48,7 @@ void add_render(CLI::App& app) {
     }
     if (!o->agent.empty() && o->camera != "bee")
       throw CLI::ValidationError("--agent", "agent output needs --camera bee");
+    render::check_image_path(out);
     const Eigen::Vector3d bg = vec3(o->background, "--background");
     if (bg.minCoeff() < 0 || bg.maxCoeff() > 1)
       throw CLI::ValidationError("--background", "components must be in [0, 1]");
@@ -78,8 +79,11 @@ void add_render(CLI::App& app) {
     const render::Pose pose = make_pose(o->view, *scene.scene);
     render::Renderer renderer(*scene.scene);
     renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});
+    renderer.set_skydome(scene.skydome.get());
 
     render::Image image;
+    std::string agent;
+    const bool npy_agent = o->agent.size() >= 4 && o->agent.compare(o->agent.size() - 4, 4, ".npy") == 0;
     if (o->camera == "pinhole") {
       image = renderer.render(pin, pose);
     } else if (o->camera == "panoramic") {
@@ -87,13 +91,18 @@ void add_render(CLI::App& app) {
     } else {
       const auto colours = renderer.render(eye, sampler, pose);
       image = eye.paint(colours, o->ommatidium_px);
-      if (!o->agent.empty()) {
-        const bool npy = o->agent.size() >= 4 && o->agent.compare(o->agent.size() - 4, 4, ".npy") == 0;
-        write_file_atomic(o->agent, npy ? render::agent_npy(eye, colours) : render::agent_csv(eye, colours));
-        std::cerr << "beeview: wrote " << o->agent << " (" << eye.size() << " ommatidia)\n";
-      }
+      if (!o->agent.empty()) agent = npy_agent ? render::agent_npy(eye, colours) : render::agent_csv(eye, colours);
     }
     render::write_image(image, out);
+    if (!o->agent.empty()) {
+      try {
+        write_file_atomic(o->agent, agent);
+      } catch (...) {
+        std::filesystem::remove(out);  // all outputs or none
+        throw;
+      }
+      std::cerr << "beeview: wrote " << o->agent << " (" << eye.size() << " ommatidia)\n";
+    }
     const auto& p = pose.position();
     std::cerr << "beeview: wrote " << out << " (" << image.width() << "x" << image.height() << ", " << o->camera
               << " camera at " << p.x() << "," << p.y() << "," << p.z();

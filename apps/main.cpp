@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help / --version exit 0; every bad option or value exits 2 like bad input files.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const beeview::InputError& e) {
     std::cerr << "beeview: error: " << e.what() << "\n";
     return 2;

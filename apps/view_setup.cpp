@@ -3,6 +3,8 @@
 #include <malloc.h>
 
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/input_error.h"
@@ -25,7 +27,16 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   add_eye_options(cmd, o.eye, true);
   cmd->add_option("--position", o.position, "camera position x,y,z (scene metres)")->delimiter(',')->expected(3);
   cmd->add_option("--height-above-ground", o.height_above_ground_m,
-                  "put the camera this many metres above the ground below it (default 5 without --position)");
+                  "put the camera this many metres above the ground below it (default 5 without --position)")
+      ->check([](const std::string& v) {
+        double x = 0;
+        try {
+          x = std::stod(v);
+        } catch (const std::exception&) {
+          return std::string("must be a number of metres");
+        }
+        return std::isfinite(x) && x >= 0 ? std::string() : std::string("must be a finite number of metres >= 0");
+      });
   cmd->add_option("--direction", o.direction, "viewing direction x,y,z")->delimiter(',')->expected(3);
   cmd->add_option("--up", o.up, "up hint x,y,z")->delimiter(',')->expected(3)->capture_default_str();
   cmd->add_option("--look-at", o.look_at, "look at the point x,y,z")->delimiter(',')->expected(3)->excludes("--direction");
@@ -42,6 +53,9 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
       ->check(CLI::IsMember({"disk", "square", "vogel"}))
       ->capture_default_str();
   cmd->add_option("--acceptance-deg", o.acceptance_deg, "acceptance angle (default: the species', 2.6 for the bee)");
+  cmd->add_option("--skydome", o.skydome, "skydome JSON (default: <scene>.skydome.json next to the scene, if any)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-skydome", o.no_skydome, "ignore the scene's skydome: misses get the background colour");
 }
 
 LoadedScene load_scene(const ViewOptions& o) {
@@ -55,6 +69,15 @@ LoadedScene load_scene(const ViewOptions& o) {
   so.filter = o.texture_filter == "nearest" ? render::TextureFilter::Nearest : render::TextureFilter::Bilinear;
   const auto t0 = std::chrono::steady_clock::now();
   out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+  // Sidecars next to the scene: <stem>.georef.json and <stem>.skydome.json.
+  const std::filesystem::path stem = std::filesystem::path(out.path).replace_extension("");
+  const std::string georef = stem.string() + ".georef.json";
+  if (std::filesystem::exists(georef)) out.georef = std::make_unique<geo::GeoReference>(geo::GeoReference::load(georef));
+  const Eigen::Vector3d up = out.georef ? out.georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d north = out.georef ? out.georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
+  std::string sky = o.skydome.empty() ? stem.string() + ".skydome.json" : o.skydome;
+  if (!o.no_skydome && std::filesystem::exists(sky))
+    out.skydome = std::make_unique<render::Skydome>(render::load_skydome(sky, up, north));
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   malloc_trim(0);  // hand the loader's temporary memory back to the system
   return out;
@@ -100,7 +123,9 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene) {
     if (!std::isfinite(hag)) throw CLI::ValidationError("--height-above-ground", "must be finite");
     const Eigen::Vector3d above(p.x(), scene.bounds_max().y() + 10, p.z());
     const auto d = scene.distance(above, Eigen::Vector3d(0, -1, 0));
-    if (!d) throw InputError("", 0, "--height-above-ground", "no ground below the camera position");
+    if (!d)
+      throw InputError("", 0, "--height-above-ground",
+                       "no ground below the camera position (give --position x,y,z for scenes without ground)");
     p.y() = above.y() - *d + hag;
   }
   pose.set_position(p);

@@ -7,10 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "beeview/geo/georeference.h"
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/sampler.h"
 #include "beeview/render/scene.h"
+#include "beeview/render/skydome.h"
 #include "cli_common.h"
 
 namespace beeview::app {
@@ -28,12 +30,16 @@ struct ViewOptions {
   int samples = 462;
   std::string sampler = "disk";
   double acceptance_deg = 0;  // 0: the species' value
+  std::string skydome;        // skydome JSON; empty: <scene>.skydome.json if present
+  bool no_skydome = false;
 };
 
 void add_view_options(CLI::App* cmd, ViewOptions& o);
 
 struct LoadedScene {
   std::unique_ptr<render::Scene> scene;
+  std::unique_ptr<render::Skydome> skydome;  // null: none
+  std::unique_ptr<geo::GeoReference> georef;  // null: the scene has no sidecar
   std::string path;
   double load_s = 0;
   bool demo = false;

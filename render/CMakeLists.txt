@@ -16,7 +16,7 @@ add_library(beeview_render STATIC
   src/skydome.cpp)
 target_include_directories(beeview_render PUBLIC include)
 target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embree
-  PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(beeview_render PRIVATE TINYOBJLOADER_USE_DOUBLE)
 # Only the shading kernels are built for AVX2 / AVX-512; each runs only where the CPU has it.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

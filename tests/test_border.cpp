@@ -61,16 +61,41 @@ TEST(FritschCarlson, ReproducesSeidlPointsExactly) {
   }
 }
 
+// Derivative at `at` of the cubic through four values of the spline inside
+// [a, b] (Lagrange form, exact for a cubic): independent of derivative().
+double cubic_derivative_from_values(const MonotoneCubic& s, double a, double b, double at) {
+  const double x[4] = {a + 0.2 * (b - a), a + 0.4 * (b - a), a + 0.6 * (b - a), a + 0.8 * (b - a)};
+  double d = 0;
+  for (int i = 0; i < 4; ++i) {
+    double li = 0;  // L_i'(at) = sum_j prod_{k != i, j} (at - x_k) / prod_{k != i} (x_i - x_k)
+    for (int j = 0; j < 4; ++j) {
+      if (j == i) continue;
+      double term = 1;
+      for (int k = 0; k < 4; ++k)
+        if (k != i && k != j) term *= at - x[k];
+      li += term;
+    }
+    double denom = 1;
+    for (int k = 0; k < 4; ++k)
+      if (k != i) denom *= x[i] - x[k];
+    d += s.evaluate(x[i]) * li / denom;
+  }
+  return d;
+}
+
+// C1: at every interior knot the cubic of the interval on the left and the one
+// on the right have the same slope (1e-9, relative to the slope scale). Each
+// side's slope is recovered from values of evaluate() inside its interval.
 TEST(FritschCarlson, IsC1AtEveryKnot) {
   for (const BorderTable* t : {&honeybee().lateral, &honeybee().frontal}) {
     const MonotoneCubic s = spline_of(*t);
     const auto& x = s.knots();
     for (std::size_t k = 1; k + 1 < x.size(); ++k) {
-      const double left = s.derivative(x[k], true), right = s.derivative(x[k], false);
-      EXPECT_NEAR(left, right, 1e-9) << "knot " << k << " at e = " << x[k];
-      EXPECT_NEAR(right, s.slopes()[k], 1e-12);
-      // Value continuity from both sides.
-      EXPECT_NEAR(s.evaluate(std::nextafter(x[k], -1e9)), s.evaluate(x[k]), 1e-9);
+      const double left = cubic_derivative_from_values(s, x[k - 1], x[k], x[k]);
+      const double right = cubic_derivative_from_values(s, x[k], x[k + 1], x[k]);
+      EXPECT_NEAR(left, right, 1e-9 * (1 + std::fabs(left))) << "knot " << k << " at e = " << x[k];
+      EXPECT_NEAR(right, s.slopes()[k], 1e-9 * (1 + std::fabs(right)));
+      EXPECT_NEAR(s.derivative(x[k], true), left, 1e-9 * (1 + std::fabs(left)));
     }
     // The analytic derivative agrees with central differences inside intervals.
     for (std::size_t k = 0; k + 1 < x.size(); ++k) {

@@ -221,7 +221,7 @@ TEST(Cli, RenderWithoutArgumentsUsesTheCachedDemoScene) {
   const std::string cmd = "cd '" + dir.path() + "' && " + env + "'" BEEVIEW_EXE "' render --demo-triangles 20000 2> err.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir.file("err.txt"));
   EXPECT_EQ(png_size(read_text(dir.file("bee-view.png"))), std::make_pair(452, 524));
-  EXPECT_TRUE(std::filesystem::exists(dir.file("cache/demo-scene-v1-20000/scene.obj")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("cache/demo-scene-v2-20000/scene.obj")));
   EXPECT_NE(read_text(dir.file("err.txt")).find("generating the demo scene"), std::string::npos);
   // Second run: the scene is reused, and the existing default output is kept.
   EXPECT_NE(std::system(cmd.c_str()), 0);
@@ -247,11 +247,26 @@ TEST(Cli, RenderBadInputGivesClearErrorsAndNoOutput) {
       {"--scene bad.obj", "missing.png"},
       {"--scene idx.obj --position 0,0,1", "idx.obj"},
       {"--scene nowhere.obj", "nowhere.obj"},
+      {scene + " --height-above-ground nan", "--height-above-ground"},
+      {scene + " --height-above-ground -3", "--height-above-ground"},
   };
   for (const auto& c : cases) {
     const CliRun r = run_cli("render " + c.args + " -o out.png", dir.path());
     EXPECT_NE(r.exit_code, 0) << c.args;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << " -> " << r.err;
+    EXPECT_EQ(r.exit_code, 2) << c.args;
     EXPECT_FALSE(std::filesystem::exists(dir.file("out.png"))) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("agent.csv"))) << c.args;
   }
+  // An output name no image writer knows is refused before any work, and the
+  // agent file is not written either.
+  const CliRun bad_ext = run_cli("render " + scene + " --samples 4 --agent agent.csv -o out.xyz", dir.path());
+  EXPECT_EQ(bad_ext.exit_code, 2);
+  EXPECT_NE(bad_ext.err.find("out.xyz"), std::string::npos) << bad_ext.err;
+  EXPECT_EQ(bad_ext.err.find("loaded"), std::string::npos);  // refused before loading the scene
+  EXPECT_FALSE(std::filesystem::exists(dir.file("agent.csv")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.xyz")));
+  // A `usemtl` name the MTL does not define gets the default material (no error).
+  write_text(dir.file("u.obj"), "v -1 -1 -1\nv 1 -1 -1\nv 0 1 -1\nusemtl undefined\nf 1 2 3\n");
+  EXPECT_EQ(run_cli("render --scene u.obj --camera pinhole --position 0,0,0 -o u.png", dir.path()).exit_code, 0);
 }

@@ -381,3 +381,52 @@ TEST(Scene, MalformedObjFilesNameTheFileAndTheProblem) {
     }
   }
 }
+
+// The bee camera's colours (packet kernels, weights, misses, both eyes) equal
+// a reference built in the test from sample_directions(), ray-plane hits in
+// double precision and Texture::sample.
+TEST(Render, BeeViewEqualsWeightedSumOverItsSampleDirections) {
+  const Scene scene = plane_scene(-2, 3, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
+  const Texture tex = smooth_texture(512);
+  Renderer r(scene);
+  r.set_background({0.2f, 0.4f, 0.6f});
+  std::vector<beeview::eye::Direction> dirs;
+  for (double a = -40; a <= 200; a += 7.3)
+    for (double e = -60; e <= 60; e += 9.1) dirs.push_back({a, e});
+  const CompoundEye eye(dirs, 2.6);
+  for (SamplerKind kind : {SamplerKind::Disk, SamplerKind::Vogel}) {
+    const Sampler sampler(kind, 53);  // not a multiple of 16: padded last packet
+    Pose pose;
+    pose.set_position({0.1, -0.2, 0});
+    pose.set_direction({0.05, -0.1, -1});
+    const auto colours = r.render(eye, sampler, pose);
+    double worst = 0;
+    int mixed = 0;
+    for (int e = 0; e < 2; ++e)
+      for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i) {
+        const auto& o = eye.ommatidia(e)[i];
+        const auto sd = sample_directions(sampler, o.azimuth_deg, o.elevation_deg, o.acceptance_deg, e == 0);
+        double er = 0, eg = 0, eb = 0;
+        int hits = 0;
+        for (std::size_t k = 0; k < sd.size(); ++k) {
+          const Eigen::Vector3d d = pose.rotation() * sd[k];
+          const double t = d.z() < 0 ? (-2 - pose.position().z()) / d.z() : -1;
+          const Eigen::Vector3d p = pose.position() + t * d;
+          Rgb c{0.2f, 0.4f, 0.6f};
+          if (t > 0 && std::fabs(p.x()) < 3 && std::fabs(p.y()) < 3) {
+            c = tex.sample(static_cast<float>((p.x() + 3) / 6), static_cast<float>((p.y() + 3) / 6),
+                           TextureFilter::Bilinear, TextureWrap::Clamp);
+            ++hits;
+          }
+          er += sampler.weights()[k] * c.r, eg += sampler.weights()[k] * c.g, eb += sampler.weights()[k] * c.b;
+        }
+        mixed += hits > 0 && hits < static_cast<int>(sd.size());
+        const Rgb g = colours[(e == 0 ? 0 : eye.ommatidia(0).size()) + i];
+        // Rays near the plane's edge may be decided differently (float vs double).
+        if (hits > 0 && hits < static_cast<int>(sd.size())) continue;
+        worst = std::max({worst, std::fabs(g.r - er), std::fabs(g.g - eg), std::fabs(g.b - eb)});
+      }
+    EXPECT_LT(worst, 1e-4) << to_string(kind);
+    EXPECT_GT(mixed, 0);  // the view does include the plane's edge
+  }
+}

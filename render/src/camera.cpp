@@ -10,6 +10,7 @@ namespace beeview::render {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
+constexpr double kMaxPixels = 1e8;
 
 void require_finite(const Eigen::Vector3d& v, const char* field) {
   if (!v.allFinite()) throw InputError("", 0, field, "must be three finite numbers");
@@ -80,6 +81,8 @@ void Pose::set_rotation(const Eigen::Matrix3d& m) {
 void PinholeCamera::validate() const {
   if (width < 1) throw InputError("", 0, "width", "must be at least 1 pixel");
   if (height < 1) throw InputError("", 0, "height", "must be at least 1 pixel");
+  if (static_cast<double>(width) * height > kMaxPixels)
+    throw InputError("", 0, "width", "image larger than 100 megapixels");
   const double fov = hfov_deg > 0 ? hfov_deg : vfov_deg;
   if (!std::isfinite(fov) || !(fov > 0) || !(fov < 180))
     throw InputError("", 0, hfov_deg > 0 ? "hfov" : "vfov", "must be in (0, 180) degrees");
@@ -108,7 +111,9 @@ void PanoramicCamera::validate() const {
     throw InputError("", 0, "hfov", "must be in (0, 360] degrees");
   if (!std::isfinite(vfov_deg) || !(vfov_deg > 0) || vfov_deg > 180)
     throw InputError("", 0, "vfov", "must be in (0, 180] degrees");
-  if (height() < 1) throw InputError("", 0, "width", "gives an image less than 1 pixel high");
+  const double rows = std::round(width * vfov_deg / hfov_deg);
+  if (rows < 1) throw InputError("", 0, "width", "gives an image less than 1 pixel high");
+  if (rows * width > kMaxPixels) throw InputError("", 0, "width", "image larger than 100 megapixels");
 }
 
 int PanoramicCamera::height() const { return static_cast<int>(std::lround(width * vfov_deg / hfov_deg)); }

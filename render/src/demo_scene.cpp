@@ -13,6 +13,7 @@
 #include "beeview/atomic_file.h"
 #include "beeview/input_error.h"
 #include "beeview/render/image.h"
+#include "beeview/render/texture.h"
 
 namespace beeview::render {
 namespace {
@@ -189,6 +190,93 @@ void add_trunk(ObjWriter& w, double x, double y0, double z, double radius, doubl
   }
 }
 
+
+// The horizon panorama: one column per azimuth step (column 0 = north,
+// clockwise), rows from top_m down to bottom_m of wall height at radius_m.
+void write_panorama(const std::string& path, int W, double radius_m, double bottom_m, double top_m, unsigned seed) {
+  const int H = std::max(2, W / 8);
+  std::vector<float> img(static_cast<std::size_t>(W) * H * 3);
+  const Rgb horizon{0.80f, 0.86f, 0.95f}, zenith{0.35f, 0.55f, 0.90f};  // SkyColours defaults
+  std::vector<double> ridge(W), near_ridge(W), extra(W, -1e9);
+  std::vector<int> kind(W, 0);  // 0 hills, 1 village, 2 turbine
+  for (int i = 0; i < W; ++i) {
+    const double a = 2 * kPi * (i + 0.5) / W;
+    // Periodic noise: sample on a circle so that column W-1 meets column 0.
+    ridge[i] = 70 + 160 * (0.5 + 0.5 * fbm(3 + 2.2 * std::cos(a), 3 + 2.2 * std::sin(a), 5, seed + 900));
+    near_ridge[i] = 25 + 60 * (0.5 + 0.5 * fbm(9 + 4.0 * std::cos(a), 9 + 4.0 * std::sin(a), 4, seed + 950));
+  }
+  auto col_of = [&](double heading_deg) { return static_cast<int>(std::lround(heading_deg / 360.0 * W)) % W; };
+  // A village on the near ridge around heading 62: houses and a church tower.
+  for (int k = 0; k < 26; ++k) {
+    const double hd = 58 + 8.5 * hash01(k, 1, seed), width = 0.25 + 0.35 * hash01(k, 2, seed);
+    const double height = 12 + 14 * hash01(k, 3, seed);
+    for (int i = col_of(hd); i <= col_of(hd + width); ++i) {
+      const int c = (i + W) % W;
+      extra[c] = std::max(extra[c], near_ridge[c] + height);
+      kind[c] = 1;
+    }
+  }
+  for (int i = col_of(62.2); i <= col_of(62.45); ++i) extra[i % W] = near_ridge[i % W] + 60, kind[i % W] = 1;
+  // A wind farm on the far ridge, headings 200..222: towers with three blades.
+  struct Turbine {
+    double heading, hub_m, rotor_m, phase;
+  };
+  std::vector<Turbine> turbines;
+  for (int k = 0; k < 5; ++k) turbines.push_back({200 + 5.5 * k, 170 + 20 * hash01(k, 5, seed), 70, 2 * kPi * hash01(k, 6, seed)});
+
+  for (int j = 0; j < H; ++j) {
+    const double h = top_m - (j + 0.5) / H * (top_m - bottom_m);
+    const double el = std::atan2(h, radius_m);
+    const float t = static_cast<float>(std::max(0.0, std::sin(el)));
+    const Rgb sky{horizon.r + (zenith.r - horizon.r) * t, horizon.g + (zenith.g - horizon.g) * t,
+                  horizon.b + (zenith.b - horizon.b) * t};
+    for (int i = 0; i < W; ++i) {
+      const double a = 2 * kPi * (i + 0.5) / W;
+      Rgb c = sky;
+      const double haze_far = 0.55, haze_near = 0.3;
+      if (h < 0) {  // fields below the horizon line, fading into haze
+        const double n = 0.5 + 0.5 * fbm(60 * std::cos(a) + 7, 60 * std::sin(a) + h / 3, 3, seed + 990);
+        const double k = 0.5 + 0.5 * (h - bottom_m) / (-bottom_m);
+        c = {static_cast<float>(0.38 + 0.12 * n), static_cast<float>(0.45 + 0.10 * n), static_cast<float>(0.26 + 0.05 * n)};
+        const float mix = static_cast<float>(0.35 * k);
+        c = {c.r + (horizon.r - c.r) * mix, c.g + (horizon.g - c.g) * mix, c.b + (horizon.b - c.b) * mix};
+      } else if (h < near_ridge[i] || h < extra[i]) {
+        if (kind[i] == 1 && h < extra[i] && h >= near_ridge[i]) {
+          const double roof = hash01(i / 3, 9, seed);
+          c = roof < 0.5 ? Rgb{0.62f, 0.30f, 0.24f} : Rgb{0.78f, 0.75f, 0.70f};  // roofs, walls
+        } else {
+          const double n = 0.5 + 0.5 * fbm(40 * std::cos(a) + 1, 40 * std::sin(a) + h / 5, 3, seed + 970);
+          c = {static_cast<float>(0.22 + 0.10 * n), static_cast<float>(0.36 + 0.10 * n), static_cast<float>(0.18 + 0.05 * n)};
+        }
+        const float mix = static_cast<float>(haze_near);
+        c = {c.r + (horizon.r - c.r) * mix, c.g + (horizon.g - c.g) * mix, c.b + (horizon.b - c.b) * mix};
+      } else if (h < ridge[i]) {  // the far hills: forest, bluish with distance
+        const double n = 0.5 + 0.5 * fbm(25 * std::cos(a) + 5, 25 * std::sin(a) + h / 8, 3, seed + 960);
+        c = {static_cast<float>(0.20 + 0.08 * n), static_cast<float>(0.30 + 0.08 * n), static_cast<float>(0.22 + 0.05 * n)};
+        const float mix = static_cast<float>(haze_far);
+        c = {c.r + (horizon.r - c.r) * mix, c.g + (horizon.g - c.g) * mix, c.b + (horizon.b - c.b) * mix};
+      }
+      // Wind turbines (drawn over everything): white tower and blades.
+      const double hd = 360.0 * (i + 0.5) / W;
+      for (const auto& tb : turbines) {
+        const double dx = (hd - tb.heading) * kPi / 180 * radius_m;  // metres along the wall
+        if (std::fabs(dx) > tb.rotor_m + 3) continue;
+        const double dy = h - (tb.hub_m + 60);  // hub: hub_m above the ridge foot (60 m)
+        bool on = std::fabs(dx) < 2.5 && h > 40 && h < tb.hub_m + 60;  // tower
+        for (int b = 0; b < 3 && !on; ++b) {
+          const double ang = tb.phase + b * 2 * kPi / 3;
+          const double ux = std::cos(ang), uy = std::sin(ang);
+          const double along = dx * ux + dy * uy, across = std::fabs(-dx * uy + dy * ux);
+          on = along > 0 && along < tb.rotor_m && across < 2.2 * (1 - 0.6 * along / tb.rotor_m);
+        }
+        if (on) c = {0.93f, 0.93f, 0.94f};
+      }
+      float* px = &img[(static_cast<std::size_t>(j) * W + i) * 3];
+      px[0] = c.r, px[1] = c.g, px[2] = c.b;
+    }
+  }
+  write_texture(path, W, H, img);
+}
 }  // namespace
 
 double demo_ground_height_m(double x, double z, unsigned seed) {
@@ -306,6 +394,21 @@ DemoSceneInfo write_demo_scene(const std::string& dir, const DemoSceneOptions& o
                     "newmtl ground\nKd 0.5 0.6 0.3\nmap_Kd ground.jpg\n\n"
                     "newmtl leaves\nKd 0.2 0.4 0.1\nmap_Kd leaves.png\n\n"
                     "newmtl bark\nKd 0.3 0.2 0.15\nmap_Kd bark.png\n");
+  // The horizon: a cylinder of 2 km radius around the centre, 460 m of wall
+  // (from 60 m below to 400 m above the centre's ground level); its hills
+  // stand for the ridges several kilometres away.
+  const double ground0 = demo_ground_height_m(0, 0, o.seed);
+  write_panorama(dir + "/panorama.jpg", std::max(64, o.panorama_width_px), 2000, -60, 400, o.seed);
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "{\n  \"panorama\": \"panorama.jpg\",\n  \"centre_m\": [0, %.3f, 0],\n  \"radius_m\": 2000,\n"
+                "  \"bottom_m\": -60,\n  \"top_m\": 400,\n  \"heading_deg\": 0\n}\n",
+                ground0);
+  write_file_atomic(dir + "/scene.skydome.json", buf);
+  write_file_atomic(dir + "/scene.georef.json",
+                    "{\n  \"origin\": {\"lat_deg\": 50.8153, \"lon_deg\": 8.8782, \"height_m\": 245.0},\n"
+                    "  \"axes\": {\"x\": \"east\", \"y\": \"up\", \"z\": \"south\"},\n"
+                    "  \"radar\": {\"lat_deg\": 50.8153, \"lon_deg\": 8.8782, \"height_m\": 245.0}\n}\n");
   write_file_atomic(dir + "/scene.obj", w.text);
   return {dir + "/scene.obj", w.triangles, G};
 }

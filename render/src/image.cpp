@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "beeview/atomic_file.h"
+#include "beeview/input_error.h"
 
 namespace beeview::render {
 
@@ -19,6 +20,13 @@ unsigned char to_byte(float c) {
   if (!(c > 0)) return 0;  // also NaN
   if (c >= 1) return 255;
   return static_cast<unsigned char>(std::lround(c * 255.0f));
+}
+
+void check_image_path(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
+  if (ext.empty() || !OIIO::ImageOutput::create(ext))
+    throw InputError(path, 0, "", "no image writer for this file name (use .png, .jpg, .tif, .exr, .ppm, ...)");
 }
 
 void write_image(const Image& image, const std::string& path) {

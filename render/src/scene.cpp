@@ -68,7 +68,7 @@ void SceneBuilder::add_mesh(std::vector<double> positions, std::vector<float> uv
   for (double p : positions)
     if (!std::isfinite(p)) throw std::invalid_argument("add_mesh: non-finite vertex coordinate");
   for (float t : uvs)
-    if (!std::isfinite(t)) throw std::invalid_argument("add_mesh: non-finite texture coordinate");
+    if (!(std::fabs(t) <= 1e6f)) throw std::invalid_argument("add_mesh: texture coordinate not finite or beyond +-1e6");
   for (std::uint32_t i : triangles)
     if (i >= nv) throw std::invalid_argument("add_mesh: triangle refers to vertex " + std::to_string(i) +
                                              " of " + std::to_string(nv));
@@ -298,11 +298,12 @@ Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
     throw InputError(path, 0, "", "cannot parse OBJ: " + msg);
   }
-  // tinyobjloader reports a missing or unreadable MTL file only as a warning.
+  // tinyobjloader reports a missing MTL file only as a warning: that is an
+  // error here. (A `usemtl` name the MTL does not define is not: such faces
+  // get the default material, as in the thesis system.)
   const std::string& warn = reader.Warning();
-  if (warn.find("not found") != std::string::npos || warn.find("Failed to load material") != std::string::npos) {
-    std::string msg = warn;
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+  if (const auto at = warn.find("Material file ["); at != std::string::npos) {
+    std::string msg = warn.substr(at, warn.find('\n', at) - at);
     throw InputError(path, 0, "mtllib", msg);
   }
   const auto& attrib = reader.GetAttrib();
@@ -340,8 +341,8 @@ Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
     if (!std::isfinite(attrib.vertices[i]))
       throw InputError(path, 0, "v", "vertex " + std::to_string(i / 3 + 1) + " has a non-finite coordinate");
   for (std::size_t i = 0; i < attrib.texcoords.size(); ++i)
-    if (!std::isfinite(attrib.texcoords[i]))
-      throw InputError(path, 0, "vt", "texture coordinate " + std::to_string(i / 2 + 1) + " is not finite");
+    if (!(std::fabs(attrib.texcoords[i]) <= 1e6))
+      throw InputError(path, 0, "vt", "texture coordinate " + std::to_string(i / 2 + 1) + " is not finite or beyond +-1e6");
 
   // One mesh (Embree geometry) per material, each with only the vertices and
   // texture coordinates its triangles use.

@@ -3,6 +3,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "beeview/input_error.h"
 
 namespace beeview::render {
@@ -91,6 +96,44 @@ Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) con
   const float of[3] = {static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())};
   const Eigen::Vector3d n = d.normalized();
   return colour_from(of, static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z()));
+}
+
+Skydome load_skydome(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north) {
+  using nlohmann::json;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open skydome file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  json doc;
+  try {
+    doc = json::parse(text.str());
+  } catch (const json::exception& e) {
+    throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
+  }
+  auto num = [&](const char* key) {
+    auto it = doc.find(key);
+    if (it == doc.end() || !it->is_number()) throw InputError(path, 0, key, "missing or not a number");
+    return it->get<double>();
+  };
+  auto str = [&](const char* key) {
+    auto it = doc.find(key);
+    if (it == doc.end() || !it->is_string()) throw InputError(path, 0, key, "missing or not a string");
+    return it->get<std::string>();
+  };
+  const auto c = doc.find("centre_m");
+  if (c == doc.end() || !c->is_array() || c->size() != 3 || !(*c)[0].is_number() || !(*c)[1].is_number() ||
+      !(*c)[2].is_number())
+    throw InputError(path, 0, "centre_m", "must be [x, y, z] in scene metres");
+  const Eigen::Vector3d centre((*c)[0].get<double>(), (*c)[1].get<double>(), (*c)[2].get<double>());
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  std::optional<Texture> sky_image;
+  if (doc.contains("sky_image")) sky_image = Texture::load((base / str("sky_image")).string());
+  try {
+    return Skydome(Texture::load((base / str("panorama")).string()), centre, num("radius_m"), num("bottom_m"),
+                   num("top_m"), num("heading_deg"), up, north, SkyColours{}, std::move(sky_image));
+  } catch (const InputError& e) {
+    throw InputError(path, 0, e.field(), e.reason());
+  }
 }
 
 }  // namespace beeview::render

@@ -4,6 +4,10 @@
 // Wavefront OBJ + MTL + textures. Deterministic for a given seed.
 //
 // Frame: x east, y up, z south (metres); the terrain is centred on the origin.
+// The demo world is georeferenced at the harmonic-radar site near Großseelheim
+// (Hesse): scene.georef.json puts the origin and the radar at 50.8153 N,
+// 8.8782 E. A procedural horizon panorama (hills, a village, a wind farm;
+// tileable in azimuth) goes on a cylindrical skydome (scene.skydome.json).
 #pragma once
 
 #include <string>
@@ -16,6 +20,7 @@ struct DemoSceneOptions {
   int texture_px = 4096;       // ground texture resolution (square)
   int trees = 300, bushes = 250;
   unsigned seed = 2017;
+  int panorama_width_px = 12000;  // height = width / 8
 };
 
 struct DemoSceneInfo {
@@ -28,8 +33,9 @@ struct DemoSceneInfo {
 // exactly at the grid vertices.
 double demo_ground_height_m(double x_m, double z_m, unsigned seed = 2017);
 
-// Writes scene.obj, scene.mtl and the textures into `dir` (created if needed;
-// files written atomically). Throws std::runtime_error / InputError.
+// Writes scene.obj, scene.mtl, the textures, panorama.jpg, scene.georef.json
+// and scene.skydome.json into `dir` (created if needed; files written
+// atomically). Throws std::runtime_error / InputError.
 DemoSceneInfo write_demo_scene(const std::string& dir, const DemoSceneOptions& options = {});
 
 }  // namespace beeview::render

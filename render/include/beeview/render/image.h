@@ -35,4 +35,8 @@ unsigned char to_byte(float c);
 // naming the path on failure; an empty image is an error.
 void write_image(const Image& image, const std::string& path);
 
+// Checks before any work that `path` has an extension OpenImageIO can write
+// (throws InputError(path, 0, "", ...) if not).
+void check_image_path(const std::string& path);
+
 }  // namespace beeview::render

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "beeview/render/texture.h"
 
@@ -58,5 +59,12 @@ class Skydome {
   SkyColours sky_;
   std::optional<Texture> sky_image_;
 };
+
+// Loads a skydome sidecar JSON: {"panorama": "file (relative to the JSON)",
+// "centre_m": [x, y, z], "radius_m": R, "bottom_m": b, "top_m": t,
+// "heading_deg": column-0 heading, "sky_image": "optional equirectangular
+// sky"}. up / north: scene vectors (from the georeference). Errors name the
+// file and field.
+Skydome load_skydome(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north);
 
 }  // namespace beeview::render

@@ -44,10 +44,10 @@ class Texture {
   // Colour at (u, v). Non-finite coordinates give black. Inline: this is the
   // renderer's innermost shading step.
   Rgb sample(float u, float v, TextureFilter filter, TextureWrap wrap) const {
-    if (!(std::fabs(u) < 1e6f) || !(std::fabs(v) < 1e6f)) return {0, 0, 0};  // also NaN
+    if (!std::isfinite(u) || !std::isfinite(v)) return {0, 0, 0};
     if (wrap == TextureWrap::Repeat) {
-      u -= fast_floor(u);
-      v -= fast_floor(v);
+      u -= std::fabs(u) < 1e6f ? static_cast<float>(fast_floor(u)) : std::floor(u);
+      v -= std::fabs(v) < 1e6f ? static_cast<float>(fast_floor(v)) : std::floor(v);
     } else {
       u = std::clamp(u, -1.0f, 2.0f);
       v = std::clamp(v, -1.0f, 2.0f);
