@@ -4,6 +4,11 @@ file(READ ${BEEVIEW_PLOT_EYE_SCRIPT} BEEVIEW_PLOT_EYE_TEXT)
 configure_file(plot_eye.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_EYE_SCRIPT})
 
+set(BEEVIEW_DEMO_TRACK ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
+file(READ ${BEEVIEW_DEMO_TRACK} BEEVIEW_DEMO_TRACK_TEXT)
+configure_file(demo_track.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_DEMO_TRACK})
+
 add_executable(beeview
   main.cpp
   cli_common.cpp
@@ -13,9 +18,11 @@ add_executable(beeview
   cmd_demo_scene.cpp
   cmd_render.cpp
   cmd_bench.cpp
+  cmd_flight.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp
   view_setup.cpp
   demo_cache.cpp
-  run_python.cpp
+  subprocess.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp)
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)

@@ -38,6 +38,7 @@ void add_eye_plot(CLI::App& eye);
 void add_demo_scene(CLI::App& app);
 void add_render(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_flight(CLI::App& app);
 
 // Parses "x,y,z" option values (three finite numbers); throws CLI::ValidationError.
 Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option);

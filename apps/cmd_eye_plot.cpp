@@ -6,7 +6,7 @@
 #include "beeview/atomic_file.h"
 #include "beeview/eyemodel/border.h"
 #include "cli_common.h"
-#include "run_python.h"
+#include "subprocess.h"
 
 namespace beeview::app {
 

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   beeview::app::add_demo_scene(app);
   beeview::app::add_render(app);
   beeview::app::add_bench(app);
+  beeview::app::add_flight(app);
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,10 @@
 // The beeview command line as a user runs it: files, exit codes, messages.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -269,4 +273,110 @@ TEST(Cli, RenderBadInputGivesClearErrorsAndNoOutput) {
   // A `usemtl` name the MTL does not define gets the default material (no error).
   write_text(dir.file("u.obj"), "v -1 -1 -1\nv 1 -1 -1\nv 0 1 -1\nusemtl undefined\nf 1 2 3\n");
   EXPECT_EQ(run_cli("render --scene u.obj --camera pinhole --position 0,0,0 -o u.png", dir.path()).exit_code, 0);
+}
+
+// ---------------------------------------------------------------- flight
+
+namespace {
+const char* kShortTrack = "time_s,x_m,y_m\n0,0,0\n1,3,4\n2,6,9\n3,8,15\n5,9,24\n6,12,27\n";
+std::string flight_args(const std::string& scene, const std::string& track, const std::string& out, int samples = 4) {
+  return "flight --scene '" + scene + "' --track '" + track + "' --fps 2 --samples " + std::to_string(samples) +
+         " --out '" + out + "'";
+}
+std::vector<std::string> frame_files(const std::string& dir) {
+  std::vector<std::string> names;
+  if (!std::filesystem::exists(dir)) return names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+}  // namespace
+
+TEST(Cli, FlightWritesFramesTiffMovieAndAReloadableSidecar) {
+  TempDir dir;
+  write_text(dir.file("track.csv"), kShortTrack);
+  const CliRun r = run_cli(flight_args(small_demo(shared_dir()), "track.csv", "out") + " --tiff out/flight.tif", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto frames = frame_files(dir.file("out/frames"));
+  ASSERT_EQ(frames.size(), 12u);  // 6 s x 2 fps
+  EXPECT_EQ(frames.front(), "frame_000000.png");
+  EXPECT_EQ(png_size(read_text(dir.file("out/frames/frame_000011.png"))), std::make_pair(452, 524));
+  const std::string mp4 = read_text(dir.file("out/flight.mp4"));
+  EXPECT_GT(mp4.size(), 1000u);
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp");  // an MP4 container
+  const std::string tif = read_text(dir.file("out/flight.tif"));
+  EXPECT_EQ(tif.substr(0, 2), "II");  // little-endian TIFF
+  EXPECT_GT(tif.size(), 12u * 1000);
+  const auto sidecar = nlohmann::json::parse(read_text(dir.file("out/flight.json")));
+  EXPECT_EQ(sidecar["frame_count"], 12);
+  EXPECT_EQ(sidecar["frames"].size(), 12u);
+  EXPECT_EQ(sidecar["frames"][3]["file"], "frames/frame_000003.png");
+  EXPECT_NEAR(sidecar["frames"][3]["time_s"].get<double>(), 1.5, 1e-12);
+  EXPECT_NEAR(sidecar["frames"][0]["lat_deg"].get<double>(), 50.8153, 1e-6);  // the demo world's radar site
+  EXPECT_EQ(sidecar["track_fnv1a64"].get<std::string>().size(), 16u);
+}
+
+// Acceptance: SIGKILL during a render, rerun: every frame exactly once and
+// byte-identical to an uninterrupted run; two shards make the same frames.
+TEST(Cli, FlightSurvivesSigkillAndShardsAddUpToTheSameFrames) {
+  TempDir dir;
+  write_text(dir.file("track.csv"), kShortTrack);
+  const std::string scene = small_demo(shared_dir());
+  ASSERT_EQ(run_cli(flight_args(scene, "track.csv", "ref") + " --no-movie", dir.path()).exit_code, 0);
+
+  // Start a render and kill it after a few frames.
+  const std::string cmd = "cd '" + dir.path() + "' && exec '" BEEVIEW_EXE "' " + flight_args(scene, "track.csv", "killed", 400) +
+                          " --no-movie 2> /dev/null";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 600 && frame_files(dir.file("killed/frames")).size() < 3; ++i) usleep(20000);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::size_t before = frame_files(dir.file("killed/frames")).size();
+  EXPECT_GE(before, 1u);
+  EXPECT_LT(before, 12u) << "the render finished before it could be killed";
+  // Rerun with the same settings as the reference: completes the frame set.
+  const CliRun again = run_cli(flight_args(scene, "track.csv", "killed", 400) + " --no-movie", dir.path());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  ASSERT_EQ(run_cli(flight_args(scene, "track.csv", "ref400", 400) + " --no-movie", dir.path()).exit_code, 0);
+  const auto killed = frame_files(dir.file("killed/frames")), ref = frame_files(dir.file("ref400/frames"));
+  ASSERT_EQ(killed, ref);  // no temporary files left, nothing missing
+  for (const auto& f : ref)
+    EXPECT_EQ(read_text(dir.file("killed/frames/" + f)), read_text(dir.file("ref400/frames/" + f))) << f;
+
+  // Shards 0/2 and 1/2 into one folder: the same frames as one run.
+  ASSERT_EQ(run_cli(flight_args(scene, "track.csv", "sharded") + " --no-movie --shard 0/2", dir.path()).exit_code, 0);
+  EXPECT_EQ(frame_files(dir.file("sharded/frames")).size(), 6u);
+  ASSERT_EQ(run_cli(flight_args(scene, "track.csv", "sharded") + " --no-movie --shard 1/2", dir.path()).exit_code, 0);
+  const auto sharded = frame_files(dir.file("sharded/frames")), one = frame_files(dir.file("ref/frames"));
+  ASSERT_EQ(sharded, one);
+  for (const auto& f : one) EXPECT_EQ(read_text(dir.file("sharded/frames/" + f)), read_text(dir.file("ref/frames/" + f))) << f;
+}
+
+TEST(Cli, FlightBadTracksNameTheLineAndWriteNothing) {
+  TempDir dir;
+  const std::string scene = small_demo(shared_dir());
+  const std::pair<const char*, const char*> cases[] = {
+      {"time_s,x_m,y_m\n0,0,0\n2,1,1\n1,2,2\n", "bad.csv:4: time_s"},
+      {"time_s,x_m,y_m\n0,0,0\n1,nan,1\n", "bad.csv:3: x_m"},
+      {"time_s,x_m,y_m,colour\n0,0,0,1\n", "bad.csv:1: colour"},
+      {"", "empty"},
+  };
+  for (const auto& [text, expect] : cases) {
+    write_text(dir.file("bad.csv"), text);
+    const CliRun r = run_cli(flight_args(scene, "bad.csv", "out"), dir.path());
+    EXPECT_EQ(r.exit_code, 2) << text;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out"))) << text;
+  }
+  write_text(dir.file("bad.csv"), "time_s,lat,lon\n0,50.8,8.8\n1,91,8.8\n");
+  const CliRun lla = run_cli(flight_args(scene, "bad.csv", "out") + " --track-format lla", dir.path());
+  EXPECT_EQ(lla.exit_code, 2);
+  EXPECT_NE(lla.err.find("bad.csv:3: lat"), std::string::npos) << lla.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }

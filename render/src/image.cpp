@@ -22,6 +22,48 @@ unsigned char to_byte(float c) {
   return static_cast<unsigned char>(std::lround(c * 255.0f));
 }
 
+Image read_image(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path, 0, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<unsigned char> px(static_cast<std::size_t>(spec.width) * spec.height * 3);
+  if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()))
+    throw InputError(path, 0, "", "cannot decode image: " + in->geterror());
+  Image img(spec.width, spec.height);
+  for (std::size_t i = 0; i < px.size(); ++i) img.data()[i] = px[i] / 255.0f;
+  return img;
+}
+
+std::pair<int, int> image_size(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    OIIO::geterror();  // clear
+    return {0, 0};
+  }
+  return {in->spec().width, in->spec().height};
+}
+
+void write_multipage_tiff(const std::vector<std::string>& paths, const std::string& path) {
+  if (paths.empty()) throw std::runtime_error(path + ": no pages to write");
+  write_via_temporary(path, [&](const std::string& tmp) {
+    auto out = OIIO::ImageOutput::create("tif");
+    if (!out || !out->supports("multiimage")) throw std::runtime_error(path + ": no multi-page TIFF writer");
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      auto in = OIIO::ImageInput::open(paths[i]);
+      if (!in) throw std::runtime_error(paths[i] + ": cannot read frame: " + OIIO::geterror());
+      OIIO::ImageSpec spec(in->spec().width, in->spec().height, 3, OIIO::TypeDesc::UINT8);
+      std::vector<unsigned char> px(static_cast<std::size_t>(spec.width) * spec.height * 3);
+      if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()))
+        throw std::runtime_error(paths[i] + ": cannot decode frame");
+      spec.attribute("compression", "zip");
+      const auto mode = i == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendSubimage;
+      if (!out->open(tmp, spec, mode) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()))
+        throw std::runtime_error(path + ": writing page " + std::to_string(i) + " failed: " + out->geterror());
+    }
+    if (!out->close()) throw std::runtime_error(path + ": writing failed: " + out->geterror());
+  });
+}
+
 void check_image_path(const std::string& path) {
   const auto dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace beeview::render {
@@ -34,6 +35,15 @@ unsigned char to_byte(float c);
 // .tif, .ppm, ...) through OpenImageIO, atomically. Throws std::runtime_error
 // naming the path on failure; an empty image is an error.
 void write_image(const Image& image, const std::string& path);
+
+// Reads an image file written by write_image (8-bit RGB); throws InputError.
+Image read_image(const std::string& path);
+// Width and height of an image file without decoding it; {0, 0} if it is not
+// a readable image (used to check that a frame on disk is complete).
+std::pair<int, int> image_size(const std::string& path);
+
+// Writes the images as the pages (subimages) of one multi-page TIFF, atomically.
+void write_multipage_tiff(const std::vector<std::string>& image_paths, const std::string& path);
 
 // Checks before any work that `path` has an extension OpenImageIO can write
 // (throws InputError(path, 0, "", ...) if not).

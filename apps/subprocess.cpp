@@ -1,4 +1,4 @@
-#include "run_python.h"
+#include "subprocess.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,12 +27,16 @@ void run_python_script(const std::string& script, const std::string& work_dir,
   const std::string script_path = work_dir + "/script.py";
   write_file_atomic(script_path, script);
   const std::string python = python_interpreter();
-  std::vector<std::string> argv_s = {python, script_path};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
+  std::vector<std::string> argv = {python, script_path};
+  argv.insert(argv.end(), args.begin(), args.end());
+  run_program(argv, "the plotting script (" + python + "; needs matplotlib: apt-get install python3-matplotlib)");
+}
 
+void run_program(const std::vector<std::string>& argv_s, const std::string& what) {
+  std::vector<std::string> copy = argv_s;
+  std::vector<char*> argv;
+  for (auto& s : copy) argv.push_back(s.data());
+  argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("cannot fork: ") + std::strerror(errno));
   if (pid == 0) {
@@ -43,12 +47,8 @@ void run_python_script(const std::string& script, const std::string& work_dir,
   while (::waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    throw std::runtime_error("cannot run '" + python +
-                             "' (set BEEVIEW_PYTHON to a Python 3 with matplotlib)");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("the plotting script failed (" + python +
-                             "; needs matplotlib: apt-get install python3-matplotlib)");
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) throw std::runtime_error("cannot run '" + argv_s[0] + "' for " + what);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error(what + " failed");
 }
 
 TemporaryDirectory::TemporaryDirectory() {

@@ -1,4 +1,5 @@
-// Running a Python helper script (matplotlib plots) with Debian's interpreter.
+// Running helper programs: Python scripts (matplotlib plots) with Debian's
+// interpreter, and tools such as ffmpeg.
 #pragma once
 
 #include <string>
@@ -13,6 +14,10 @@ std::string python_interpreter();
 // std::runtime_error if it cannot start or exits non-zero.
 void run_python_script(const std::string& script, const std::string& work_dir,
                        const std::vector<std::string>& args);
+
+// Runs argv[0] (searched on PATH) with the arguments; throws
+// std::runtime_error naming the program if it cannot start or exits non-zero.
+void run_program(const std::vector<std::string>& argv, const std::string& what);
 
 // A fresh private temporary folder; removed by the destructor.
 class TemporaryDirectory {
