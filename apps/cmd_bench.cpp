@@ -64,7 +64,7 @@ void add_bench(CLI::App& app) {
     const auto mem_loaded = memory_mib();
     const render::Sampler sampler = make_sampler(o->view);
     const render::CompoundEye eye = make_eye(o->view);
-    render::Pose pose = make_pose(o->view, *scene.scene);
+    render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get());
     render::Renderer renderer(*scene.scene);
     renderer.set_skydome(scene.skydome.get());
     const std::size_t rays_per_view = eye.size() * static_cast<std::size_t>(sampler.sample_count());

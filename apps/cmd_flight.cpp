@@ -76,7 +76,7 @@ void add_flight(CLI::App& app) {
   struct Opts {
     ViewOptions view;
     std::string track, format = "radar", out = "flight", movie, tiff, shard = "0/1";
-    double fps = 10, height_above_ground_m = 2;
+    double fps = 10;
     int ommatidium_px = 4;
     bool no_movie = false;
   };
@@ -91,9 +91,6 @@ void add_flight(CLI::App& app) {
       ->check(CLI::IsMember({"radar", "lla", "utm", "scene"}))
       ->capture_default_str();
   cmd->add_option("--fps", o->fps, "frames per second of track time")->capture_default_str();
-  cmd->add_option("--flight-height", o->height_above_ground_m,
-                  "camera height above the ground (m) for tracks without heights")
-      ->capture_default_str();
   cmd->add_option("--ommatidium-px", o->ommatidium_px, "pixels per ommatidium")->capture_default_str();
   cmd->add_option("--out", o->out, "output folder (frames/, flight.json, flight.mp4)")->capture_default_str();
   cmd->add_option("--movie", o->movie, "MP4 file (default: <out>/flight.mp4; needs the ffmpeg program)");
@@ -104,8 +101,8 @@ void add_flight(CLI::App& app) {
     int shard_i = 0, shard_n = 1;
     if (std::sscanf(o->shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 || shard_i < 0 || shard_i >= shard_n)
       throw CLI::ValidationError("--shard", "must be i/n with 0 <= i < n");
-    if (!std::isfinite(o->height_above_ground_m) || o->height_above_ground_m < 0)
-      throw CLI::ValidationError("--flight-height", "must be a finite number of metres >= 0");
+    // Tracks without heights fly --height-above-ground metres above the ground (default 2 m).
+    const double flight_height_m = o->view.height_above_ground_m >= 0 ? o->view.height_above_ground_m : 2.0;
     if (o->ommatidium_px < 1 || o->ommatidium_px > 64) throw CLI::ValidationError("--ommatidium-px", "must be in [1, 64]");
 
     // The track first: bad input is reported before the (slow) scene load.
@@ -140,7 +137,7 @@ void add_flight(CLI::App& app) {
         const Eigen::Vector3d above = pos - pos.dot(up) * up + (scene.scene->bounds_max().dot(up) + 10) * up;
         const auto d = scene.scene->distance(above, -up);
         if (d) last_ground = above.dot(up) - *d;
-        pos = pos - pos.dot(up) * up + (last_ground + o->height_above_ground_m) * up;
+        pos = pos - pos.dot(up) * up + (last_ground + flight_height_m) * up;
       }
       p.scene_m = pos;
       render::Pose pose;
@@ -181,7 +178,7 @@ void add_flight(CLI::App& app) {
         {"scene", scene.path},
         {"fps", o->fps},
         {"frame_count", points.size()},
-        {"flight_height_m", o->height_above_ground_m},
+        {"height_above_ground_m", flight_height_m},
         {"samples", sampler.sample_count()},
         {"sampler", o->view.sampler},
         {"ommatidia", eye.size()},

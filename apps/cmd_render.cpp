@@ -76,7 +76,7 @@ void add_render(CLI::App& app) {
     const LoadedScene scene = load_scene(o->view);
     std::cerr << "beeview: loaded " << scene.path << " (" << scene.scene->triangle_count() << " triangles, "
               << scene.load_s << " s)\n";
-    const render::Pose pose = make_pose(o->view, *scene.scene);
+    const render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get());
     render::Renderer renderer(*scene.scene);
     renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});
     renderer.set_skydome(scene.skydome.get());

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/input_error.h"
@@ -26,6 +27,14 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
       ->check(CLI::ExistingFile);
   add_eye_options(cmd, o.eye, true);
   cmd->add_option("--position", o.position, "camera position x,y,z (scene metres)")->delimiter(',')->expected(3);
+  cmd->add_option("--at-lla", o.at_lla, "camera at lat,lon,h (degrees, ellipsoidal metres; georeferenced scenes)")
+      ->delimiter(',')
+      ->expected(3);
+  cmd->add_option("--at-utm", o.at_utm, "camera at ZONE,EASTING,NORTHING,H (e.g. 32n,491419,5629293,250)");
+  cmd->add_option("--at-radar", o.at_radar, "camera at x,y[,h]: metres east, north (and up) of the radar")
+      ->delimiter(',')
+      ->expected(2, 3);
+  cmd->add_option("--heading", o.heading_deg, "view heading, degrees clockwise from north (georeferenced scenes)");
   cmd->add_option("--height-above-ground", o.height_above_ground_m,
                   "put the camera this many metres above the ground below it (default 5 without --position)")
       ->check([](const std::string& v) {
@@ -108,12 +117,40 @@ render::Sampler make_sampler(const ViewOptions& o) {
   return render::Sampler(render::parse_sampler_kind(o.sampler), o.samples);
 }
 
-render::Pose make_pose(const ViewOptions& o, const render::Scene& scene) {
+render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const geo::GeoReference* georef) {
   render::Pose pose;
   Eigen::Vector3d p;
   double hag = o.height_above_ground_m;
+  const int given = !o.position.empty() + !o.at_lla.empty() + !o.at_utm.empty() + !o.at_radar.empty();
+  if (given > 1) throw CLI::ValidationError("--position", "give one of --position, --at-lla, --at-utm, --at-radar");
+  auto need_georef = [&](const char* option) {
+    if (!georef) throw CLI::ValidationError(option, "needs a georeferenced scene (<scene>.georef.json)");
+    return georef;
+  };
   if (!o.position.empty()) {
     p = vec3(o.position, "--position");
+  } else if (!o.at_lla.empty()) {
+    const Eigen::Vector3d v = vec3(o.at_lla, "--at-lla");
+    p = need_georef("--at-lla")->scene_from_lla({v.x(), v.y(), v.z()});
+  } else if (!o.at_utm.empty()) {
+    std::vector<std::string> parts;
+    std::stringstream ss(o.at_utm);
+    for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+    if (parts.size() != 4) throw CLI::ValidationError("--at-utm", "expects ZONE,EASTING,NORTHING,H");
+    geo::UtmPosition u{};
+    geo::parse_utm_zone(parts[0], u.zone, u.north);
+    double h = 0;
+    try {
+      u.easting_m = std::stod(parts[1]), u.northing_m = std::stod(parts[2]), h = std::stod(parts[3]);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError("--at-utm", "easting, northing and height must be numbers");
+    }
+    p = need_georef("--at-utm")->scene_from_lla(geo::lla_from_utm(u, h));
+  } else if (!o.at_radar.empty()) {
+    for (double v : o.at_radar)
+      if (!std::isfinite(v)) throw CLI::ValidationError("--at-radar", "must be finite numbers");
+    p = need_georef("--at-radar")->scene_from_radar(o.at_radar[0], o.at_radar[1], o.at_radar.size() > 2 ? o.at_radar[2] : 0);
+    if (o.at_radar.size() == 2 && hag < 0) hag = 5.0;  // no height given: above the ground
   } else {
     const Eigen::Vector3d c = (scene.bounds_min() + scene.bounds_max()) / 2;
     p = {o.scene.empty() ? 0.0 : c.x(), c.y(), o.scene.empty() ? 0.0 : c.z()};
@@ -133,6 +170,8 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene) {
     pose.look_at(vec3(o.look_at, "--look-at"), vec3(o.up, "--up"));
   else if (!o.direction.empty())
     pose.set_direction(vec3(o.direction, "--direction"), vec3(o.up, "--up"));
+  else if (!std::isnan(o.heading_deg))
+    pose.set_direction(need_georef("--heading")->direction_from_heading(o.heading_deg), georef->up());
   else
     pose.set_direction(Eigen::Vector3d(0, 0, -1), vec3(o.up, "--up"));
   pose.yaw(o.yaw_deg);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct ViewOptions {
   int samples = 462;
   std::string sampler = "disk";
   double acceptance_deg = 0;  // 0: the species' value
+  std::vector<double> at_lla, at_radar;  // georeferenced positions (need <scene>.georef.json)
+  std::string at_utm;                     // "ZONE,EASTING,NORTHING[,H]"
+  double heading_deg = std::nan("");      // view heading, degrees clockwise from north
   std::string skydome;        // skydome JSON; empty: <scene>.skydome.json if present
   bool no_skydome = false;
 };
@@ -51,6 +55,6 @@ render::Sampler make_sampler(const ViewOptions& o);
 // --height-above-ground (default 5 m when no --position is given) measured
 // with a downward ray. Direction: --look-at, else --direction, else -z; then
 // --yaw, --pitch, --roll about the camera's own axes.
-render::Pose make_pose(const ViewOptions& o, const render::Scene& scene);
+render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const geo::GeoReference* georef);
 
 }  // namespace beeview::app

@@ -14,3 +14,9 @@ done
 # The demo terrain (the default of `beeview render`): bee view and panorama from 5 m.
 $B render -o docs/demo_bee_view.png --force
 $B render --camera panoramic --width 1200 -o docs/demo_panorama.png
+# Five frames of the demo flight (0, 30, 50, 70 and 100 s).
+T=$(mktemp -d)
+$B flight --samples 132 --fps 1 --out "$T" --no-movie
+oiiotool "$T"/frames/frame_000000.png "$T"/frames/frame_000030.png "$T"/frames/frame_000050.png \
+  "$T"/frames/frame_000070.png "$T"/frames/frame_000100.png --mosaic 5x1 -o docs/demo_flight_frames.png
+rm -rf "$T"

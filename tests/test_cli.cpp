@@ -380,3 +380,23 @@ TEST(Cli, FlightBadTracksNameTheLineAndWriteNothing) {
   EXPECT_NE(lla.err.find("bad.csv:3: lat"), std::string::npos) << lla.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }
+
+TEST(Cli, GeoreferencedPositionsAndHeadings) {
+  TempDir dir;
+  const std::string scene = "render --scene '" + small_demo(shared_dir()) + "' --camera pinhole --width 8 --height 8 ";
+  // The demo world's origin and radar are at 50.8153 N, 8.8782 E, 245 m; x east, y up, z south.
+  CliRun r = run_cli(scene + "--at-radar 100,50,3 --heading 90 -o a.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("camera at 100,"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(",-50)"), std::string::npos) << r.err;
+  r = run_cli(scene + "--at-lla 50.8153,8.8782,255 -o b.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(",10,"), std::string::npos) << r.err;  // 10 m above the origin
+  r = run_cli(scene + "--at-utm 32n,491419.457,5629292.946,250 -o c.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_cli(scene + "--at-utm 99q,1,2,3 -o d.png", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("d.png")));
+  r = run_cli(scene + "--at-radar 1,2 --position 0,0,0 -o e.png", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+}
