@@ -23,7 +23,7 @@ std::string demo_scene_dir(long triangles) {
   } else {
     base = (fs::temp_directory_path() / "beeview-cache").string();
   }
-  return base + "/demo-scene-v2-" + std::to_string(triangles);
+  return base + "/demo-scene-v3-" + std::to_string(triangles);
 }
 
 std::string ensure_demo_scene(long triangles) {

@@ -225,7 +225,7 @@ TEST(Cli, RenderWithoutArgumentsUsesTheCachedDemoScene) {
   const std::string cmd = "cd '" + dir.path() + "' && " + env + "'" BEEVIEW_EXE "' render --demo-triangles 20000 2> err.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir.file("err.txt"));
   EXPECT_EQ(png_size(read_text(dir.file("bee-view.png"))), std::make_pair(452, 524));
-  EXPECT_TRUE(std::filesystem::exists(dir.file("cache/demo-scene-v2-20000/scene.obj")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("cache/demo-scene-v3-20000/scene.obj")));
   EXPECT_NE(read_text(dir.file("err.txt")).find("generating the demo scene"), std::string::npos);
   // Second run: the scene is reused, and the existing default output is kept.
   EXPECT_NE(std::system(cmd.c_str()), 0);

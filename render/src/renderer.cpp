@@ -132,11 +132,20 @@ struct EyeAccumulator {
   // Misses see the skydome: its colour is added here, weighted; their weights
   // still land in `miss`, which colour() then multiplies by black.
   void add_skydome(const Packet& p, const float* w, const Miss& sky) {
-    for (int l = 0; l < 16; ++l)
-      if (p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID && w[l] > 0) {
-        const Rgb c = sky.colour(p.rh.ray.dir_x[l], p.rh.ray.dir_y[l], p.rh.ray.dir_z[l]);
-        other_r += w[l] * c.r, other_g += w[l] * c.g, other_b += w[l] * c.b;
-      }
+    alignas(64) float mw[16], su[16], sv[16], sw[16];
+    bool any = false;
+    for (int l = 0; l < 16; ++l) {
+      mw[l] = p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID ? w[l] : 0.0f;
+      any |= mw[l] > 0;
+    }
+    if (!any) return;
+    double cr = 0, cg = 0, cb = 0;
+    sky.skydome->prepare16(sky.o_rel, p.rh.ray.dir_x, p.rh.ray.dir_y, p.rh.ray.dir_z, mw, su, sv, sw, cr, cg, cb);
+    other_r += cr, other_g += cg, other_b += cb;
+    bool wall = false;
+    for (int l = 0; l < 16; ++l) wall |= sw[l] > 0;
+    if (wall)
+      sky.skydome->panorama().accumulate16(su, sv, sw, TextureFilter::Bilinear, TextureWrap::Repeat, r, g, b);
   }
 
   Rgb colour(const Rgb& background) const {

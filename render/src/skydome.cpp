@@ -14,6 +14,19 @@ namespace beeview::render {
 namespace {
 constexpr float kTwoPi = 6.28318530717958647692f;
 inline float dot3(const float* a, float x, float y, float z) { return a[0] * x + a[1] * y + a[2] * z; }
+
+// atan2 to ~1e-5 rad (0.0006 degrees: 1/50 of a pixel of a 12000-pixel
+// panorama), without a libm call.
+inline float fast_atan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float mx = std::fmax(ax, ay), mn = std::fmin(ax, ay);
+  if (mx == 0) return 0;
+  const float a = mn / mx, s = a * a;
+  float r = ((-0.0464964749f * s + 0.15931422f) * s - 0.327622764f) * s * a + a;
+  if (ay > ax) r = 1.57079632679f - r;
+  if (x < 0) r = 3.14159265359f - r;
+  return y < 0 ? -r : r;
+}
 }  // namespace
 
 Skydome::Skydome(Texture panorama, const Eigen::Vector3d& centre, double radius, double bottom, double top,
@@ -80,7 +93,7 @@ Rgb Skydome::colour_from(const float o[3], float dx, float dy, float dz) const {
   if (h > static_cast<float>(top_)) return sky(du, dn, de);
   if (h < static_cast<float>(bottom_)) return sky_.ground;
   const float pn = on + t * dn, pe = oe + t * de;
-  const float heading = std::atan2(pe, pn) * (360.0f / kTwoPi);
+  const float heading = fast_atan2(pe, pn) * (360.0f / kTwoPi);
   const float u = (heading - static_cast<float>(heading0_)) * (1.0f / 360.0f);
   // Rows: top (v = 1) to bottom (v = 0); keep v half a texel inside so the
   // repeat mode only wraps horizontally (the panorama's seam).
@@ -88,6 +101,31 @@ Rgb Skydome::colour_from(const float o[3], float dx, float dy, float dz) const {
   float v = (h - static_cast<float>(bottom_)) / static_cast<float>(top_ - bottom_);
   v = std::fmin(std::fmax(v, 0.5f / H), 1.0f - 0.5f / H);
   return panorama_.sample(u, v, TextureFilter::Bilinear, TextureWrap::Repeat);
+}
+
+void Skydome::prepare16(const float o[3], const float* dx, const float* dy, const float* dz, const float* w, float* u,
+                        float* v, float* w_wall, double& r, double& g, double& b) const {
+  const float ou = dot3(up_, o[0], o[1], o[2]), on = dot3(north_, o[0], o[1], o[2]), oe = dot3(east_, o[0], o[1], o[2]);
+  const float c = on * on + oe * oe - static_cast<float>(radius_ * radius_);
+  const float H = static_cast<float>(panorama_.height());
+  const float top = static_cast<float>(top_), bottom = static_cast<float>(bottom_);
+  for (int l = 0; l < 16; ++l) {
+    u[l] = v[l] = w_wall[l] = 0.0f;
+    if (!(w[l] > 0)) continue;
+    const float du = dot3(up_, dx[l], dy[l], dz[l]), dn = dot3(north_, dx[l], dy[l], dz[l]),
+                de = dot3(east_, dx[l], dy[l], dz[l]);
+    const float a = dn * dn + de * de, bb = on * dn + oe * de, disc = bb * bb - a * c;
+    const float t = (a > 1e-12f * (a + du * du) && disc >= 0) ? (-bb + std::sqrt(disc)) / a : -1.0f;
+    const float h = ou + t * du;
+    if (t > 0 && h <= top && h >= bottom) {  // the wall: shaded by the packet kernel
+      u[l] = (fast_atan2(oe + t * de, on + t * dn) * (360.0f / kTwoPi) - static_cast<float>(heading0_)) * (1.0f / 360.0f);
+      v[l] = std::fmin(std::fmax((h - bottom) / (top - bottom), 0.5f / H), 1.0f - 0.5f / H);
+      w_wall[l] = w[l];
+      continue;
+    }
+    const Rgb col = (t > 0 ? h > top : du > 0) ? sky(du, dn, de) : sky_.ground;
+    r += w[l] * col.r, g += w[l] * col.g, b += w[l] * col.b;
+  }
 }
 
 Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) const {

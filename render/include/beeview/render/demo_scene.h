@@ -20,7 +20,7 @@ struct DemoSceneOptions {
   int texture_px = 4096;       // ground texture resolution (square)
   int trees = 300, bushes = 250;
   unsigned seed = 2017;
-  int panorama_width_px = 12000;  // height = width / 8
+  int panorama_width_px = 4800;  // height = width / 8 (0.075 deg per pixel, 4x finer than 462 samples)
 };
 
 struct DemoSceneInfo {

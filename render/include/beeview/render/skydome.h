@@ -43,6 +43,13 @@ class Skydome {
   // axes) and a direction; same result as colour().
   Rgb colour_from(const float o_rel[3], float dx, float dy, float dz) const;
 
+  // Packet form for the eye renderer: for the 16 lanes with w > 0 (rays that
+  // missed the scene), sky and ground colours are added to r, g, b (weighted);
+  // lanes that see the panorama wall get their texture coordinates (u, v) and
+  // weight in w_wall, for panorama().accumulate16 (others get w_wall = 0).
+  void prepare16(const float o_rel[3], const float* dx, const float* dy, const float* dz, const float* w, float* u,
+                 float* v, float* w_wall, double& r, double& g, double& b) const;
+
   const Eigen::Vector3d& centre() const { return centre_; }
   double radius_m() const { return radius_; }
   double bottom_m() const { return bottom_; }
