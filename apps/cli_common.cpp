@@ -56,6 +56,15 @@ Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {
   return {v[0], v[1], v[2]};
 }
 
+eye::Eye generate(const EyeOptions& o, const eye::Species& species) {
+  try {
+    return eye::generate_eye(species, border_method(o), routine_options(o));
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw InputError(o.species_file.empty() ? "<built-in honeybee>" : o.species_file, e.line(), e.field(), e.reason());
+  }
+}
+
 std::string zone_summary(const eye::Eye& eye) {
   const auto n = eye.count_per_zone();
   return "zone 1: " + std::to_string(n[0]) + ", zone 2: " + std::to_string(n[1]) +

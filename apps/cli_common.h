@@ -27,6 +27,8 @@ void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile);
 eye::Species load_species(const EyeOptions& o);
 eye::BorderMethod border_method(const EyeOptions& o);
 eye::ZoneRoutineOptions routine_options(const EyeOptions& o);
+// Runs the zone routine for the options; errors name the species file.
+eye::Eye generate(const EyeOptions& o, const eye::Species& species);
 
 // "zone 1: 2493, zone 2: 2338, ..." for messages.
 std::string zone_summary(const eye::Eye& eye);

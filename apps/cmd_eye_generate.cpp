@@ -34,7 +34,7 @@ void add_eye_generate(CLI::App& eye_cmd) {
     }
     const eye::Species species = load_species(o->eye);
     const eye::Eye result =
-        eye::generate_eye(species, border_method(o->eye), routine_options(o->eye));
+        generate(o->eye, species);
     write_file_atomic(out, eye::format_ommatidia_csv(result.ommatidia));
     std::cerr << "beeview: wrote " << result.ommatidia.size() << " ommatidia (" << zone_summary(result)
               << ") of " << species.name << ", " << o->eye.profile << " profile, " << o->eye.border

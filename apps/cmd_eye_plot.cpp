@@ -25,7 +25,7 @@ void add_eye_plot(CLI::App& eye_cmd) {
   cmd->callback([o]() {
     const eye::Species s = load_species(o->eye);
     const auto method = border_method(o->eye);
-    const eye::Eye result = eye::generate_eye(s, method, routine_options(o->eye));
+    const eye::Eye result = generate(o->eye, s);
 
     TemporaryDirectory dir;
     char buf[160];

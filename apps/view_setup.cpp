@@ -101,7 +101,7 @@ render::CompoundEye make_eye(const ViewOptions& o) {
   if (!o.eye_csv.empty()) {
     dirs = eye::load_ommatidia_csv(o.eye_csv);
   } else {
-    for (const auto& om : eye::generate_eye(species, border_method(o.eye), routine_options(o.eye)).ommatidia)
+    for (const auto& om : generate(o.eye, species).ommatidia)
       dirs.push_back({om.azimuth_deg, om.elevation_deg});
   }
   render::CompoundEye eye(dirs, acceptance);

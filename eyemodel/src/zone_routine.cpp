@@ -160,6 +160,14 @@ Eye generate_eye(const Species& species, const BorderFunction& lateral,
   const double d2r = opt.truncated_deg_to_rad ? kTruncatedDegToRad : kDegToRad;
   const std::vector<double> rows = row_elevations_deg(g);
 
+  // Refuse absurd constants before generating: every row holds at most
+  // 360 / (smallest angle) points per zone (an upper bound; 4x the bee's count).
+  const double smallest = std::min({g.h_min_deg, g.h_mid_deg, g.h_max_deg});
+  if (static_cast<double>(rows.size()) * 4 * (360.0 / smallest) > 10.0 * static_cast<double>(opt.max_ommatidia))
+    throw InputError("", 0, "interommatidial_deg",
+                     "constants this small would give far more than " + std::to_string(opt.max_ommatidia) +
+                         " ommatidia; angles this small are not supported");
+
   Eye eye;
   std::vector<Ommatidium> all;
   std::size_t total = 0;
