@@ -11,6 +11,7 @@
 #include "beeview/input_error.h"
 #include "beeview/render/renderer.h"
 #include "test_util.h"
+#include "texture_builder.h"
 
 using namespace beeview::render;
 
@@ -25,18 +26,7 @@ Rgb smooth(double u, double v) {
 }
 
 // Texture sampled from `smooth` at texel centres (v = 0 at the bottom row).
-Texture smooth_texture(int n) {
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(n) * n * 3);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const Rgb c = smooth((i + 0.5) / n, 1 - (j + 0.5) / n);
-      std::uint8_t* p = &rgb[(static_cast<std::size_t>(j) * n + i) * 3];
-      p[0] = static_cast<std::uint8_t>(std::lround(c.r * 255));
-      p[1] = static_cast<std::uint8_t>(std::lround(c.g * 255));
-      p[2] = static_cast<std::uint8_t>(std::lround(c.b * 255));
-    }
-  return Texture(n, n, std::move(rgb));
-}
+Texture smooth_texture(int n) { return beeview::test::texture_from(n, n, smooth); }
 
 // The plane z = z0 over [-h, h]², uv = ((x + h)/2h, (y + h)/2h), shifted by `offset`.
 Scene plane_scene(double z0, double h, const Eigen::Vector3d& offset, TextureFilter filter, int texture_px = 512) {

@@ -6,6 +6,7 @@
 
 #include "beeview/input_error.h"
 #include "beeview/render/renderer.h"
+#include "texture_builder.h"
 
 using namespace beeview::render;
 
@@ -18,19 +19,9 @@ Rgb smooth(double u, double v) {  // periodic in u (the panorama is tileable)
           static_cast<float>(0.2 + 0.6 * v)};
 }
 
-// A W x H panorama sampled from f(u, v) at pixel centres (v = 1 at the top row).
 template <class F>
 Texture panorama(int w, int h, F f) {
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const Rgb c = f((i + 0.5) / w, 1 - (j + 0.5) / h);
-      std::uint8_t* p = &rgb[(static_cast<std::size_t>(j) * w + i) * 3];
-      p[0] = static_cast<std::uint8_t>(std::lround(c.r * 255));
-      p[1] = static_cast<std::uint8_t>(std::lround(c.g * 255));
-      p[2] = static_cast<std::uint8_t>(std::lround(c.b * 255));
-    }
-  return Texture(w, h, std::move(rgb));
+  return beeview::test::texture_from(w, h, f);
 }
 
 Scene empty_scene() { return std::move(SceneBuilder()).build(TextureFilter::Bilinear); }

@@ -1,5 +1,7 @@
 #include "beeview/input_error.h"
 
+#include <cmath>
+
 namespace beeview {
 namespace {
 
@@ -20,5 +22,20 @@ InputError::InputError(std::string file, int line, std::string field, const std:
       line_(line),
       field_(std::move(field)),
       reason_(message) {}
+
+double parse_number(const std::string& cell, const std::string& file, int line, const std::string& field) {
+  const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
+  const std::string v = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
+  if (v.empty()) throw InputError(file, line, field, "missing value");
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(x)) throw InputError(file, line, field, "not a finite number: '" + v + "'");
+  return x;
+}
 
 }  // namespace beeview

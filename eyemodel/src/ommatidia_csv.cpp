@@ -24,23 +24,12 @@ std::string format_ommatidia_csv(const std::vector<Ommatidium>& ommatidia) {
 }
 
 namespace {
-double parse_value(const std::string& cell, const std::string& label, int line, const char* field,
-                   double lo, double hi) {
-  std::size_t b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
-  const std::string v = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
-  if (v.empty()) throw InputError(label, line, field, "missing value");
-  double x = 0;
-  std::size_t used = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(x))
-    throw InputError(label, line, field, "not a finite number: '" + v + "'");
+double parse_value(const std::string& cell, const std::string& label, int line, const char* field, double lo,
+                   double hi) {
+  const double x = parse_number(cell, label, line, field);
   if (x < lo || x > hi) {
     std::ostringstream s;
-    s << "out of range [" << lo << ", " << hi << "]: " << v;
+    s << "out of range [" << lo << ", " << hi << "]: " << x;
     throw InputError(label, line, field, s.str());
   }
   return x;

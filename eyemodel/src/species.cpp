@@ -242,14 +242,7 @@ BorderTables parse_border_csv(const std::string& text, const std::string& label)
     for (int i = 0; i < 4; ++i) {
       present[i] = !cells[i].empty();
       if (!present[i]) continue;
-      std::size_t used = 0;
-      try {
-        v[i] = std::stod(cells[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != cells[i].size() || !std::isfinite(v[i]))
-        throw InputError(label, line_no, kColumns[i], "not a finite number: '" + cells[i] + "'");
+      v[i] = parse_number(cells[i], label, line_no, kColumns[i]);
     }
     for (int half = 0; half < 2; ++half) {
       const int i = 2 * half;

@@ -28,20 +28,6 @@ std::vector<std::string> split(const std::string& line) {
   return cells;
 }
 
-double number(const std::string& cell, const std::string& label, int line, const std::string& column) {
-  if (cell.empty()) throw InputError(label, line, column, "missing value");
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != cell.size() || !std::isfinite(v))
-    throw InputError(label, line, column, "not a finite number: '" + cell + "'");
-  return v;
-}
-
 }  // namespace
 
 std::string to_string(TrackFormat f) {
@@ -104,7 +90,7 @@ std::vector<TrackFix> parse_track_csv(const std::string& text, const std::string
     }
     if (cells.size() != col.size())
       throw InputError(label, n, "", "expected " + std::to_string(col.size()) + " values, got " + std::to_string(cells.size()));
-    auto get = [&](const std::string& c) { return number(cells[col.at(c)], label, n, c); };
+    auto get = [&](const std::string& c) { return parse_number(cells[col.at(c)], label, n, c); };
     TrackFix f{get("time_s"), Eigen::Vector3d::Zero(), false, n};
     try {
       switch (format) {

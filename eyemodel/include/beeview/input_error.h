@@ -31,4 +31,8 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
+// Parses one CSV cell as a finite number (surrounding blanks ignored). Throws
+// InputError(file, line, field, "missing value" / "not a finite number: '...'").
+double parse_number(const std::string& cell, const std::string& file, int line, const std::string& field);
+
 }  // namespace beeview
