@@ -400,3 +400,24 @@ TEST(Cli, GeoreferencedPositionsAndHeadings) {
   r = run_cli(scene + "--at-radar 1,2 --position 0,0,0 -o e.png", dir.path());
   EXPECT_EQ(r.exit_code, 2);
 }
+
+TEST(Cli, BenchRenderReportsViewTimeLimitRatioLoadAndMemory) {
+  TempDir dir;
+  const CliRun r = run_cli("bench render --scene '" + small_demo(shared_dir()) + "' --samples 16 --views 2 --json b.json",
+                           dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* line : {"rays per view", "view time", "renderer throughput", "limit (Embree only)", "ratio limit/view",
+                           "scene load", "memory"})
+    EXPECT_NE(out_of(dir.path()).find(line), std::string::npos) << line;
+  const auto j = nlohmann::json::parse(read_text(dir.file("b.json")));
+  EXPECT_EQ(j["rays_per_view"].get<std::size_t>(), 2u * 5464 * 16);
+  EXPECT_EQ(j["view_s"].size(), 2u);
+  EXPECT_EQ(j["limit_s"].size(), 2u);
+  const double view = j["view_s_median"], limit = j["limit_s_median"];
+  EXPECT_GT(view, 0.0);
+  EXPECT_GT(limit, 0.0);
+  EXPECT_NEAR(j["mrays_per_s"].get<double>(), 2.0 * 5464 * 16 / view / 1e6, 1e-6);
+  EXPECT_GT(j["ratio_median"].get<double>(), 0.0);
+  EXPECT_GT(j["peak_memory_mib"].get<double>(), j["memory_after_load_mib"].get<double>() * 0.5);
+  EXPECT_GT(j["scene_load_s"].get<double>(), 0.0);
+}
