@@ -15,6 +15,7 @@ add_executable(beeview
   cmd_eye_generate.cpp
   cmd_eye_border.cpp
   cmd_eye_plot.cpp
+  cmd_eye_export.cpp
   cmd_demo_scene.cpp
   cmd_render.cpp
   cmd_bench.cpp

@@ -37,6 +37,7 @@ std::string zone_summary(const eye::Eye& eye);
 void add_eye_generate(CLI::App& eye);
 void add_eye_border(CLI::App& eye);
 void add_eye_plot(CLI::App& eye);
+void add_eye_export(CLI::App& eye);
 void add_demo_scene(CLI::App& app);
 void add_render(CLI::App& app);
 void add_bench(CLI::App& app);

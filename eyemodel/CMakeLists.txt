@@ -14,6 +14,7 @@ add_library(beeview_eyemodel STATIC
   src/zone_routine.cpp
   src/ommatidia_csv.cpp
   src/atomic_file.cpp
+  src/eye_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/honeybee_json.cpp)
 target_include_directories(beeview_eyemodel PUBLIC include)
 target_link_libraries(beeview_eyemodel PRIVATE nlohmann_json::nlohmann_json)

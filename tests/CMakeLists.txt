@@ -11,7 +11,8 @@ add_executable(eyemodel_tests
   test_border.cpp
   test_species.cpp
   test_zone_routine.cpp
-  test_hard_cases.cpp)
+  test_hard_cases.cpp
+  test_eye_file.cpp)
 target_link_libraries(eyemodel_tests PRIVATE beeview_eyemodel GTest::gtest_main)
 target_compile_definitions(eyemodel_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(eyemodel_tests DISCOVERY_TIMEOUT 60)
