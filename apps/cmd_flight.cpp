@@ -39,13 +39,15 @@ std::string frame_name(std::size_t k) {
   return buf;
 }
 
-// Removes "<name>.tmp-<pid>" files left by processes that no longer run.
+// Removes "<name>.tmp-<host>-<pid>" files left by processes of this host that
+// no longer run (other hosts' files are theirs: they may be writing them).
 void remove_stale_temporaries(const fs::path& dir) {
+  const std::string mine = ".tmp-" + temporary_host_tag() + "-";
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();
-    const auto at = n.find(".tmp-");
+    const auto at = n.find(mine);
     if (at == std::string::npos) continue;
-    const long pid = std::atol(n.c_str() + at + 5);
+    const long pid = std::atol(n.c_str() + at + mine.size());
     if (pid > 0 && pid != static_cast<long>(::getpid()) && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
       fs::remove(e.path());
   }
@@ -98,8 +100,9 @@ void add_flight(CLI::App& app) {
   cmd->add_option("--tiff", o->tiff, "also write all frames as one multi-page TIFF");
   cmd->add_option("--shard", o->shard, "render only frames k with k % n == i (i/n)")->capture_default_str();
   cmd->callback([o]() {
-    int shard_i = 0, shard_n = 1;
-    if (std::sscanf(o->shard.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 || shard_i < 0 || shard_i >= shard_n)
+    int shard_i = 0, shard_n = 1, used = 0;
+    if (std::sscanf(o->shard.c_str(), "%d/%d%n", &shard_i, &shard_n, &used) != 2 ||
+        used != static_cast<int>(o->shard.size()) || shard_n < 1 || shard_i < 0 || shard_i >= shard_n)
       throw CLI::ValidationError("--shard", "must be i/n with 0 <= i < n");
     // Tracks without heights fly --height-above-ground metres above the ground (default 2 m).
     const double flight_height_m = o->view.height_above_ground_m >= 0 ? o->view.height_above_ground_m : 2.0;
@@ -130,11 +133,10 @@ void add_flight(CLI::App& app) {
     std::vector<geo::PathPoint> points;
     std::vector<render::Pose> poses;
     double last_ground = scene.scene->bounds_min().dot(up);
-    for (double t : times) {
-      geo::PathPoint p = path.at(t);
+    for (geo::PathPoint p : path.poses(times)) {
       Eigen::Vector3d pos = p.scene_m;
       if (!p.has_height) {
-        const Eigen::Vector3d above = pos - pos.dot(up) * up + (scene.scene->bounds_max().dot(up) + 10) * up;
+        const Eigen::Vector3d above = pos - pos.dot(up) * up + (highest_along(*scene.scene, up) + 10) * up;
         const auto d = scene.scene->distance(above, -up);
         if (d) last_ground = above.dot(up) - *d;
         pos = pos - pos.dot(up) * up + (last_ground + flight_height_m) * up;
@@ -152,6 +154,7 @@ void add_flight(CLI::App& app) {
     const fs::path out_dir(o->out), frames_dir = out_dir / "frames";
     fs::create_directories(frames_dir);
     remove_stale_temporaries(frames_dir);
+    remove_stale_temporaries(out_dir);
 
     // The sidecar: every setting, the track's checksum, every frame's pose.
     nlohmann::json frames = nlohmann::json::array();
@@ -185,7 +188,22 @@ void add_flight(CLI::App& app) {
         {"ommatidium_px", o->ommatidium_px},
         {"skydome", scene.skydome != nullptr},
         {"frames", frames}};
-    write_file_atomic((out_dir / "flight.json").string(), sidecar.dump(1) + "\n");
+    // Frames already in the folder must come from this very flight (same
+    // settings, track and poses): otherwise resuming would mix two movies.
+    const std::string sidecar_path = (out_dir / "flight.json").string();
+    if (fs::exists(sidecar_path)) {
+      std::ifstream in(sidecar_path);
+      nlohmann::json old;
+      try {
+        in >> old;
+      } catch (const std::exception&) {
+        old = nullptr;
+      }
+      if (old != sidecar)
+        throw InputError(sidecar_path, 0, "",
+                         "the output folder holds frames of a different flight or settings; use another --out or delete it");
+    }
+    write_file_atomic(sidecar_path, sidecar.dump(1) + "\n");
 
     render::Renderer renderer(*scene.scene);
     renderer.set_skydome(scene.skydome.get());
@@ -222,7 +240,8 @@ void add_flight(CLI::App& app) {
       std::snprintf(rate, sizeof rate, "%.9g", o->fps);
       write_via_temporary(movie, [&](const std::string& tmp) {
         run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i",
-                     (frames_dir / "frame_%06d.png").string(), "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf",
+                     (frames_dir / "frame_%06d.png").string(), "-frames:v", std::to_string(all.size()), "-c:v",
+                     "libx264", "-pix_fmt", "yuv420p", "-vf",
                      "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-f", "mp4", tmp},
                     "ffmpeg (apt-get install ffmpeg) encoding " + movie);
       });

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
@@ -117,6 +118,14 @@ render::Sampler make_sampler(const ViewOptions& o) {
   return render::Sampler(render::parse_sampler_kind(o.sampler), o.samples);
 }
 
+double highest_along(const render::Scene& scene, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d lo = scene.bounds_min(), hi = scene.bounds_max();
+  double top = -std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 8; ++c)
+    top = std::max(top, Eigen::Vector3d(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z()).dot(up));
+  return top;
+}
+
 render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const geo::GeoReference* georef) {
   render::Pose pose;
   Eigen::Vector3d p;
@@ -158,12 +167,14 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
   }
   if (hag >= 0) {
     if (!std::isfinite(hag)) throw CLI::ValidationError("--height-above-ground", "must be finite");
-    const Eigen::Vector3d above(p.x(), scene.bounds_max().y() + 10, p.z());
-    const auto d = scene.distance(above, Eigen::Vector3d(0, -1, 0));
+    // A ray down the scene's up axis (from the georeference; default +y).
+    const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+    const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
+    const auto d = scene.distance(above, -up);
     if (!d)
       throw InputError("", 0, "--height-above-ground",
                        "no ground below the camera position (give --position x,y,z for scenes without ground)");
-    p.y() = above.y() - *d + hag;
+    p = above - (*d - hag) * up;
   }
   pose.set_position(p);
   if (!o.look_at.empty())

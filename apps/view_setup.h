@@ -55,6 +55,9 @@ render::Sampler make_sampler(const ViewOptions& o);
 // --height-above-ground (default 5 m when no --position is given) measured
 // with a downward ray. Direction: --look-at, else --direction, else -z; then
 // --yaw, --pitch, --roll about the camera's own axes.
+// The highest point of the scene's bounding box along `up` (scene metres).
+double highest_along(const render::Scene& scene, const Eigen::Vector3d& up);
+
 render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const geo::GeoReference* georef);
 
 }  // namespace beeview::app

@@ -323,6 +323,12 @@ TEST(Cli, FlightSurvivesSigkillAndShardsAddUpToTheSameFrames) {
   write_text(dir.file("track.csv"), kShortTrack);
   const std::string scene = small_demo(shared_dir());
   ASSERT_EQ(run_cli(flight_args(scene, "track.csv", "ref") + " --no-movie", dir.path()).exit_code, 0);
+  // Another flight (other fps) into the same folder is refused: no mixed movies.
+  const CliRun mixed = run_cli("flight --scene '" + scene + "' --track track.csv --fps 1 --samples 4 --out ref --no-movie",
+                               dir.path());
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("different flight"), std::string::npos) << mixed.err;
+  EXPECT_EQ(frame_files(dir.file("ref/frames")).size(), 12u);
 
   // Start a render and kill it after a few frames.
   const std::string cmd = "cd '" + dir.path() + "' && exec '" BEEVIEW_EXE "' " + flight_args(scene, "track.csv", "killed", 400) +

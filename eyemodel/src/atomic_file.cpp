@@ -10,8 +10,18 @@
 
 namespace beeview {
 
+std::string temporary_host_tag() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0 || !host[0]) return "host";
+  std::string tag(host);
+  for (char& c : tag)
+    if (c == '-' || c == '/' || c == '.') c = '_';
+  return tag;
+}
+
 std::string temporary_path_for(const std::string& path) {
-  return path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  static const std::string tag = temporary_host_tag();
+  return path + ".tmp-" + tag + "-" + std::to_string(static_cast<long>(::getpid()));
 }
 
 namespace {

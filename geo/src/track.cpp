@@ -193,21 +193,33 @@ double FlightPath::raw_heading(double t, bool& defined) const {
   return deg < 0 ? deg + 360 : deg;
 }
 
-PathPoint FlightPath::at(double t) const {
-  bool defined = false;
-  double heading = raw_heading(t, defined);
-  // Standing still: the last defined heading before t, else the next one, else north.
-  for (double s = t - 0.1; !defined && s >= start_s() - 1e-9; s -= 0.1) heading = raw_heading(s, defined);
-  for (double s = t + 0.1; !defined && s <= end_s() + 1e-9; s += 0.1) heading = raw_heading(s, defined);
-  if (!defined) heading = 0;
+std::vector<PathPoint> FlightPath::poses(const std::vector<double>& times) const {
   const bool has_height = std::all_of(fixes_.begin(), fixes_.end(), [](const TrackFix& f) { return f.has_height; });
-  return {t, position(t), heading, has_height};
+  std::vector<PathPoint> out;
+  std::vector<char> defined(times.size(), 0);
+  double last = 0;
+  bool any = false;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    bool d = false;
+    const double h = raw_heading(times[k], d);
+    if (d) last = h, any = true;
+    defined[k] = d;
+    out.push_back({times[k], position(times[k]), d ? h : last, has_height});
+  }
+  // Frames before the first defined heading take that heading.
+  if (any) {
+    std::size_t first = 0;
+    while (!defined[first]) ++first;
+    for (std::size_t k = 0; k < first; ++k) out[k].heading_deg = out[first].heading_deg;
+  }
+  return out;
 }
 
 std::vector<double> FlightPath::frame_times(double fps) const {
   if (!std::isfinite(fps) || !(fps > 0) || fps > 1000) throw InputError("", 0, "fps", "must be in (0, 1000]");
-  const long n = std::max(1L, std::lround((end_s() - start_s()) * fps));
-  if (n > 10'000'000) throw InputError("", 0, "fps", "more than 10 million frames");
+  const double frames = (end_s() - start_s()) * fps;
+  if (!std::isfinite(frames) || frames > 1e7) throw InputError("", 0, "fps", "the track would give more than 10 million frames");
+  const long n = std::max(1L, std::lround(frames));
   std::vector<double> t(static_cast<std::size_t>(n));
   for (long k = 0; k < n; ++k) t[static_cast<std::size_t>(k)] = start_s() + k / fps;
   return t;

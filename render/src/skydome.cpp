@@ -69,7 +69,9 @@ Rgb Skydome::sky(float du, float dn, float de) const {
     float heading = std::atan2(de, dn) / kTwoPi * 360.0f;
     const float u = (heading - static_cast<float>(heading0_)) / 360.0f;
     const float elev = std::asin(std::fmin(1.0f, std::fmax(-1.0f, s)));
-    const float v = 0.5f + elev / 3.14159265f;  // zenith at the top row (v = 1)
+    const float H = static_cast<float>(sky_image_->height());
+    // Zenith at the top row (v = 1), kept half a texel inside: repeat wraps only horizontally.
+    const float v = std::fmin(std::fmax(0.5f + elev / 3.14159265f, 0.5f / H), 1.0f - 0.5f / H);
     return sky_image_->sample(u, v, TextureFilter::Bilinear, TextureWrap::Repeat);
   }
   const float t = std::fmax(0.0f, s);
@@ -90,7 +92,7 @@ Rgb Skydome::colour_from(const float o[3], float dx, float dy, float dz) const {
   const float t = (-b + std::sqrt(disc)) / a;  // the far (exit) intersection
   if (!(t > 0)) return du > 0 ? sky(du, dn, de) : sky_.ground;
   const float h = ou + t * du;
-  if (h > static_cast<float>(top_)) return sky(du, dn, de);
+  if (h > static_cast<float>(top_)) return du > 0 ? sky(du, dn, de) : sky_.ground;  // (a viewer above the wall)
   if (h < static_cast<float>(bottom_)) return sky_.ground;
   const float pn = on + t * dn, pe = oe + t * de;
   const float heading = fast_atan2(pe, pn) * (360.0f / kTwoPi);
@@ -123,7 +125,7 @@ void Skydome::prepare16(const float o[3], const float* dx, const float* dy, cons
       w_wall[l] = w[l];
       continue;
     }
-    const Rgb col = (t > 0 ? h > top : du > 0) ? sky(du, dn, de) : sky_.ground;
+    const Rgb col = (t > 0 ? (h > top && du > 0) : du > 0) ? sky(du, dn, de) : sky_.ground;
     r += w[l] * col.r, g += w[l] * col.g, b += w[l] * col.b;
   }
 }

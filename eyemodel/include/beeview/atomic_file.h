@@ -1,7 +1,7 @@
 // Atomic file output: the destination holds either its old content or the
 // complete new content, never a half-written file, even if the process is
 // killed mid-write. Data go to a temporary file in the same folder
-// ("<name>.tmp-<pid>"), are flushed to disk, and then renamed over the target.
+// ("<name>.tmp-<host>-<pid>"), are flushed to disk, and then renamed over the target.
 #pragma once
 
 #include <functional>
@@ -21,5 +21,7 @@ void write_via_temporary(const std::string& path,
 
 // The temporary name used for `path` by this process.
 std::string temporary_path_for(const std::string& path);
+// This host's name as used in temporary names (no '-' or '/').
+std::string temporary_host_tag();
 
 }  // namespace beeview

@@ -23,7 +23,7 @@
 namespace beeview::geo {
 
 enum class TrackFormat {
-  Radar,  // time_s, x_m, y_m [, h_m]: metres east / north of the radar (h: above ground)
+  Radar,  // time_s, x_m, y_m [, h_m]: metres east / north (/ up) of the radar
   Lla,    // time_s, lat, lon [, h]: degrees, ellipsoidal height in metres
   Utm,    // time_s, zone, easting_m, northing_m [, h]: zone like "32n"
   Scene,  // time_s, x_m, y_m, z_m: scene coordinates (metres)
@@ -64,10 +64,13 @@ class FlightPath {
   // Position and velocity (m/s) at time t (clamped to the track's span).
   Eigen::Vector3d position(double t) const;
   Eigen::Vector3d velocity(double t) const;
-  // The pose at time t; a standing or vertical flight keeps the last defined
-  // heading (north if there never was one).
-  PathPoint at(double t) const;
-  // Frame times: start + k / fps for k = 0 .. round(duration * fps) - 1 (at least one).
+  // The poses at increasing times: where the heading is undefined (standing
+  // still, vertical flight) the last defined heading is kept, and before the
+  // first defined one that one is used (north if there never is one).
+  std::vector<PathPoint> poses(const std::vector<double>& times) const;
+  PathPoint at(double t) const { return poses({t}).front(); }
+  // Frame times: start + k / fps for k = 0 .. round(duration * fps) - 1 (at
+  // least one). Throws InputError for more than 10 million frames.
   std::vector<double> frame_times(double fps) const;
 
  private:
