@@ -111,11 +111,7 @@ void add_flight(CLI::App& app) {
     // The track first: bad input is reported before the (slow) scene load.
     std::string track_text = kDemoTrackCsv, track_label = "<built-in demo flight>";
     if (!o->track.empty()) {
-      std::ifstream in(o->track, std::ios::binary);
-      if (!in) throw InputError(o->track, 0, "", "cannot open track file");
-      std::ostringstream s;
-      s << in.rdbuf();
-      track_text = s.str();
+      track_text = read_text_file(o->track);
       track_label = o->track;
     }
     const geo::TrackFormat format = geo::parse_track_format(o->format);

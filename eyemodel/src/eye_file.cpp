@@ -42,11 +42,7 @@ std::vector<EyeFileOmmatidium> parse_eye_file(const std::string& text, const std
 }
 
 std::vector<EyeFileOmmatidium> load_eye_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_eye_file(s.str(), path);
+  return parse_eye_file(read_text_file(path), path);
 }
 
 std::string format_eye_file(const std::vector<EyeFileOmmatidium>& ommatidia) {

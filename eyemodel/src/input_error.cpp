@@ -1,6 +1,8 @@
 #include "beeview/input_error.h"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace beeview {
 namespace {
@@ -22,6 +24,15 @@ InputError::InputError(std::string file, int line, std::string field, const std:
       line_(line),
       field_(std::move(field)),
       reason_(message) {}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open file for reading");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", "read error");
+  return s.str();
+}
 
 double parse_number(const std::string& cell, const std::string& file, int line, const std::string& field) {
   const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");

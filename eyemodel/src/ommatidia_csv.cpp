@@ -61,11 +61,7 @@ std::vector<Direction> parse_ommatidia_csv(const std::string& text, const std::s
 }
 
 std::vector<Direction> load_ommatidia_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_ommatidia_csv(s.str(), path);
+  return parse_ommatidia_csv(read_text_file(path), path);
 }
 
 }  // namespace beeview::eye

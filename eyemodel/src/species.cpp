@@ -85,14 +85,6 @@ int line_of_byte(const std::string& text, std::size_t byte) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(byte), '\n'));
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "", "read error");
-  return s.str();
-}
 
 }  // namespace
 
@@ -190,14 +182,14 @@ Species parse_species_json(const std::string& text, const std::string& label) {
   return s;
 }
 
-Species load_species_file(const std::string& path) { return parse_species_json(read_file(path), path); }
+Species load_species_file(const std::string& path) { return parse_species_json(read_text_file(path), path); }
 
 const Species& honeybee() {
   static const Species bee = parse_species_json(kHoneybeeJson, "<built-in honeybee>");
   return bee;
 }
 
-BorderTables load_border_csv(const std::string& path) { return parse_border_csv(read_file(path), path); }
+BorderTables load_border_csv(const std::string& path) { return parse_border_csv(read_text_file(path), path); }
 
 BorderTables parse_border_csv(const std::string& text, const std::string& label) {
   static const char* kColumns[4] = {"elevation_1_2", "azimuth_max_1_2", "elevation_3_4",

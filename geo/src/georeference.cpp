@@ -147,11 +147,7 @@ GeoReference GeoReference::parse_json(const std::string& text, const std::string
 }
 
 GeoReference GeoReference::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open georeference file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_json(s.str(), path);
+  return parse_json(read_text_file(path), path);
 }
 
 std::string GeoReference::to_json() const {

@@ -141,11 +141,7 @@ std::vector<TrackFix> parse_track_csv(const std::string& text, const std::string
 }
 
 std::vector<TrackFix> load_track_csv(const std::string& path, TrackFormat format, const GeoReference* georef) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open track file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_track_csv(s.str(), path, format, georef);
+  return parse_track_csv(read_text_file(path), path, format, georef);
 }
 
 FlightPath::FlightPath(std::vector<TrackFix> fixes, const Eigen::Vector3d& up, const Eigen::Vector3d& north,

@@ -140,13 +140,9 @@ Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) con
 
 Skydome load_skydome(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north) {
   using nlohmann::json;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open skydome file");
-  std::ostringstream text;
-  text << in.rdbuf();
   json doc;
   try {
-    doc = json::parse(text.str());
+    doc = json::parse(read_text_file(path));
   } catch (const json::exception& e) {
     throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
   }

@@ -31,6 +31,9 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
+// Reads a whole file; throws InputError(path, 0, "", "cannot open ...").
+std::string read_text_file(const std::string& path);
+
 // Parses one CSV cell as a finite number (surrounding blanks ignored). Throws
 // InputError(file, line, field, "missing value" / "not a finite number: '...'").
 double parse_number(const std::string& cell, const std::string& file, int line, const std::string& field);
