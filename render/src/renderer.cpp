@@ -291,12 +291,20 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
 
 Renderer::Rays Renderer::bee_rays(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const {
   Rays rays;
+  const std::size_t n = eye.size() * static_cast<std::size_t>(sampler.sample_count());
+  for (auto* v : {&rays.ox, &rays.oy, &rays.oz, &rays.dx, &rays.dy, &rays.dz}) v->reserve(n);
   const Eigen::Matrix3d r = pose.rotation();
   for (int e = 0; e < 2; ++e) {
     const auto& omm = eye.ommatidia(e);
     const Eigen::Vector3d o = pose.position() + r * eye.offset_m(e) - scene_.origin();
+    if (omm.empty()) continue;
+    // One offset table per eye, as render() uses; own tables only for ommatidia
+    // with their own acceptance angle.
+    const OffsetTable shared(sampler, omm[0].acceptance_deg, e == 0);
     for (const auto& om : omm) {
-      const OffsetTable t(sampler, om.acceptance_deg, e == 0);
+      std::unique_ptr<OffsetTable> own;
+      if (om.acceptance_deg != omm[0].acceptance_deg) own = std::make_unique<OffsetTable>(sampler, om.acceptance_deg, e == 0);
+      const OffsetTable& t = own ? *own : shared;
       const OmmatidiumFrame f = world_frame(om, r);
       for (int k = 0; k < sampler.sample_count(); ++k) {
         rays.ox.push_back(static_cast<float>(o.x()));
