@@ -4,6 +4,11 @@ file(READ ${BEEVIEW_PLOT_EYE_SCRIPT} BEEVIEW_PLOT_EYE_TEXT)
 configure_file(plot_eye.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_EYE_SCRIPT})
 
+set(BEEVIEW_PLOT_VALIDATE_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_validate.py)
+file(READ ${BEEVIEW_PLOT_VALIDATE_SCRIPT} BEEVIEW_PLOT_VALIDATE_TEXT)
+configure_file(plot_validate.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_validate.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_VALIDATE_SCRIPT})
+
 set(BEEVIEW_DEMO_TRACK ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
 file(READ ${BEEVIEW_DEMO_TRACK} BEEVIEW_DEMO_TRACK_TEXT)
 configure_file(demo_track.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp @ONLY)
@@ -16,6 +21,9 @@ add_executable(beeview
   cmd_eye_border.cpp
   cmd_eye_plot.cpp
   cmd_eye_export.cpp
+  cmd_eye_fit_border.cpp
+  cmd_eye_validate.cpp
+  cmd_eye_fit_species.cpp
   cmd_demo_scene.cpp
   cmd_render.cpp
   cmd_bench.cpp
@@ -24,7 +32,8 @@ add_executable(beeview
   view_setup.cpp
   demo_cache.cpp
   subprocess.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/plot_validate.cpp)
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")

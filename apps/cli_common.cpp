@@ -13,8 +13,8 @@ void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile) {
                   "border CSV in Seidl's layout (elevation_1_2,azimuth_max_1_2,elevation_3_4,"
                   "azimuth_max_3_4) replacing the species' border")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--border", o.border, "border interpolation")
-      ->check(CLI::IsMember({"linear", "fritsch-carlson"}))
+  cmd->add_option("--border", o.border, "border: linear or fritsch-carlson interpolation, or the Ceres fit (see eye fit-border)")
+      ->check(CLI::IsMember({"linear", "fritsch-carlson", "fitted"}))
       ->capture_default_str();
   if (with_profile) {
     cmd->add_option("--profile", o.profile,

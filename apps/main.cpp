@@ -15,12 +15,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "beeview 0.1.0");
 
-  CLI::App* eye = app.add_subcommand("eye", "Compound-eye model: generate, tabulate, plot, export");
+  CLI::App* eye = app.add_subcommand("eye", "Compound-eye model: generate, tabulate, plot, export, fit, validate");
   eye->require_subcommand(1);
   beeview::app::add_eye_generate(*eye);
   beeview::app::add_eye_border(*eye);
   beeview::app::add_eye_plot(*eye);
   beeview::app::add_eye_export(*eye);
+  beeview::app::add_eye_fit_border(*eye);
+  beeview::app::add_eye_validate(*eye);
+  beeview::app::add_eye_fit_species(*eye);
   beeview::app::add_demo_scene(app);
   beeview::app::add_render(app);
   beeview::app::add_bench(app);

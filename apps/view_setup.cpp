@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
@@ -24,8 +26,25 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--texture-filter", o.texture_filter, "texture lookup")
       ->check(CLI::IsMember({"bilinear", "nearest"}))
       ->capture_default_str();
-  cmd->add_option("--eye", o.eye_csv, "ommatidia CSV of the right eye (from 'beeview eye generate')")
-      ->check(CLI::ExistingFile);
+  CLI::Option* eye_csv = cmd->add_option("--eye", o.eye_csv, "ommatidia CSV of the right eye (from 'beeview eye generate')")
+                             ->check(CLI::ExistingFile);
+  CLI::Option* eye_file =
+      cmd->add_option("--eye-file", o.eye_file,
+                      "both eyes from a .eye file (CompoundRay's format, camera frame; e.g. data/eyes/AM_60185-real.eye)")
+          ->excludes(eye_csv);
+  cmd->add_option("--eye-scale-m-per-mm", o.eye_scale_m_per_mm,
+                  "metres per length unit of the .eye file (default 0.001: millimetres)")
+      ->needs(eye_file)
+      ->capture_default_str();
+  cmd->add_option("--acceptance-rule", o.acceptance_rule,
+                  "constant (--acceptance-deg or the species'; default for zone-model eyes) or local (k x the "
+                  "interommatidial angle, the frontal ommatidium gets the constant); default for --eye-file: the "
+                  "file's acceptance column")
+      ->check(CLI::IsMember({"constant", "local"}));
+  cmd->add_option("--eye-layout", o.eye_layout,
+                  "bee image layout: rows (zone-model eyes), panels (azimuth/elevation per eye), auto")
+      ->check(CLI::IsMember({"auto", "rows", "panels"}))
+      ->capture_default_str();
   add_eye_options(cmd, o.eye, true);
   cmd->add_option("--position", o.position, "camera position x,y,z (scene metres)")->delimiter(',')->expected(3);
   cmd->add_option("--at-lla", o.at_lla, "camera at lat,lon,h (degrees, ellipsoidal metres; georeferenced scenes)")
@@ -56,13 +75,15 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--eye-offset", o.eye_offset,
                   "right eye's offset from the head centre x,y,z in metres, camera frame (left eye mirrored)")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(3)
+      ->excludes(eye_file);
   cmd->add_option("--samples", o.samples, "rays per ommatidium requested (disk/square: n² with n = round(sqrt N))")
       ->capture_default_str();
   cmd->add_option("--sampler", o.sampler, "acceptance-function sampling pattern")
       ->check(CLI::IsMember({"disk", "square", "vogel"}))
       ->capture_default_str();
-  cmd->add_option("--acceptance-deg", o.acceptance_deg, "acceptance angle (default: the species', 2.6 for the bee)");
+  cmd->add_option("--acceptance-deg", o.acceptance_deg, "acceptance angle, degrees (default: the species', 2.6 for the bee; with --eye-file: the file's; "
+                  "with --acceptance-rule local: the frontal ommatidium's)");
   cmd->add_option("--skydome", o.skydome, "skydome JSON (default: <scene>.skydome.json next to the scene, if any)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-skydome", o.no_skydome, "ignore the scene's skydome: misses get the background colour");
@@ -95,23 +116,54 @@ LoadedScene load_scene(const ViewOptions& o) {
 
 render::CompoundEye make_eye(const ViewOptions& o) {
   const eye::Species species = load_species(o.eye);
-  const double acceptance = o.acceptance_deg > 0 ? o.acceptance_deg : species.acceptance_deg;
   if (o.acceptance_deg < 0 || !std::isfinite(o.acceptance_deg))
     throw CLI::ValidationError("--acceptance-deg", "must be a positive number of degrees");
-  std::vector<eye::Direction> dirs;
-  if (!o.eye_csv.empty()) {
-    dirs = eye::load_ommatidia_csv(o.eye_csv);
+  if (o.acceptance_deg >= 180) throw CLI::ValidationError("--acceptance-deg", "must be less than 180 degrees");
+  // The constant angle, and the local rule's value at the frontal ommatidium.
+  const double acceptance = o.acceptance_deg > 0 ? o.acceptance_deg : species.acceptance_deg;
+  std::optional<render::CompoundEye> made;
+  if (!o.eye_file.empty()) {
+    if (!std::isfinite(o.eye_scale_m_per_mm) || !(o.eye_scale_m_per_mm > 0))
+      throw CLI::ValidationError("--eye-scale-m-per-mm", "must be a finite number > 0");
+    made.emplace(render::load_eye_file_eye(o.eye_file, o.eye_scale_m_per_mm));
+    // Default: the file's own acceptance column; --acceptance-deg or the constant rule replace it.
+    if (o.acceptance_deg > 0 || o.acceptance_rule == "constant") made->set_acceptance_deg(acceptance);
   } else {
-    for (const auto& om : generate(o.eye, species).ommatidia)
-      dirs.push_back({om.azimuth_deg, om.elevation_deg});
+    std::vector<eye::Direction> dirs;
+    if (!o.eye_csv.empty()) {
+      dirs = eye::load_ommatidia_csv(o.eye_csv);
+    } else {
+      for (const auto& om : generate(o.eye, species).ommatidia) dirs.push_back({om.azimuth_deg, om.elevation_deg});
+    }
+    made.emplace(dirs, acceptance);
+    if (!o.eye_offset.empty()) {
+      const Eigen::Vector3d r = vec3(o.eye_offset, "--eye-offset");
+      made->set_offset_m(1, r);
+      made->set_offset_m(0, Eigen::Vector3d(-r.x(), r.y(), r.z()));
+    }
   }
-  render::CompoundEye eye(dirs, acceptance);
-  if (!o.eye_offset.empty()) {
-    const Eigen::Vector3d r = vec3(o.eye_offset, "--eye-offset");
-    eye.set_offset_m(1, r);
-    eye.set_offset_m(0, Eigen::Vector3d(-r.x(), r.y(), r.z()));
+  render::CompoundEye& eye = *made;
+  if (o.acceptance_rule == "local") {
+    const std::string label = o.eye_file.empty() ? std::string("<zone-model eye>") : o.eye_file;
+    render::LocalAcceptance la;
+    try {
+      la = render::apply_local_acceptance(eye, acceptance);
+    } catch (const InputError& e) {
+      throw InputError(label, e.line(), e.field().empty() ? "--acceptance-rule" : e.field(), e.reason());
+    }
+    std::fprintf(stderr,
+                 "beeview: local acceptance rule: acceptance = %.4g x interommatidial angle (frontal ommatidium: "
+                 "%.4g deg -> %.4g deg); range %.3g..%.3g deg\n",
+                 la.k, la.reference_spacing_deg, acceptance, la.min_acceptance_deg, la.max_acceptance_deg);
   }
-  return eye;
+  if (o.eye_layout != "auto") {
+    try {
+      eye.set_layout(render::parse_eye_layout(o.eye_layout));
+    } catch (const InputError& e) {
+      throw CLI::ValidationError("--eye-layout", e.reason());  // rows for a .eye eye
+    }
+  }
+  return std::move(eye);
 }
 
 render::Sampler make_sampler(const ViewOptions& o) {

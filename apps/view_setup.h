@@ -24,13 +24,17 @@ struct ViewOptions {
   std::string axes = "y-up";
   std::string texture_filter = "bilinear";
   std::string eye_csv;  // ommatidia CSV of the right eye; empty: generate from the species
+  std::string eye_file;  // .eye file with both eyes (excludes eye_csv and eye_offset)
+  double eye_scale_m_per_mm = 1e-3;  // metres per .eye length unit
+  std::string acceptance_rule;       // "" (zone model: constant; .eye: the file's), "constant" or "local"
+  std::string eye_layout = "auto";   // "auto" (rows for zone-model eyes, panels for .eye eyes), "rows", "panels"
   EyeOptions eye;
   std::vector<double> position, direction, up{0, 1, 0}, look_at, eye_offset;
   double height_above_ground_m = -1;  // < 0: not given
   double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;  // applied after the direction, about the camera's axes
   int samples = 462;
   std::string sampler = "disk";
-  double acceptance_deg = 0;  // 0: the species' value
+  double acceptance_deg = 0;  // 0: the species' value (the .eye file's with --eye-file); with the local rule: its reference
   std::vector<double> at_lla, at_radar;  // georeferenced positions (need <scene>.georef.json)
   std::string at_utm;                     // "ZONE,EASTING,NORTHING[,H]"
   double heading_deg = std::nan("");      // view heading, degrees clockwise from north
@@ -49,6 +53,9 @@ struct LoadedScene {
   bool demo = false;
 };
 LoadedScene load_scene(const ViewOptions& o);
+// The eye: --eye-file (.eye, both eyes), else --eye (CSV) or the species'
+// zone model; acceptance angles by --acceptance-rule / --acceptance-deg;
+// layout by --eye-layout. Reports the local rule's calibration on stderr.
 render::CompoundEye make_eye(const ViewOptions& o);
 render::Sampler make_sampler(const ViewOptions& o);
 // Position: --position, else the scene's centre (x, z); height: with

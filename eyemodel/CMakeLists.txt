@@ -1,5 +1,5 @@
 # Eye model: species files, border interpolation, the zone routine, ommatidia CSV.
-# Depends only on nlohmann-json (cheap to link, fast to start).
+# Depends on nlohmann-json, and on Ceres for the fits (fitted border, alignment, species).
 
 # The built-in honeybee is compiled from the shipped species file (one source of truth).
 set(BEEVIEW_HONEYBEE_JSON ${PROJECT_SOURCE_DIR}/data/species/honeybee.json)
@@ -15,6 +15,10 @@ add_library(beeview_eyemodel STATIC
   src/ommatidia_csv.cpp
   src/atomic_file.cpp
   src/eye_file.cpp
+  src/fitted_border.cpp
+  src/eye_alignment.cpp
+  src/eye_metrics.cpp
+  src/species_fit.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/honeybee_json.cpp)
 target_include_directories(beeview_eyemodel PUBLIC include)
-target_link_libraries(beeview_eyemodel PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(beeview_eyemodel PRIVATE nlohmann_json::nlohmann_json Ceres::ceres Eigen3::Eigen)

@@ -12,13 +12,16 @@ add_executable(eyemodel_tests
   test_species.cpp
   test_zone_routine.cpp
   test_hard_cases.cpp
-  test_eye_file.cpp)
+  test_eye_file.cpp
+  test_fitted_border.cpp
+  test_eye_metrics.cpp
+  test_species_fit.cpp)
 target_link_libraries(eyemodel_tests PRIVATE beeview_eyemodel GTest::gtest_main)
 target_compile_definitions(eyemodel_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(eyemodel_tests DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user would (exit codes, files, messages).
-add_executable(cli_tests test_cli.cpp)
+add_executable(cli_tests test_cli.cpp test_cli_fit.cpp test_cli_validate.cpp test_cli_eye_render.cpp)
 target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 add_dependencies(cli_tests beeview)
@@ -30,7 +33,7 @@ target_compile_definitions(geo_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(geo_tests DISCOVERY_TIMEOUT 60)
 
 # Renderer: links OIIO (slow process start), so its cases share few binaries.
-add_executable(render_tests test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp test_compound_eye.cpp test_skydome.cpp)
+add_executable(render_tests test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp)
 target_link_libraries(render_tests PRIVATE beeview_render OpenImageIO::OpenImageIO GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)

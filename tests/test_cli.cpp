@@ -11,56 +11,18 @@
 #include <filesystem>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
+#include "cli_util.h"
 #include "test_util.h"
 
 using beeview::test::read_text;
 using beeview::test::TempDir;
 using beeview::test::write_text;
 
-namespace {
-
-struct CliRun {
-  int exit_code;
-  std::string err;
-};
-
-// Runs `beeview ARGS` in folder `cwd`, capturing stderr.
-CliRun run_cli(const std::string& args, const std::string& cwd) {
-  const std::string err_file = cwd + "/.stderr";
-  const std::string cmd = "cd '" + cwd + "' && '" BEEVIEW_EXE "' " + args + " 2> '" + err_file + "' > '" +
-                          cwd + "/.stdout'";
-  const int status = std::system(cmd.c_str());
-  CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(err_file)};
-  std::filesystem::remove(err_file);
-  return r;
-}
-
-std::string out_of(const std::string& cwd) { return read_text(cwd + "/.stdout"); }
-
-// Width and height from a PNG's IHDR chunk; {0,0} if not a PNG.
-std::pair<int, int> png_size(const std::string& bytes) {
-  static const std::string sig("\x89PNG\r\n\x1a\n", 8);
-  if (bytes.size() < 24 || bytes.compare(0, 8, sig) != 0 || bytes.compare(12, 4, "IHDR") != 0)
-    return {0, 0};
-  auto be32 = [&](std::size_t i) {
-    return (static_cast<unsigned char>(bytes[i]) << 24) | (static_cast<unsigned char>(bytes[i + 1]) << 16) |
-           (static_cast<unsigned char>(bytes[i + 2]) << 8) | static_cast<unsigned char>(bytes[i + 3]);
-  };
-  return {static_cast<int>(be32(16)), static_cast<int>(be32(20))};
-}
-
-// Only the listed files exist in the folder (besides the capture files).
-std::vector<std::string> files_in(const std::string& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (n != ".stdout" && n != ".stderr") names.push_back(n);
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-}  // namespace
+using beeview::test::CliRun;
+using beeview::test::files_in;
+using beeview::test::out_of;
+using beeview::test::png_size;
+using beeview::test::run_cli;
 
 TEST(Cli, EyeGenerateThesisReproducesPublishedCsv) {
   TempDir dir;

@@ -1,5 +1,7 @@
 #include "beeview/eyemodel/border.h"
 
+#include "beeview/eyemodel/fitted_border.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,6 +13,7 @@ std::string to_string(BorderMethod method) {
   switch (method) {
     case BorderMethod::Linear: return "linear";
     case BorderMethod::FritschCarlson: return "fritsch-carlson";
+    case BorderMethod::Fitted: return "fitted";
   }
   return "?";
 }
@@ -18,8 +21,9 @@ std::string to_string(BorderMethod method) {
 BorderMethod parse_border_method(const std::string& name) {
   if (name == "linear") return BorderMethod::Linear;
   if (name == "fritsch-carlson") return BorderMethod::FritschCarlson;
+  if (name == "fitted") return BorderMethod::Fitted;
   throw std::invalid_argument("unknown border method '" + name +
-                              "' (expected linear or fritsch-carlson)");
+                              "' (expected linear, fritsch-carlson or fitted)");
 }
 
 // ---------------------------------------------------------------- linear
@@ -158,6 +162,10 @@ std::unique_ptr<BorderFunction> make_border(const BorderTable& table, BorderMeth
     case BorderMethod::Linear: return std::make_unique<LinearBorder>(table, outside_deg);
     case BorderMethod::FritschCarlson:
       return std::make_unique<FritschCarlsonBorder>(table, outside_deg);
+    case BorderMethod::Fitted: {
+      const BorderSideFit fit = fit_border_side_cv(table, BorderFitOptions{}, "", "border table");
+      return std::make_unique<FittedBorder>(fit, outside_deg);
+    }
   }
   throw std::invalid_argument("make_border: unknown method");
 }

@@ -4,16 +4,66 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <numeric>
 
 #include "beeview/input_error.h"
+#include "beeview/render/direction_index.h"
+#include "beeview/render/directions.h"
 
 namespace beeview::render {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
 
-CompoundEye::CompoundEye(const std::vector<eye::Direction>& right, double acceptance_deg) {
-  if (right.empty()) throw InputError("", 0, "ommatidia", "the eye has no ommatidia");
+void check_acceptance(double acceptance_deg, const std::string& where) {
   if (!std::isfinite(acceptance_deg) || !(acceptance_deg > 0) || !(acceptance_deg < 180))
-    throw InputError("", 0, "acceptance_deg", "must be in (0, 180) degrees");
+    throw InputError("", 0, "acceptance_deg", (where.empty() ? "" : where + ": ") + "must be in (0, 180) degrees");
+}
+
+// x wrapped into (-180, 180].
+double wrap180(double x) { return x - 360.0 * std::ceil((x - 180.0) / 360.0); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + m, v.end());
+  if (v.size() % 2) return v[m];
+  const double hi = v[m];
+  return (*std::max_element(v.begin(), v.begin() + m) + hi) / 2;
+}
+}  // namespace
+
+EyeLayout parse_eye_layout(const std::string& name) {
+  if (name == "rows") return EyeLayout::Rows;
+  if (name == "panels") return EyeLayout::Panels;
+  throw InputError("", 0, "eye_layout", "unknown layout '" + name + "' (expected rows or panels)");
+}
+
+// The Panels layout for one ommatidium size s.
+struct CompoundEye::Panels {
+  int s = 0;
+  double px_per_deg = 1;
+  double top_deg = 90;                // elevation of the image's top edge
+  int width = 0, height = 0;
+  std::array<double, 2> centre_deg{};  // central azimuth of each eye's projection
+  std::array<double, 2> left_deg{};    // projected x (degrees) of each panel's left edge
+  std::array<int, 2> x0{}, w{};        // each panel's first column and width
+  std::vector<std::int32_t> owner;     // per pixel: index (left eye first) of the ommatidium painted, -1 = black
+};
+
+struct CompoundEye::Cache {
+  std::mutex mutex;
+  std::array<std::vector<double>, 2> spacing_deg;  // mean angle to the 6 nearest neighbours
+  std::array<std::vector<double>, 2> reach_deg;    // angle to the farthest of them
+  std::array<bool, 2> have_spacing{false, false};
+  std::vector<std::unique_ptr<Panels>> panels;  // one per s used (stable addresses)
+};
+
+CompoundEye::CompoundEye(const std::vector<eye::Direction>& right, double acceptance_deg)
+    : has_rows_(true), layout_(EyeLayout::Rows), cache_(std::make_shared<Cache>()) {
+  if (right.empty()) throw InputError("", 0, "ommatidia", "the eye has no ommatidia");
+  check_acceptance(acceptance_deg, "");
   for (const auto& d : right)
     if (!std::isfinite(d.azimuth_deg) || !std::isfinite(d.elevation_deg) || std::fabs(d.elevation_deg) > 90)
       throw InputError("", 0, "ommatidia", "non-finite or out-of-range direction");
@@ -65,16 +115,219 @@ CompoundEye::CompoundEye(const std::vector<eye::Direction>& right, double accept
   }
 }
 
+CompoundEye CompoundEye::from_eye_file(const std::vector<eye::EyeFileOmmatidium>& records, double scale_m_per_mm,
+                                       const std::string& label, const std::vector<int>& lines) {
+  if (!std::isfinite(scale_m_per_mm) || !(scale_m_per_mm > 0))
+    throw InputError(label, 0, "scale_m_per_mm", "must be a finite number > 0 (metres per file unit)");
+  CompoundEye out;
+  out.cache_ = std::make_shared<Cache>();
+  out.has_rows_ = false;
+  out.layout_ = EyeLayout::Panels;
+  const bool have_lines = lines.size() == records.size();
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const auto& r = records[k];
+    const int line = have_lines ? lines[k] : 0;
+    const std::string where = have_lines ? "" : "record " + std::to_string(k + 1) + ": ";
+    const Eigen::Vector3d p(r.position_mm[0], r.position_mm[1], r.position_mm[2]);
+    const Eigen::Vector3d axis(r.direction[0], r.direction[1], r.direction[2]);
+    if (!p.allFinite()) throw InputError(label, line, "position", where + "not finite");
+    const double len = axis.norm();
+    if (!std::isfinite(len) || !(len > 1e-9)) throw InputError(label, line, "axis", where + "zero-length or non-finite axis");
+    if (!std::isfinite(r.acceptance_rad) || !(r.acceptance_rad > 0) || !(r.acceptance_rad < kPi))
+      throw InputError(label, line, "acceptance_rad", where + "must be in (0, pi) radians");
+    if (!std::isfinite(r.focal_offset_mm) || r.focal_offset_mm < 0)
+      throw InputError(label, line, "focal_offset", where + "must be a finite number >= 0");
+    if (p.x() == 0)
+      throw InputError(label, line, "position_x",
+                       where + "lens at x = 0: cannot assign it to the left (x < 0) or the right eye (x > 0)");
+    const Eigen::Vector3d d = axis / len;
+    EyeOmmatidium o{0, 0, r.acceptance_rad / kDegToRad, 0, 0, scale_m_per_mm * (p - r.focal_offset_mm * d)};
+    angles_from_direction(d, o.azimuth_deg, o.elevation_deg);
+    if (!o.origin_m.allFinite()) throw InputError(label, line, "position", where + "ray origin overflows");
+    out.eyes_[p.x() < 0 ? 0 : 1].push_back(o);
+  }
+  if (out.eyes_[0].empty()) throw InputError(label, 0, "position_x", "no ommatidia with x < 0: the left eye is missing");
+  if (out.eyes_[1].empty()) throw InputError(label, 0, "position_x", "no ommatidia with x > 0: the right eye is missing");
+  out.finish_origins();
+  return out;
+}
+
+void CompoundEye::finish_origins() {
+  has_origins_ = false;
+  for (const auto& e : eyes_)
+    for (const auto& o : e) has_origins_ = has_origins_ || !o.origin_m.isZero(0);
+}
+
 void CompoundEye::set_offset_m(int eye, const Eigen::Vector3d& offset) {
   if (!offset.allFinite()) throw InputError("", 0, "eye_offset", "must be three finite numbers");
   offsets_[eye] = offset;
 }
 
-int CompoundEye::image_width(int s) const { return 2 * ((x_max_ - x_min_ + 1) * s + s / 2) + 2 * s; }
-int CompoundEye::image_height(int s) const { return (y_max_ - y_min_ + 1) * s; }
+Eigen::Vector3d CompoundEye::direction(int eye, std::size_t index) const {
+  const EyeOmmatidium& o = eyes_[eye][index];
+  return direction_from_angles(o.azimuth_deg, o.elevation_deg);
+}
+
+Eigen::Vector3d CompoundEye::ray_origin_m(int eye, std::size_t index, const Pose& pose) const {
+  return pose.position() + pose.rotation() * (offsets_[eye] + eyes_[eye][index].origin_m);
+}
+
+void CompoundEye::set_acceptance_deg(int eye, std::size_t index, double acceptance_deg) {
+  check_acceptance(acceptance_deg, "eye " + std::to_string(eye) + ", ommatidium " + std::to_string(index));
+  eyes_[eye][index].acceptance_deg = acceptance_deg;
+}
+
+void CompoundEye::set_acceptance_deg(double acceptance_deg) {
+  check_acceptance(acceptance_deg, "");
+  for (auto& e : eyes_)
+    for (auto& o : e) o.acceptance_deg = acceptance_deg;
+}
+
+const std::vector<double>& CompoundEye::interommatidial_angles_deg(int eye) const {
+  std::lock_guard<std::mutex> lock(cache_->mutex);
+  if (!cache_->have_spacing[eye]) {
+    const std::size_t n = eyes_[eye].size();
+    if (n < 2)
+      throw InputError("", 0, "ommatidia",
+                       std::string(eye == 0 ? "left" : "right") +
+                           " eye: interommatidial angles need at least 2 ommatidia in an eye");
+    std::vector<Eigen::Vector3d> dirs;
+    dirs.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) dirs.push_back(direction(eye, i));
+    const DirectionIndex index(dirs);
+    std::vector<double> mean(n), reach(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto nn = index.nearest_k(i, 6);  // never empty: n >= 2
+      double sum = 0, far = 0;
+      for (std::size_t j : nn) {
+        const double a = angle_between_rad(index.direction(i), index.direction(j));
+        sum += a, far = std::max(far, a);
+      }
+      mean[i] = sum / static_cast<double>(nn.size()) / kDegToRad;
+      reach[i] = far / kDegToRad;
+    }
+    cache_->spacing_deg[eye] = std::move(mean);
+    cache_->reach_deg[eye] = std::move(reach);
+    cache_->have_spacing[eye] = true;
+  }
+  return cache_->spacing_deg[eye];
+}
+
+void CompoundEye::set_layout(EyeLayout layout) {
+  if (layout == EyeLayout::Rows && !has_rows_)
+    throw InputError("", 0, "eye_layout", "the rows layout needs a zone-model eye (this eye has no rows); use panels");
+  layout_ = layout;
+}
+
+const CompoundEye::Panels& CompoundEye::panels(int s) const {
+  // Interommatidial angles first (they take the lock themselves).
+  for (int e = 0; e < 2; ++e)
+    if (eyes_[e].size() > 1) interommatidial_angles_deg(e);
+  std::lock_guard<std::mutex> lock(cache_->mutex);
+  for (const auto& p : cache_->panels)
+    if (p->s == s) return *p;
+
+  auto p = std::make_unique<Panels>();
+  p->s = s;
+  // Each ommatidium's spacing and cut-off (an eye with one ommatidium: its acceptance angle).
+  std::array<std::vector<double>, 2> own, cutoff;
+  std::vector<double> all;
+  for (int e = 0; e < 2; ++e) {
+    const bool have = cache_->have_spacing[e];
+    for (std::size_t i = 0; i < eyes_[e].size(); ++i) {
+      own[e].push_back(have ? cache_->spacing_deg[e][i] : eyes_[e][i].acceptance_deg);
+      cutoff[e].push_back(kPanelCutoff * (have ? cache_->reach_deg[e][i] : eyes_[e][i].acceptance_deg));
+    }
+    all.insert(all.end(), own[e].begin(), own[e].end());
+  }
+  double typical = median(all);
+  if (!(typical > 1e-6)) typical = std::max(1e-6, eyes_[1].empty() ? 1.0 : eyes_[1][0].acceptance_deg);
+
+  // Extent of each eye in the sinusoidal projection about the eye's central
+  // azimuth a_c (that of its mean direction): x = (a - a_c) cos e, y = e.
+  std::array<double, 2> x_lo{}, x_hi{}, margin{}, worst{};
+  double e_hi = -90, e_lo = 90;
+  for (int e = 0; e < 2; ++e) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < eyes_[e].size(); ++i) mean += direction(e, i);
+    double a_c = 0, e_c = 0;
+    if (mean.norm() > 1e-9) angles_from_direction(mean, a_c, e_c);
+    p->centre_deg[e] = a_c;
+    for (double v : cutoff[e]) worst[e] = std::max(worst[e], v);
+    margin[e] = std::min(worst[e], 3 * typical);
+    x_lo[e] = 1e300, x_hi[e] = -1e300;
+    for (const auto& o : eyes_[e]) {
+      const double x = wrap180(o.azimuth_deg - a_c) * std::cos(o.elevation_deg * kDegToRad);
+      x_lo[e] = std::min(x_lo[e], x), x_hi[e] = std::max(x_hi[e], x);
+      e_lo = std::min(e_lo, o.elevation_deg), e_hi = std::max(e_hi, o.elevation_deg);
+    }
+    x_lo[e] = std::max(-180.0, x_lo[e] - margin[e]), x_hi[e] = std::min(180.0, x_hi[e] + margin[e]);
+  }
+  const double m = std::max(margin[0], margin[1]);
+  p->top_deg = std::min(90.0, e_hi + m);
+  const double bottom = std::max(-90.0, e_lo - m);
+  // Scale: s pixels per typical interommatidial angle, capped by the panel size.
+  double span = std::max(p->top_deg - bottom, 1e-6);
+  for (int e = 0; e < 2; ++e) span = std::max(span, x_hi[e] - x_lo[e]);
+  p->px_per_deg = std::min(s / typical, kMaxPanelPx / span);
+  p->height = std::max(1, static_cast<int>(std::ceil((p->top_deg - bottom) * p->px_per_deg)));
+  for (int e = 0; e < 2; ++e) {
+    p->left_deg[e] = x_lo[e];
+    p->w[e] = std::max(1, static_cast<int>(std::ceil((x_hi[e] - x_lo[e]) * p->px_per_deg)));
+  }
+  p->x0[0] = 0;
+  p->x0[1] = p->w[0] + 2 * s;
+  p->width = p->x0[1] + p->w[1];
+
+  // Owner of every pixel: the nearest ommatidium of that panel's eye, within the cut-off.
+  p->owner.assign(static_cast<std::size_t>(p->width) * p->height, -1);
+  for (int e = 0; e < 2; ++e) {
+    if (eyes_[e].empty()) continue;
+    std::vector<Eigen::Vector3d> dirs;
+    for (std::size_t i = 0; i < eyes_[e].size(); ++i) dirs.push_back(direction(e, i));
+    const DirectionIndex index(dirs);
+    const double search_rad = worst[e] * kDegToRad;
+    const std::int32_t base = e == 0 ? 0 : static_cast<std::int32_t>(eyes_[0].size());
+    for (int y = 0; y < p->height; ++y) {
+      const double el = p->top_deg - (y + 0.5) / p->px_per_deg;
+      const double ce = std::cos(el * kDegToRad);
+      for (int x = 0; x < p->w[e]; ++x) {
+        const double xd = p->left_deg[e] + (x + 0.5) / p->px_per_deg;
+        if (!(std::fabs(xd) <= 180 * ce)) continue;  // outside the projection's outline
+        const double az = p->centre_deg[e] + (ce > 0 ? xd / ce : 0.0);
+        const Eigen::Vector3d q = direction_from_angles(az, el);
+        const long j = index.nearest(q, search_rad);
+        if (j < 0) continue;
+        if (angle_between_rad(q, index.direction(j)) > cutoff[e][j] * kDegToRad) continue;
+        p->owner[static_cast<std::size_t>(y) * p->width + p->x0[e] + x] = base + static_cast<std::int32_t>(j);
+      }
+    }
+  }
+  cache_->panels.push_back(std::move(p));
+  return *cache_->panels.back();
+}
+
+int CompoundEye::image_width(int s) const {
+  if (layout_ == EyeLayout::Panels) return s < 1 ? 0 : panels(s).width;
+  return 2 * ((x_max_ - x_min_ + 1) * s + s / 2) + 2 * s;
+}
+int CompoundEye::image_height(int s) const {
+  if (layout_ == EyeLayout::Panels) return s < 1 ? 0 : panels(s).height;
+  return (y_max_ - y_min_ + 1) * s;
+}
 
 void CompoundEye::pixel(int eye, std::size_t index, int s, int& x0, int& y0) const {
   const EyeOmmatidium& o = eyes_[eye][index];
+  if (layout_ == EyeLayout::Panels) {
+    if (s < 1) throw InputError("", 0, "ommatidium_px", "must be at least 1 pixel");
+    const Panels& p = panels(s);
+    const double xd = wrap180(o.azimuth_deg - p.centre_deg[eye]) * std::cos(o.elevation_deg * kDegToRad);
+    const int x = static_cast<int>(std::floor((xd - p.left_deg[eye]) * p.px_per_deg));
+    const int y = static_cast<int>(std::floor((p.top_deg - o.elevation_deg) * p.px_per_deg));
+    x0 = p.x0[eye] + std::clamp(x, 0, p.w[eye] - 1);
+    y0 = std::clamp(y, 0, p.height - 1);
+    return;
+  }
   const bool odd = (o.row % 2) != 0;
   y0 = (y_max_ - o.row) * s;
   if (eye == 1) {
@@ -89,6 +342,19 @@ void CompoundEye::pixel(int eye, std::size_t index, int s, int& x0, int& y0) con
 Image CompoundEye::paint(const std::vector<Rgb>& colours, int s) const {
   if (s < 1) throw InputError("", 0, "ommatidium_px", "must be at least 1 pixel");
   if (colours.size() != size()) throw InputError("", 0, "colours", "one colour per ommatidium expected");
+  if (layout_ == EyeLayout::Panels) {
+    const Panels& p = panels(s);
+    Image img(p.width, p.height);
+    for (int y = 0; y < p.height; ++y)
+      for (int x = 0; x < p.width; ++x) {
+        const std::int32_t k = p.owner[static_cast<std::size_t>(y) * p.width + x];
+        if (k < 0) continue;
+        img.at(x, y, 0) = colours[k].r;
+        img.at(x, y, 1) = colours[k].g;
+        img.at(x, y, 2) = colours[k].b;
+      }
+    return img;
+  }
   Image img(image_width(s), image_height(s));
   std::size_t k = 0;
   for (int eye = 0; eye < 2; ++eye)
@@ -103,6 +369,59 @@ Image CompoundEye::paint(const std::vector<Rgb>& colours, int s) const {
         }
     }
   return img;
+}
+
+CompoundEye load_eye_file_eye(const std::string& path, double scale_m_per_mm) {
+  const std::string text = read_text_file(path);
+  const auto records = eye::parse_eye_file(text, path);
+  // Line numbers of the records: the parser skips blank lines and lines
+  // whose first non-blank character is '#', and reads one record per other line.
+  std::vector<int> lines;
+  std::size_t at = 0;
+  for (int n = 1; at <= text.size(); ++n) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') lines.push_back(n);
+    if (end == text.size()) break;
+    at = end + 1;
+  }
+  return CompoundEye::from_eye_file(records, scale_m_per_mm, path, lines);
+}
+
+LocalAcceptance apply_local_acceptance(CompoundEye& eye, double reference_acceptance_deg) {
+  check_acceptance(reference_acceptance_deg, "reference acceptance");
+  const std::vector<double>& right = eye.interommatidial_angles_deg(1);
+  const std::vector<double>& left = eye.interommatidial_angles_deg(0);
+  // The right-eye ommatidium nearest the frontal equator (azimuth 0, elevation 0).
+  const Eigen::Vector3d front(0, 0, -1);
+  LocalAcceptance out{};
+  double best = 1e300;
+  for (std::size_t i = 0; i < eye.ommatidia(1).size(); ++i) {
+    const double a = angle_between_rad(eye.direction(1, i), front);
+    if (a < best) best = a, out.reference_index = i;
+  }
+  out.reference_spacing_deg = right[out.reference_index];
+  if (!(out.reference_spacing_deg > 0))
+    throw InputError("", 0, "acceptance_rule",
+                     "the frontal ommatidium's neighbours share its direction: interommatidial angle 0");
+  out.k = reference_acceptance_deg / out.reference_spacing_deg;
+  out.min_acceptance_deg = 1e300, out.max_acceptance_deg = -1e300;
+  for (int e = 0; e < 2; ++e) {
+    const std::vector<double>& s = e == 0 ? left : right;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      // Exactly the reference value where the spacing equals the reference's.
+      const double acc = s[i] == out.reference_spacing_deg ? reference_acceptance_deg : out.k * s[i];
+      if (!(acc > 0) || !(acc < 180))
+        throw InputError("", 0, "acceptance_rule",
+                         std::string(e == 0 ? "left" : "right") + " eye, ommatidium " + std::to_string(i) +
+                             ": derived acceptance angle " + std::to_string(acc) + " deg is outside (0, 180)");
+      eye.set_acceptance_deg(e, i, acc);
+      out.min_acceptance_deg = std::min(out.min_acceptance_deg, acc);
+      out.max_acceptance_deg = std::max(out.max_acceptance_deg, acc);
+    }
+  }
+  return out;
 }
 
 std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours) {

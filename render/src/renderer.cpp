@@ -5,10 +5,12 @@
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
 
-#include <cmath>
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 namespace beeview::render {
 namespace {
@@ -159,6 +161,7 @@ struct EyeAccumulator {
 // Per-sampler table of (cos rho, sin rho x̂, sin rho ŷ) for one acceptance angle.
 struct OffsetTable {
   std::vector<float> c, sx, sy, w;
+  OffsetTable() = default;
   OffsetTable(const Sampler& s, double acceptance_deg, bool mirror_x) {
     const double scale = acceptance_deg * kDegToRad;
     for (int i = 0; i < s.sample_count(); ++i) {
@@ -173,6 +176,76 @@ struct OffsetTable {
     while (c.size() % 16) c.push_back(1.0f), sx.push_back(0.0f), sy.push_back(0.0f), w.push_back(0.0f);
   }
 };
+
+// sin and cos of x for |x| <= kSmallAngle by their Taylor series to x^15 and
+// x^16 (truncation error < 1e-16); plain arithmetic, so loops over it vectorise.
+constexpr double kSmallAngle = 0.8;
+inline void small_sincos(double x, double& s, double& c) {
+  const double x2 = x * x;
+  s = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
+      x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))));
+  c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
+      x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0))))))));
+}
+
+// The acceptance-independent part of an eye's offset table: per sample its
+// radius r (units of Δρ) and unit tangent direction (ux, uy) (mirrored for
+// the left eye). fill() makes the table for one ommatidium's own acceptance
+// angle without allocating and, for angles up to ~30°, without libm calls
+// (a per-ommatidium std::sin/std::cos table would cost about as much as
+// tracing the ommatidium's rays).
+struct SamplePattern {
+  std::vector<double> r, ux, uy;
+  std::vector<float> w;
+  double max_r = 0;
+  SamplePattern(const Sampler& s, bool mirror_x) {
+    for (int i = 0; i < s.sample_count(); ++i) {
+      const double x = mirror_x ? -s.offsets()[i].x() : s.offsets()[i].x(), y = s.offsets()[i].y();
+      const double rr = std::hypot(x, y);
+      r.push_back(rr);
+      ux.push_back(rr > 0 ? x / rr : 0.0);
+      uy.push_back(rr > 0 ? y / rr : 0.0);
+      w.push_back(static_cast<float>(s.weights()[i]));
+      max_r = std::max(max_r, rr);
+    }
+  }
+  // An empty table of the padded size (filled by fill()).
+  OffsetTable make_table() const {
+    OffsetTable t;
+    const std::size_t n = (r.size() + 15) / 16 * 16;
+    t.c.assign(n, 1.0f), t.sx.assign(n, 0.0f), t.sy.assign(n, 0.0f), t.w.assign(n, 0.0f);
+    std::copy(w.begin(), w.end(), t.w.begin());
+    return t;
+  }
+  void fill(OffsetTable& t, double acceptance_deg) const {
+    const double scale = acceptance_deg * kDegToRad;
+    const std::size_t n = r.size();
+    if (max_r * scale <= kSmallAngle) {
+      for (std::size_t i = 0; i < n; ++i) {
+        double s, c;
+        small_sincos(r[i] * scale, s, c);
+        t.c[i] = static_cast<float>(c);
+        t.sx[i] = static_cast<float>(s * ux[i]);
+        t.sy[i] = static_cast<float>(s * uy[i]);
+      }
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double rho = r[i] * scale, s = std::sin(rho);
+        t.c[i] = static_cast<float>(std::cos(rho));
+        t.sx[i] = static_cast<float>(s * ux[i]);
+        t.sy[i] = static_cast<float>(s * uy[i]);
+      }
+    }
+  }
+};
+
+// Ray origin of ommatidium i of eye e relative to the scene's local origin,
+// in double precision: CompoundEye::ray_origin_m minus the scene origin,
+// computed without passing through world coordinates of UTM magnitude.
+inline Eigen::Vector3d local_origin(const CompoundEye& eye, int e, std::size_t i, const Pose& pose,
+                                    const Eigen::Vector3d& scene_origin) {
+  return (pose.position() - scene_origin) + pose.rotation() * (eye.offset_m(e) + eye.ommatidia(e)[i].origin_m);
+}
 
 // World-frame (local BVH frame) axis and tangent vectors of an ommatidium.
 struct OmmatidiumFrame {
@@ -246,33 +319,51 @@ Image Renderer::render(const PanoramicCamera& camera, const Pose& pose) const {
 std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const {
   std::vector<Rgb> out(eye.size());
   const Eigen::Matrix3d r = pose.rotation();
+  const bool own_origins = eye.has_ommatidium_origins();
   for (int e = 0; e < 2; ++e) {
     const auto& omm = eye.ommatidia(e);
+    if (omm.empty()) continue;
     const std::size_t base = e == 0 ? 0 : eye.ommatidia(0).size();
     const Eigen::Vector3d eye_world = pose.position() + r * eye.offset_m(e);
     const Eigen::Vector3d o = eye_world - scene_.origin();
     const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
-    const Miss sky(background_, skydome_, eye_world);
-    const double acceptance = omm.empty() ? 1.0 : omm[0].acceptance_deg;
+    const Miss eye_sky(background_, skydome_, eye_world);
+    // One table for the eye's first acceptance angle; ommatidia with another
+    // angle fill their own (per-task scratch table, no allocation per ommatidium).
+    const double acceptance = omm[0].acceptance_deg;
     const OffsetTable table(sampler, acceptance, e == 0);
+    bool varying = false;
+    for (const auto& om : omm) varying = varying || om.acceptance_deg != acceptance;
+    const SamplePattern pattern(sampler, e == 0);
     const int n = sampler.sample_count();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, omm.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
       set_ftz_daz();
       RTCIntersectContext ctx = coherent_context();
       Packet p;
       p.set_origin(ox, oy, oz);
+      OffsetTable scratch;
+      if (varying) scratch = pattern.make_table();
       for (std::size_t i = range.begin(); i < range.end(); ++i) {
-        // Ommatidia with their own acceptance angle get their own table.
-        std::unique_ptr<OffsetTable> own;
-        if (omm[i].acceptance_deg != acceptance) own = std::make_unique<OffsetTable>(sampler, omm[i].acceptance_deg, e == 0);
-        const OffsetTable& t = own ? *own : table;
+        const OffsetTable* t = &table;
+        if (omm[i].acceptance_deg != acceptance) {
+          pattern.fill(scratch, omm[i].acceptance_deg);
+          t = &scratch;
+        }
+        // .eye eyes: every ommatidium's rays start at its own focal point.
+        std::optional<Miss> own_sky;
+        if (own_origins) {
+          const Eigen::Vector3d oi = local_origin(eye, e, i, pose, scene_.origin());
+          p.set_origin(static_cast<float>(oi.x()), static_cast<float>(oi.y()), static_cast<float>(oi.z()));
+          if (skydome_) own_sky.emplace(background_, skydome_, Eigen::Vector3d(oi + scene_.origin()));
+        }
+        const Miss& sky = own_sky ? *own_sky : eye_sky;
         const OmmatidiumFrame f = world_frame(omm[i], r);
         EyeAccumulator acc;
         for (int k0 = 0; k0 < n; k0 += 16) {
           // Sample directions: cos(rho) axis + sin(rho) (x e_az + y e_el), 16 at a time.
-          const float* c = &t.c[k0];
-          const float* sx = &t.sx[k0];
-          const float* sy = &t.sy[k0];
+          const float* c = &t->c[k0];
+          const float* sx = &t->sx[k0];
+          const float* sy = &t->sy[k0];
           for (int l = 0; l < 16; ++l) {
             p.rh.ray.dir_x[l] = c[l] * f.d[0] + sx[l] * f.ea[0] + sy[l] * f.ee[0];
             p.rh.ray.dir_y[l] = c[l] * f.d[1] + sx[l] * f.ea[1] + sy[l] * f.ee[1];
@@ -280,7 +371,7 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
           }
           p.reset(std::min(16, n - k0));
           rtcIntersect16(p.valid, scene_.embree(), &ctx, &p.rh);
-          acc.add(scene_, p, &t.w[k0], sky);
+          acc.add(scene_, p, &t->w[k0], sky);
         }
         out[base + i] = acc.colour(skydome_ ? Rgb{0, 0, 0} : background_);
       }
@@ -296,23 +387,26 @@ Renderer::Rays Renderer::bee_rays(const CompoundEye& eye, const Sampler& sampler
   const Eigen::Matrix3d r = pose.rotation();
   for (int e = 0; e < 2; ++e) {
     const auto& omm = eye.ommatidia(e);
-    const Eigen::Vector3d o = pose.position() + r * eye.offset_m(e) - scene_.origin();
     if (omm.empty()) continue;
-    // One offset table per eye, as render() uses; own tables only for ommatidia
-    // with their own acceptance angle.
+    // Tables exactly as render() uses them.
     const OffsetTable shared(sampler, omm[0].acceptance_deg, e == 0);
-    for (const auto& om : omm) {
-      std::unique_ptr<OffsetTable> own;
-      if (om.acceptance_deg != omm[0].acceptance_deg) own = std::make_unique<OffsetTable>(sampler, om.acceptance_deg, e == 0);
-      const OffsetTable& t = own ? *own : shared;
-      const OmmatidiumFrame f = world_frame(om, r);
+    const SamplePattern pattern(sampler, e == 0);
+    OffsetTable scratch = pattern.make_table();
+    for (std::size_t i = 0; i < omm.size(); ++i) {
+      const OffsetTable* t = &shared;
+      if (omm[i].acceptance_deg != omm[0].acceptance_deg) {
+        pattern.fill(scratch, omm[i].acceptance_deg);
+        t = &scratch;
+      }
+      const Eigen::Vector3d o = local_origin(eye, e, i, pose, scene_.origin());
+      const OmmatidiumFrame f = world_frame(omm[i], r);
       for (int k = 0; k < sampler.sample_count(); ++k) {
         rays.ox.push_back(static_cast<float>(o.x()));
         rays.oy.push_back(static_cast<float>(o.y()));
         rays.oz.push_back(static_cast<float>(o.z()));
-        rays.dx.push_back(t.c[k] * f.d[0] + t.sx[k] * f.ea[0] + t.sy[k] * f.ee[0]);
-        rays.dy.push_back(t.c[k] * f.d[1] + t.sx[k] * f.ea[1] + t.sy[k] * f.ee[1]);
-        rays.dz.push_back(t.c[k] * f.d[2] + t.sx[k] * f.ea[2] + t.sy[k] * f.ee[2]);
+        rays.dx.push_back(t->c[k] * f.d[0] + t->sx[k] * f.ea[0] + t->sy[k] * f.ee[0]);
+        rays.dy.push_back(t->c[k] * f.d[1] + t->sx[k] * f.ea[1] + t->sy[k] * f.ee[1]);
+        rays.dz.push_back(t->c[k] * f.d[2] + t->sx[k] * f.ea[2] + t->sy[k] * f.ee[2]);
       }
     }
   }

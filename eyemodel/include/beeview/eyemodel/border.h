@@ -18,9 +18,10 @@ namespace beeview::eye {
 enum class BorderMethod {
   Linear,          // piecewise linear between the table points (published data)
   FritschCarlson,  // monotone cubic Hermite, identical to R's splinefun(method = "monoH.FC")
+  Fitted,          // shape-constrained smoothing B-spline fitted with Ceres (fitted_border.h)
 };
 
-// "linear" / "fritsch-carlson"; parse throws std::invalid_argument on other names.
+// "linear" / "fritsch-carlson" / "fitted"; parse throws std::invalid_argument on other names.
 std::string to_string(BorderMethod method);
 BorderMethod parse_border_method(const std::string& name);
 
@@ -89,6 +90,9 @@ class FritschCarlsonBorder final : public BorderFunction {
   double min_e_, max_e_, outside_deg_;
 };
 
+// The border of `table` with `method`. Fitted runs fit_border_side_cv with
+// default options (about a second); it throws InputError for tables
+// with fewer than 7 points.
 std::unique_ptr<BorderFunction> make_border(const BorderTable& table, BorderMethod method,
                                             double outside_deg);
 

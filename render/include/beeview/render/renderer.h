@@ -32,6 +32,10 @@ class Renderer {
   Image render(const PinholeCamera& camera, const Pose& pose) const;
   Image render(const PanoramicCamera& camera, const Pose& pose) const;
   // One colour per ommatidium: left eye, then right eye (CompoundEye order).
+  // Each ommatidium uses its own acceptance angle (EyeOmmatidium::acceptance_deg)
+  // and its rays start at CompoundEye::ray_origin_m (one origin per
+  // ommatidium for .eye eyes, one per eye otherwise); an ommatidium's rays
+  // form coherent 16-wide packets with one origin.
   std::vector<Rgb> render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const;
 
   // Rays of a bee view exactly as render() traces them (origin and unit

@@ -1,0 +1,658 @@
+// Eye metrics: outline, zones, field of view, density (eye_metrics.h).
+#include "beeview/eyemodel/eye_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+#include "beeview/input_error.h"
+
+namespace beeview::eye {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+using Vec3 = std::array<double, 3>;
+using Arcs = std::vector<std::pair<double, double>>;
+
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+double chord2(const Vec3& a, const Vec3& b) {
+  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+  return x * x + y * y + z * z;
+}
+// Chord length of an angle (degrees) on the unit sphere: 2 sin(t/2).
+double chord_of_deg(double deg) { return 2.0 * std::sin(std::clamp(deg, 0.0, 180.0) * kDeg / 2.0); }
+
+double wrap_deg(double x, double lo) {
+  double r = std::fmod(x - lo, 360.0);
+  if (r < 0) r += 360.0;
+  if (r >= 360.0) r = 0.0;
+  return lo + r;
+}
+
+void check_direction(const Direction& d) {
+  if (!std::isfinite(d.azimuth_deg) || !std::isfinite(d.elevation_deg))
+    throw InputError("", 0, "direction", "azimuth and elevation must be finite");
+}
+
+// True if x is a multiple of step within 1e-9 (relative to step).
+bool is_multiple(double x, double step) {
+  const double q = x / step;
+  return std::fabs(q - std::round(q)) <= 1e-9 * std::max(1.0, std::fabs(q));
+}
+
+// ---- arcs on [0, 360] ----------------------------------------------------
+
+Arcs merge_arcs(Arcs v) {
+  std::sort(v.begin(), v.end());
+  Arcs out;
+  for (const auto& a : v) {
+    if (!(a.second > a.first)) continue;
+    if (!out.empty() && a.first <= out.back().second) {
+      out.back().second = std::max(out.back().second, a.second);
+    } else {
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+// Adds the arc [c - w, c + w] (degrees, w in (0, 180]) to v, split at 360.
+void add_arc(Arcs& v, double centre_deg, double half_deg) {
+  if (!(half_deg > 0)) return;
+  if (half_deg >= 180.0) {
+    v.push_back({0.0, 360.0});
+    return;
+  }
+  const double a0 = wrap_deg(centre_deg - half_deg, 0.0);
+  const double a1 = a0 + 2.0 * half_deg;
+  if (a1 <= 360.0) {
+    v.push_back({a0, a1});
+  } else {
+    v.push_back({a0, 360.0});
+    v.push_back({0.0, a1 - 360.0});
+  }
+}
+
+Arcs intersect_arcs(const Arcs& a, const Arcs& b) {
+  Arcs out;
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const double lo = std::max(a[i].first, b[j].first), hi = std::min(a[i].second, b[j].second);
+    if (hi > lo) out.push_back({lo, hi});
+    if (a[i].second < b[j].second) ++i;
+    else ++j;
+  }
+  return out;
+}
+
+Arcs unite_arcs(const Arcs& a, const Arcs& b) {
+  Arcs v = a;
+  v.insert(v.end(), b.begin(), b.end());
+  return merge_arcs(std::move(v));
+}
+
+Arcs complement_arcs(const Arcs& a) {
+  Arcs out;
+  double at = 0.0;
+  for (const auto& x : a) {
+    if (x.first > at) out.push_back({at, x.first});
+    at = std::max(at, x.second);
+  }
+  if (at < 360.0) out.push_back({at, 360.0});
+  return out;
+}
+
+double arcs_length(const Arcs& a) {
+  double s = 0;
+  for (const auto& x : a) s += x.second - x.first;
+  return std::min(s, 360.0);
+}
+
+// Arcs of the azimuth range [from, to) (model azimuths), in [0, 360].
+Arcs range_arcs(double from_deg, double to_deg) {
+  Arcs v;
+  const double len = to_deg - from_deg;
+  if (!std::isfinite(len) || !(len > 0) || len > 360.0 + 1e-9)
+    throw std::invalid_argument("azimuth range must have a length in (0, 360]");
+  add_arc(v, from_deg + len / 2, len / 2);
+  return merge_arcs(std::move(v));
+}
+
+// Half-width (degrees) of the arc cut by the cap (axis elevation ec, radius r,
+// both degrees) from the latitude circle e; -1 if the cap misses it, 180 if it
+// covers the whole circle.
+double cap_half_width_deg(double e, double ec, double r) {
+  const double ce = std::cos(e * kDeg), cc = std::cos(ec * kDeg);
+  if (ce < 1e-12) {  // a pole: covered iff the pole is in the cap
+    const double pole = e > 0 ? 90.0 : -90.0;
+    return std::fabs(pole - ec) <= r ? 180.0 : -1.0;
+  }
+  if (cc < 1e-12) {  // the axis is at a pole: every point of the circle is |e - ec| away
+    return std::fabs(e - ec) <= r ? 180.0 : -1.0;
+  }
+  const double q = (std::cos(r * kDeg) - std::sin(e * kDeg) * std::sin(ec * kDeg)) / (ce * cc);
+  if (q <= -1.0) return 180.0;
+  if (q >= 1.0) return -1.0;
+  return std::acos(q) / kDeg;
+}
+
+std::vector<Direction> checked(const std::vector<Direction>& eye) {
+  for (const auto& d : eye) check_direction(d);
+  return eye;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// DirectionIndex
+
+DirectionIndex::DirectionIndex(std::vector<std::array<double, 3>> unit_vectors) : points_(std::move(unit_vectors)) {
+  for (const auto& p : points_)
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw std::invalid_argument("DirectionIndex: non-finite vector");
+  order_.resize(points_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  if (!points_.empty()) {
+    nodes_.reserve(2 * points_.size() / 4 + 2);
+    build(0, points_.size(), 0);
+  }
+}
+
+DirectionIndex DirectionIndex::from_directions(const std::vector<Direction>& directions) {
+  std::vector<std::array<double, 3>> v;
+  v.reserve(directions.size());
+  for (const auto& d : directions) v.push_back(direction_to_vector(d));
+  return DirectionIndex(std::move(v));
+}
+
+std::size_t DirectionIndex::build(std::size_t begin, std::size_t end, int depth) {
+  const std::size_t id = nodes_.size();
+  nodes_.push_back({-1, 0.0, begin, end, 0, 0});
+  if (end - begin <= 8 || depth > 60) return id;
+  double lo[3] = {2, 2, 2}, hi[3] = {-2, -2, -2};
+  for (std::size_t k = begin; k < end; ++k)
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], points_[order_[k]][c]);
+      hi[c] = std::max(hi[c], points_[order_[k]][c]);
+    }
+  int axis = 0;
+  for (int c = 1; c < 3; ++c)
+    if (hi[c] - lo[c] > hi[axis] - lo[axis]) axis = c;
+  if (!(hi[axis] - lo[axis] > 0)) return id;  // all points equal
+  const std::size_t mid = begin + (end - begin) / 2;
+  std::nth_element(order_.begin() + static_cast<long>(begin), order_.begin() + static_cast<long>(mid),
+                   order_.begin() + static_cast<long>(end),
+                   [&](std::size_t a, std::size_t b) { return points_[a][axis] < points_[b][axis]; });
+  const double split = points_[order_[mid]][axis];
+  const std::size_t left = build(begin, mid, depth + 1);
+  const std::size_t right = build(mid, end, depth + 1);
+  nodes_[id].axis = axis;
+  nodes_[id].split = split;
+  nodes_[id].left = left;
+  nodes_[id].right = right;
+  return id;
+}
+
+std::vector<std::pair<std::size_t, double>> DirectionIndex::k_nearest(const std::array<double, 3>& v, std::size_t k,
+                                                                       std::size_t exclude) const {
+  std::vector<std::pair<std::size_t, double>> out;
+  if (k == 0 || nodes_.empty()) return out;
+  // Max-heap of (chord^2, index) of the best k so far.
+  std::priority_queue<std::pair<double, std::size_t>> best;
+  auto bound = [&]() { return best.size() < k ? std::numeric_limits<double>::infinity() : best.top().first; };
+  // Depth-first with the near side first: an explicit stack of (node, plane distance^2).
+  std::vector<std::pair<std::size_t, double>> work = {{0, 0.0}};
+  while (!work.empty()) {
+    const auto [id, d2] = work.back();
+    work.pop_back();
+    if (d2 > bound()) continue;
+    const Node& n = nodes_[id];
+    if (n.axis < 0) {
+      for (std::size_t q = n.begin; q < n.end; ++q) {
+        const std::size_t i = order_[q];
+        if (i == exclude) continue;
+        const double c2 = chord2(points_[i], v);
+        if (best.size() < k) {
+          best.push({c2, i});
+        } else if (c2 < best.top().first) {
+          best.pop();
+          best.push({c2, i});
+        }
+      }
+      continue;
+    }
+    const double diff = v[n.axis] - n.split;
+    const std::size_t near = diff < 0 ? n.left : n.right, far = diff < 0 ? n.right : n.left;
+    work.push_back({far, std::max(d2, diff * diff)});
+    work.push_back({near, d2});
+  }
+  while (!best.empty()) {
+    const std::size_t i = best.top().second;
+    best.pop();
+    out.push_back({i, angle_between_deg(points_[i], v)});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a.second < b.second || (a.second == b.second && a.first < b.first);
+  });
+  return out;
+}
+
+std::pair<std::size_t, double> DirectionIndex::nearest(const std::array<double, 3>& v, std::size_t exclude) const {
+  const auto r = k_nearest(v, 1, exclude);
+  if (r.empty()) return {npos, std::numeric_limits<double>::infinity()};
+  return r.front();
+}
+
+void DirectionIndex::within(const std::array<double, 3>& v, double radius_deg, std::vector<std::size_t>& out) const {
+  if (nodes_.empty() || !(radius_deg >= 0)) return;
+  // Chords are monotone in the angle; a relative slack of 1e-12 keeps points
+  // exactly on the circle (rounding) inside.
+  const double rc = chord_of_deg(radius_deg);
+  const double r2 = rc * rc * (1 + 1e-12) + 1e-30;
+  std::vector<std::pair<std::size_t, double>> work = {{0, 0.0}};
+  while (!work.empty()) {
+    const auto [id, d2] = work.back();
+    work.pop_back();
+    if (d2 > r2) continue;
+    const Node& n = nodes_[id];
+    if (n.axis < 0) {
+      for (std::size_t q = n.begin; q < n.end; ++q) {
+        const std::size_t i = order_[q];
+        if (chord2(points_[i], v) <= r2) out.push_back(i);
+      }
+      continue;
+    }
+    const double diff = v[n.axis] - n.split;
+    const std::size_t near = diff < 0 ? n.left : n.right, far = diff < 0 ? n.right : n.left;
+    work.push_back({far, std::max(d2, diff * diff)});
+    work.push_back({near, d2});
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Outline
+
+EyeOutline eye_outline(const std::vector<Direction>& right_eye, double band_width_deg) {
+  if (!std::isfinite(band_width_deg) || band_width_deg < 0)
+    throw std::invalid_argument("eye_outline: band width must be finite and >= 0");
+  if (right_eye.empty()) throw InputError("", 0, "direction", "the eye has no ommatidia");
+  struct Extremes {
+    Direction lo, hi;
+  };
+  std::map<double, Extremes> bands;  // key: elevation (rows) or band index
+  for (const auto& d0 : right_eye) {
+    check_direction(d0);
+    const Direction d{wrap_deg(d0.azimuth_deg, -90.0), std::clamp(d0.elevation_deg, -90.0, 90.0)};
+    const double key = band_width_deg > 0 ? std::floor(d.elevation_deg / band_width_deg) : d.elevation_deg;
+    auto it = bands.find(key);
+    if (it == bands.end()) {
+      bands.emplace(key, Extremes{d, d});
+    } else {
+      if (d.azimuth_deg < it->second.lo.azimuth_deg) it->second.lo = d;
+      if (d.azimuth_deg > it->second.hi.azimuth_deg) it->second.hi = d;
+    }
+  }
+  EyeOutline out;
+  out.band_width_deg = band_width_deg;
+  for (const auto& [key, x] : bands) {
+    out.frontal.push_back(x.lo);
+    out.lateral.push_back(x.hi);
+  }
+  // Within a band the extremes may sit at different elevations: order by elevation.
+  auto by_e = [](const Direction& a, const Direction& b) { return a.elevation_deg < b.elevation_deg; };
+  std::stable_sort(out.frontal.begin(), out.frontal.end(), by_e);
+  std::stable_sort(out.lateral.begin(), out.lateral.end(), by_e);
+  return out;
+}
+
+double distance_to_polyline_deg(const Direction& p, const std::vector<Direction>& polyline) {
+  if (polyline.empty()) throw std::invalid_argument("distance_to_polyline_deg: empty polyline");
+  const Vec3 x = direction_to_vector(p);
+  std::vector<Vec3> v;
+  v.reserve(polyline.size());
+  for (const auto& d : polyline) v.push_back(direction_to_vector(d));
+  double best = angle_between_deg(x, v[0]);
+  for (std::size_t k = 0; k + 1 < v.size(); ++k) {
+    const Vec3& u = v[k];
+    const Vec3& w = v[k + 1];
+    best = std::min(best, angle_between_deg(x, w));
+    const Vec3 n = cross(u, w);
+    const double nl = norm(n);
+    if (!(nl > 1e-15)) continue;  // coincident or antipodal vertices: endpoints only
+    const Vec3 nh = {n[0] / nl, n[1] / nl, n[2] / nl};
+    const double h = dot(x, nh);
+    const Vec3 f = {x[0] - h * nh[0], x[1] - h * nh[1], x[2] - h * nh[2]};
+    const double fl = norm(f);
+    if (!(fl > 1e-15)) continue;  // x is a pole of the arc's circle: 90 degrees from all of it
+    // The foot lies on the minor arc u -> w iff it is on the inner side of both ends.
+    if (dot(cross(u, f), n) >= 0 && dot(cross(f, w), n) >= 0)
+      best = std::min(best, std::atan2(std::fabs(h), fl) / kDeg);
+  }
+  return best;
+}
+
+namespace {
+SideDistances side_distances(const std::vector<Direction>& outline, const BorderTable& table) {
+  SideDistances s;
+  s.points = table.points;
+  double ss = 0;
+  for (const auto& bp : table.points) {
+    const double d = distance_to_polyline_deg({bp.azimuth_deg, bp.elevation_deg}, outline);
+    s.distance_deg.push_back(d);
+    ss += d * d;
+    s.max_deg = std::max(s.max_deg, d);
+  }
+  if (!s.distance_deg.empty()) s.rms_deg = std::sqrt(ss / static_cast<double>(s.distance_deg.size()));
+  return s;
+}
+}  // namespace
+
+OutlineDistances border_to_outline_distances(const EyeOutline& outline, const BorderTable& lateral,
+                                             const BorderTable& frontal) {
+  if (outline.lateral.empty() || outline.frontal.empty())
+    throw std::invalid_argument("border_to_outline_distances: empty outline");
+  return {side_distances(outline.lateral, lateral), side_distances(outline.frontal, frontal)};
+}
+
+// ---------------------------------------------------------------------------
+// Zones
+
+int zone_of(const Direction& d) {
+  check_direction(d);
+  const double a = wrap_deg(d.azimuth_deg, -90.0);
+  if (a >= 0) return d.elevation_deg >= 0 ? 1 : 2;
+  return d.elevation_deg >= 0 ? 4 : 3;
+}
+
+std::array<std::size_t, 4> count_per_zone(const std::vector<Direction>& right_eye) {
+  std::array<std::size_t, 4> n{};
+  for (const auto& d : right_eye) ++n[static_cast<std::size_t>(zone_of(d) - 1)];
+  return n;
+}
+
+// ---------------------------------------------------------------------------
+// Coverage cones
+
+std::vector<CoverageCone> coverage_cones(const std::vector<Direction>& eye, const CoverageOptions& o) {
+  for (const auto& d : eye) check_direction(d);
+  const bool fixed = o.fixed_half_angle_deg != 0;
+  if (fixed && (!std::isfinite(o.fixed_half_angle_deg) || !(o.fixed_half_angle_deg > 0) ||
+                !(o.fixed_half_angle_deg <= 90)))
+    throw std::invalid_argument("coverage_cones: fixed half-angle must be in (0, 90] degrees");
+  std::vector<CoverageCone> out;
+  out.reserve(eye.size());
+  if (fixed) {
+    for (const auto& d : eye) out.push_back({d, o.fixed_half_angle_deg});
+    return out;
+  }
+  if (o.neighbours < 1) throw std::invalid_argument("coverage_cones: neighbours must be >= 1");
+  if (!std::isfinite(o.spacing_factor) || !(o.spacing_factor > 0))
+    throw std::invalid_argument("coverage_cones: spacing factor must be positive");
+  if (eye.size() < static_cast<std::size_t>(o.neighbours) + 1)
+    throw std::invalid_argument("coverage_cones: the eye needs at least neighbours + 1 ommatidia");
+  const DirectionIndex index = DirectionIndex::from_directions(eye);
+  const std::size_t k = static_cast<std::size_t>(o.neighbours);
+  for (std::size_t i = 0; i < eye.size(); ++i) {
+    // Coincident directions (< 1e-9 degrees) count as one ommatidium.
+    auto nn = index.k_nearest(index.vector(i), k + 8, i);
+    std::vector<double> d;
+    for (const auto& [j, t] : nn)
+      if (t >= 1e-9 && d.size() < k) d.push_back(t);
+    if (d.size() < k) {
+      nn = index.k_nearest(index.vector(i), eye.size(), i);
+      d.clear();
+      for (const auto& [j, t] : nn)
+        if (t >= 1e-9 && d.size() < k) d.push_back(t);
+    }
+    if (d.empty()) throw std::invalid_argument("coverage_cones: all directions coincide");
+    const std::size_t m = d.size();
+    const double median = m % 2 ? d[m / 2] : 0.5 * (d[m / 2 - 1] + d[m / 2]);
+    out.push_back({eye[i], std::min(90.0, o.spacing_factor * median)});
+  }
+  return out;
+}
+
+std::vector<CoverageCone> mirror_cones(const std::vector<CoverageCone>& cones) {
+  std::vector<CoverageCone> out;
+  out.reserve(cones.size());
+  for (const auto& c : cones) {
+    check_direction(c.axis);
+    out.push_back({{-c.axis.azimuth_deg, c.axis.elevation_deg}, c.half_angle_deg});
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// Coverage
+
+Coverage::Coverage(const std::vector<CoverageCone>& cones, double latitude_step_deg) {
+  if (!std::isfinite(latitude_step_deg) || !(latitude_step_deg > 0) || !(latitude_step_deg <= 1) ||
+      !is_multiple(180.0, latitude_step_deg))
+    throw std::invalid_argument("Coverage: latitude step must be in (0, 1] and divide 180");
+  bands_ = static_cast<int>(std::lround(180.0 / latitude_step_deg));
+  step_deg_ = 180.0 / bands_;
+  lower_.assign(bands_, {});
+  mid_.assign(bands_, {});
+  upper_.assign(bands_, {});
+  edge_.assign(bands_ + 1, {});
+  // Cones per band.
+  std::vector<std::vector<std::size_t>> in_band(bands_);
+  for (std::size_t i = 0; i < cones.size(); ++i) {
+    const auto& c = cones[i];
+    check_direction(c.axis);
+    if (!std::isfinite(c.half_angle_deg) || !(c.half_angle_deg > 0) || !(c.half_angle_deg <= 90))
+      throw std::invalid_argument("Coverage: cone half-angles must be in (0, 90] degrees");
+    if (c.axis.elevation_deg < -90 || c.axis.elevation_deg > 90)
+      throw std::invalid_argument("Coverage: cone elevations must be in [-90, 90]");
+    const double lo = std::max(-90.0, c.axis.elevation_deg - c.half_angle_deg);
+    const double hi = std::min(90.0, c.axis.elevation_deg + c.half_angle_deg);
+    const int b0 = std::clamp(static_cast<int>(std::floor((lo + 90.0) / step_deg_ - 1e-9)), 0, bands_ - 1);
+    const int b1 = std::clamp(static_cast<int>(std::floor((hi + 90.0) / step_deg_ + 1e-9)), 0, bands_ - 1);
+    for (int b = b0; b <= b1; ++b) in_band[b].push_back(i);
+  }
+  std::vector<Arcs> edge_raw(bands_ + 1);
+  for (int b = 0; b < bands_; ++b) {
+    const double e1 = -90.0 + b * step_deg_, e2 = (b + 1 == bands_) ? 90.0 : e1 + step_deg_;
+    const double em = 0.5 * (e1 + e2);
+    Arcs lo, mid, up;
+    for (std::size_t i : in_band[b]) {
+      const auto& c = cones[i];
+      const double ec = c.axis.elevation_deg, r = c.half_angle_deg, ac = c.axis.azimuth_deg;
+      const double w1 = cap_half_width_deg(e1, ec, r), w2 = cap_half_width_deg(e2, ec, r);
+      const double wm = cap_half_width_deg(em, ec, r);
+      double wmax = std::max(w1, w2);
+      const double cr = std::cos(r * kDeg);
+      if (cr > 1e-12) {
+        const double s = std::sin(ec * kDeg) / cr;  // widest latitude: sin e* = sin ec / cos r
+        if (std::fabs(s) <= 1.0) {
+          const double es = std::asin(s) / kDeg;
+          if (es > e1 && es < e2) wmax = std::max(wmax, cap_half_width_deg(es, ec, r));
+        }
+      }
+      wmax = std::max(wmax, wm);  // guards rounding
+      const double wmin = (w1 < 0 || w2 < 0) ? -1.0 : std::min(std::min(w1, w2), wm);
+      add_arc(lo, ac, wmin);
+      add_arc(mid, ac, wm);
+      add_arc(up, ac, wmax);
+      add_arc(edge_raw[b], ac, w1);
+      add_arc(edge_raw[b + 1], ac, w2);
+    }
+    lower_[b] = merge_arcs(std::move(lo));
+    mid_[b] = merge_arcs(std::move(mid));
+    upper_[b] = merge_arcs(std::move(up));
+  }
+  for (int k = 0; k <= bands_; ++k) edge_[k] = merge_arcs(std::move(edge_raw[k]));
+}
+
+Coverage Coverage::united(const Coverage& o) const {
+  if (o.bands_ != bands_) throw std::invalid_argument("Coverage: different latitude steps");
+  Coverage r = *this;
+  for (int b = 0; b < bands_; ++b) {
+    r.lower_[b] = unite_arcs(lower_[b], o.lower_[b]);
+    r.mid_[b] = unite_arcs(mid_[b], o.mid_[b]);
+    r.upper_[b] = unite_arcs(upper_[b], o.upper_[b]);
+  }
+  for (int k = 0; k <= bands_; ++k) r.edge_[k] = unite_arcs(edge_[k], o.edge_[k]);
+  return r;
+}
+
+Coverage Coverage::intersected(const Coverage& o) const {
+  if (o.bands_ != bands_) throw std::invalid_argument("Coverage: different latitude steps");
+  Coverage r = *this;
+  for (int b = 0; b < bands_; ++b) {
+    r.lower_[b] = intersect_arcs(lower_[b], o.lower_[b]);
+    r.mid_[b] = intersect_arcs(mid_[b], o.mid_[b]);
+    r.upper_[b] = intersect_arcs(upper_[b], o.upper_[b]);
+  }
+  for (int k = 0; k <= bands_; ++k) r.edge_[k] = intersect_arcs(edge_[k], o.edge_[k]);
+  return r;
+}
+
+Coverage Coverage::complement() const {
+  Coverage r = *this;
+  for (int b = 0; b < bands_; ++b) {
+    r.lower_[b] = complement_arcs(upper_[b]);
+    r.mid_[b] = complement_arcs(mid_[b]);
+    r.upper_[b] = complement_arcs(lower_[b]);
+  }
+  for (int k = 0; k <= bands_; ++k) r.edge_[k] = complement_arcs(edge_[k]);
+  return r;
+}
+
+int Coverage::edge_index(double e) const {
+  if (bands_ == 0) throw std::invalid_argument("Coverage: empty (default-constructed)");
+  if (!std::isfinite(e) || e < -90.0 - 1e-9 || e > 90.0 + 1e-9)
+    throw std::invalid_argument("Coverage: latitude must be in [-90, 90]");
+  const double q = (e + 90.0) / step_deg_;
+  const double k = std::round(q);
+  if (std::fabs(q - k) > 1e-9 * std::max(1.0, q))
+    throw std::invalid_argument("Coverage: latitude " + std::to_string(e) + " is not on the latitude grid");
+  return static_cast<int>(k);
+}
+
+SolidAngleSr Coverage::solid_angle_sr(double e1, double e2) const {
+  const int k1 = edge_index(e1), k2 = edge_index(e2);
+  if (!(k2 > k1)) throw std::invalid_argument("Coverage: need e1 < e2");
+  SolidAngleSr s;
+  for (int b = k1; b < k2; ++b) {
+    const double lo = -90.0 + b * step_deg_, hi = (b + 1 == bands_) ? 90.0 : lo + step_deg_;
+    const double w = kDeg * (std::sin(hi * kDeg) - std::sin(lo * kDeg));
+    s.lower += arcs_length(lower_[b]) * w;
+    s.value += arcs_length(mid_[b]) * w;
+    s.upper += arcs_length(upper_[b]) * w;
+  }
+  s.lower = std::min(s.lower, s.value);
+  s.upper = std::max(s.upper, s.value);
+  return s;
+}
+
+SolidAngleSr Coverage::solid_angle_sr() const { return solid_angle_sr(-90.0, 90.0); }
+
+double Coverage::width_deg(double e) const { return arcs_length(edge_[edge_index(e)]); }
+
+double Coverage::width_deg(double e, double from, double to) const {
+  return arcs_length(intersect_arcs(edge_[edge_index(e)], range_arcs(from, to)));
+}
+
+// ---------------------------------------------------------------------------
+// Both eyes
+
+BinocularField binocular_field(const std::vector<CoverageCone>& right, const std::vector<CoverageCone>& left,
+                               double band_deg, double profile_step_deg, double latitude_step_deg) {
+  const Coverage R(right, latitude_step_deg), L(left, latitude_step_deg);
+  const double step = R.latitude_step_deg();
+  for (double x : {band_deg, profile_step_deg})
+    if (!std::isfinite(x) || !(x > 0) || !is_multiple(x, step) || !is_multiple(180.0, x))
+      throw std::invalid_argument("binocular_field: band and profile steps must be multiples of the latitude step "
+                                  "dividing 180");
+  const Coverage U = R.united(L), O = R.intersected(L), B = U.complement();
+  BinocularField f;
+  f.right_sr = R.solid_angle_sr();
+  f.left_sr = L.solid_angle_sr();
+  f.union_sr = U.solid_angle_sr();
+  f.overlap_sr = O.solid_angle_sr();
+  f.blind_sr = B.solid_angle_sr();
+  auto widths = [&](double e) {
+    LatitudeWidths w;
+    w.elevation_deg = e;
+    w.right_deg = R.width_deg(e);
+    w.left_deg = L.width_deg(e);
+    w.union_deg = U.width_deg(e);
+    w.overlap_frontal_deg = O.width_deg(e, -90, 90);
+    w.overlap_caudal_deg = O.width_deg(e, 90, 270);
+    w.blind_frontal_deg = B.width_deg(e, -90, 90);
+    w.blind_caudal_deg = B.width_deg(e, 90, 270);
+    return w;
+  };
+  f.equator = widths(0.0);
+  const int np = static_cast<int>(std::lround(180.0 / profile_step_deg));
+  for (int k = 0; k <= np; ++k) f.profile.push_back(widths(std::clamp(-90.0 + k * profile_step_deg, -90.0, 90.0)));
+  const int nb = static_cast<int>(std::lround(180.0 / band_deg));
+  for (int k = 0; k < nb; ++k) {
+    const double e1 = -90.0 + k * band_deg, e2 = (k + 1 == nb) ? 90.0 : e1 + band_deg;
+    f.bands.push_back({e1, e2, R.solid_angle_sr(e1, e2).value, U.solid_angle_sr(e1, e2).value,
+                       O.solid_angle_sr(e1, e2).value, B.solid_angle_sr(e1, e2).value});
+  }
+  return f;
+}
+
+// ---------------------------------------------------------------------------
+// Density
+
+std::vector<DensityBin> density_map(const std::vector<Direction>& eye, double bin_az, double bin_el, double az_min) {
+  if (!std::isfinite(bin_az) || !(bin_az > 0) || !is_multiple(360.0, bin_az) || !std::isfinite(bin_el) ||
+      !(bin_el > 0) || !is_multiple(180.0, bin_el) || !std::isfinite(az_min))
+    throw std::invalid_argument("density_map: bin sizes must divide 360 / 180 degrees");
+  const int na = static_cast<int>(std::lround(360.0 / bin_az)), ne = static_cast<int>(std::lround(180.0 / bin_el));
+  const double da = 360.0 / na, de = 180.0 / ne;
+  std::vector<std::size_t> count(static_cast<std::size_t>(na) * ne, 0);
+  for (const auto& d : checked(eye)) {
+    const double a = wrap_deg(d.azimuth_deg, az_min);
+    const double e = std::clamp(d.elevation_deg, -90.0, 90.0);
+    const int ia = std::clamp(static_cast<int>(std::floor((a - az_min) / da)), 0, na - 1);
+    const int ie = std::clamp(static_cast<int>(std::floor((e + 90.0) / de)), 0, ne - 1);
+    ++count[static_cast<std::size_t>(ie) * na + ia];
+  }
+  std::vector<DensityBin> out;
+  out.reserve(count.size());
+  for (int ie = 0; ie < ne; ++ie) {
+    const double e1 = -90.0 + ie * de, e2 = (ie + 1 == ne) ? 90.0 : e1 + de;
+    for (int ia = 0; ia < na; ++ia) {
+      const double a1 = az_min + ia * da, a2 = a1 + da;
+      const double sr = (a2 - a1) * kDeg * (std::sin(e2 * kDeg) - std::sin(e1 * kDeg));
+      const std::size_t n = count[static_cast<std::size_t>(ie) * na + ia];
+      out.push_back({a1, a2, e1, e2, n, sr, sr > 0 ? static_cast<double>(n) / sr : 0.0});
+    }
+  }
+  return out;
+}
+
+std::vector<DensityBand> density_by_elevation(const std::vector<Direction>& eye, const Coverage& fov, double band_deg) {
+  if (!std::isfinite(band_deg) || !(band_deg > 0) || !is_multiple(180.0, band_deg) ||
+      !is_multiple(band_deg, fov.latitude_step_deg()))
+    throw std::invalid_argument("density_by_elevation: band must divide 180 and be a multiple of the latitude step");
+  const int nb = static_cast<int>(std::lround(180.0 / band_deg));
+  std::vector<std::size_t> count(nb, 0);
+  for (const auto& d : checked(eye)) {
+    const double e = std::clamp(d.elevation_deg, -90.0, 90.0);
+    ++count[std::clamp(static_cast<int>(std::floor((e + 90.0) / band_deg)), 0, nb - 1)];
+  }
+  std::vector<DensityBand> out;
+  for (int k = 0; k < nb; ++k) {
+    const double e1 = -90.0 + k * band_deg, e2 = (k + 1 == nb) ? 90.0 : e1 + band_deg;
+    const double band_sr = 2 * kPi * (std::sin(e2 * kDeg) - std::sin(e1 * kDeg));
+    const double fov_sr = fov.solid_angle_sr(e1, e2).value;
+    out.push_back({e1, e2, count[k], band_sr, fov_sr, fov_sr > 0 ? static_cast<double>(count[k]) / fov_sr : 0.0});
+  }
+  return out;
+}
+
+}  // namespace beeview::eye

@@ -1,0 +1,369 @@
+#include "beeview/eyemodel/species_fit.h"
+
+#include <ceres/ceres.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "beeview/eyemodel/zone_routine.h"
+#include "beeview/input_error.h"
+
+namespace beeview::eye {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kCutoffSigmas = 5.0;
+constexpr double kMaxAbsElevationDeg = 75.0;
+constexpr double kBalanceLimit = 0.2;
+// Fit, then this many - 1 rounds of simulation-based bias correction.
+constexpr int kCorrectionRounds = 3;
+
+struct Vec3 {
+  double x, y, z;
+};
+Vec3 unit(double a_deg, double e_deg) {
+  const double a = a_deg * kDeg, e = e_deg * kDeg;
+  return {std::cos(e) * std::sin(a), std::sin(e), -std::cos(e) * std::cos(a)};
+}
+double dot(const Vec3& p, const Vec3& q) { return p.x * q.x + p.y * q.y + p.z * q.z; }
+
+// Zone of a point by the quadrant rule of zone_routine.h.
+int zone_of(double a, double e) {
+  if (a >= 0) return e >= 0 ? 1 : 2;
+  return e <= 0 ? 3 : 4;
+}
+
+double row_distance_deg(const InterommatidialAngles& g, double e) {
+  return 0.5 * (g.v_min_deg + (g.v_max_deg - g.v_min_deg) * std::fabs(e) / 90.0);
+}
+
+struct Target {
+  double a, e;
+  NeighbourMoments m;
+  std::array<double, 3> correction{1.0, 1.0, 1.0};  // simulated / predicted, per sum
+};
+
+// Eigenvalues (larger, smaller) of the 2x2 moment tensor [sxx sxy; sxy syy].
+std::pair<double, double> eigenvalues(const NeighbourMoments& m) {
+  const double mean = 0.5 * (m.sxx + m.syy);
+  const double d = std::sqrt(std::max(0.0, 0.25 * (m.sxx - m.syy) * (m.sxx - m.syy) + m.sxy * m.sxy));
+  return {mean + d, mean - d};
+}
+
+// Residuals of one ommatidium: relative differences of the three sums.
+struct MomentResidual {
+  MomentResidual(const Target* t, double sigma, const ZoneRoutineOptions* opt) : t_(t), sigma_(sigma), opt_(opt) {}
+  bool operator()(const double* const g, double* r) const {
+    InterommatidialAngles a{g[0], g[1], g[2], g[3], g[4]};
+    const auto h = horizontal_angle_deg(zone_of(t_->a, t_->e), t_->a, t_->e, a, *opt_);
+    if (!h || !(*h > 0)) return false;
+    const NeighbourMoments p = predicted_moments(*h, row_distance_deg(a, t_->e), sigma_);
+    // Rotation-invariant comparison: the eigenvalues of the observed moment
+    // tensor against the predicted ones (a real eye's rows need not run
+    // along the latitude circles).
+    const double s0 = p.s0 * t_->correction[0];
+    const double big = std::max(p.sxx, p.syy) * t_->correction[1], small = std::min(p.sxx, p.syy) * t_->correction[2];
+    const auto [ob, os] = eigenvalues(t_->m);
+    r[0] = (t_->m.s0 - s0) / s0;
+    r[1] = (ob - big) / big;
+    r[2] = (os - small) / small;
+    return std::isfinite(r[0]) && std::isfinite(r[1]) && std::isfinite(r[2]);
+  }
+  const Target* t_;
+  double sigma_;
+  const ZoneRoutineOptions* opt_;
+};
+
+void check_directions(const std::vector<Direction>& eye, const std::string& label) {
+  for (std::size_t i = 0; i < eye.size(); ++i) {
+    const Direction& d = eye[i];
+    if (!std::isfinite(d.azimuth_deg) || !std::isfinite(d.elevation_deg) || d.elevation_deg < -90 ||
+        d.elevation_deg > 90)
+      throw InputError(label, 0, "ommatidium " + std::to_string(i + 1),
+                       "direction must be finite with elevation in [-90, 90] degrees");
+  }
+}
+
+}  // namespace
+
+std::vector<NeighbourMoments> neighbour_moments(const std::vector<Direction>& eye, double sigma_deg) {
+  const std::size_t n = eye.size();
+  const double cutoff = kCutoffSigmas * sigma_deg;
+  const double cos_cut = std::cos(std::min(cutoff, 179.0) * kDeg);
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t p, std::size_t q) { return eye[p].elevation_deg < eye[q].elevation_deg; });
+  std::vector<Vec3> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = unit(eye[i].azimuth_deg, eye[i].elevation_deg);
+  std::vector<NeighbourMoments> out(n);
+  for (std::size_t oi = 0; oi < n; ++oi) {
+    const std::size_t i = order[oi];
+    const double a = eye[i].azimuth_deg * kDeg, e = eye[i].elevation_deg * kDeg;
+    const Vec3 east{std::cos(a), 0.0, std::sin(a)};
+    const Vec3 north{-std::sin(e) * std::sin(a), std::cos(e), std::sin(e) * std::cos(a)};
+    double s0 = 0, sxx = 0, syy = 0, sxy = 0, sx = 0, sy = 0, sr = 0;
+    auto visit = [&](std::size_t j) {
+      const double c = dot(v[i], v[j]);
+      if (c < cos_cut) return;
+      const double px = dot(v[j], east), py = dot(v[j], north);
+      const double s = std::sqrt(px * px + py * py);
+      if (!(s > 0)) return;
+      const double r = std::atan2(s, c) / kDeg;  // great-circle angle, degrees
+      const double x = r * px / s, y = r * py / s;
+      const double w = std::exp(-r * r / (2 * sigma_deg * sigma_deg));
+      s0 += w;
+      sxx += w * x * x;
+      syy += w * y * y;
+      sxy += w * x * y;
+      sx += w * x;
+      sy += w * y;
+      sr += w * r;
+    };
+    for (std::size_t oj = oi + 1; oj < n && eye[order[oj]].elevation_deg - eye[i].elevation_deg <= cutoff; ++oj)
+      visit(order[oj]);
+    for (std::size_t oj = oi; oj-- > 0 && eye[i].elevation_deg - eye[order[oj]].elevation_deg <= cutoff;)
+      visit(order[oj]);
+    NeighbourMoments& m = out[i];
+    m.s0 = s0;
+    m.sxx = sxx;
+    m.syy = syy;
+    m.sxy = sxy;
+    m.interior = s0 > 0 && sr > 0 && std::sqrt(sx * sx + sy * sy) < kBalanceLimit * sr &&
+                 std::fabs(eye[i].elevation_deg) <= kMaxAbsElevationDeg;
+  }
+  return out;
+}
+
+NeighbourMoments predicted_moments(double h_deg, double row_deg, double sigma_deg) {
+  NeighbourMoments p;
+  if (!(h_deg > 0) || !(row_deg > 0) || !(sigma_deg > 0)) return p;  // all zero: caller rejects
+  const double cutoff = kCutoffSigmas * sigma_deg;
+  const double s2 = sigma_deg * sigma_deg;
+  // Own row: points at x = +-m h.
+  for (int m = 1; m * h_deg <= cutoff; ++m) {
+    const double x = m * h_deg;
+    const double w = std::exp(-x * x / (2 * s2));
+    p.s0 += 2 * w;
+    p.sxx += 2 * w * x * x;
+  }
+  // Other rows at y = n row: phase-averaged line density 1/h along x.
+  const double line = std::sqrt(2 * kPi) * sigma_deg / h_deg;
+  for (int n = 1; n * row_deg <= cutoff; ++n) {
+    const double y = n * row_deg;
+    const double g = std::exp(-y * y / (2 * s2));
+    p.s0 += 2 * line * g;
+    p.sxx += 2 * line * g * s2;
+    p.syy += 2 * line * g * y * y;
+  }
+  p.interior = true;
+  return p;
+}
+
+BorderTables outline_border(const std::vector<Direction>& eye, double band_deg, const std::string& label) {
+  if (!(band_deg >= 1 && band_deg <= 30)) throw InputError(label, 0, "border_band_deg", "must be in [1, 30] degrees");
+  check_directions(eye, label);
+  if (eye.empty()) throw InputError(label, 0, "ommatidia", "the eye has no ommatidia");
+  double e_lo = 90, e_hi = -90;
+  for (const Direction& d : eye) e_lo = std::min(e_lo, d.elevation_deg), e_hi = std::max(e_hi, d.elevation_deg);
+  const int bands = std::max(1, static_cast<int>(std::ceil((e_hi - e_lo) / band_deg)));
+  std::vector<double> lat(bands, -1e9), fro(bands, 1e9);
+  std::vector<int> count(bands, 0);
+  for (const Direction& d : eye) {
+    const int b = std::clamp(static_cast<int>((d.elevation_deg - e_lo) / band_deg), 0, bands - 1);
+    lat[b] = std::max(lat[b], d.azimuth_deg);
+    fro[b] = std::min(fro[b], d.azimuth_deg);
+    ++count[b];
+  }
+  std::vector<BorderPoint> lp, fp;
+  for (int b = 0; b < bands; ++b) {
+    if (count[b] == 0) continue;
+    const double e = e_lo + (b + 0.5) * band_deg;
+    lp.push_back({std::clamp(e, -90.0, 90.0), lat[b]});
+    // The zone model's rows all start at the midline: the frontal border is <= 0.
+    fp.push_back({std::clamp(e, -90.0, 90.0), std::min(fro[b], 0.0)});
+  }
+  // Caps: the outline closes half a band beyond the outermost bands.
+  const double cap_lo = std::max(-90.0, e_lo), cap_hi = std::min(90.0, e_lo + bands * band_deg);
+  const double close_lo = 0.5 * (lp.front().azimuth_deg + fp.front().azimuth_deg);
+  const double close_hi = 0.5 * (lp.back().azimuth_deg + fp.back().azimuth_deg);
+  if (cap_lo < lp.front().elevation_deg) {
+    lp.insert(lp.begin(), {cap_lo, std::max(close_lo, 0.0)});
+    fp.insert(fp.begin(), {cap_lo, std::min(close_lo, 0.0)});
+  }
+  if (cap_hi > lp.back().elevation_deg) {
+    lp.push_back({cap_hi, std::max(close_hi, 0.0)});
+    fp.push_back({cap_hi, std::min(close_hi, 0.0)});
+  }
+  return {make_border_table(lp, label, "border.lateral"), make_border_table(fp, label, "border.frontal")};
+}
+
+SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg, const std::string& name,
+                       const std::string& source, const SpeciesFitOptions& o, const std::string& label) {
+  if (!(o.sigma_deg > 0.2 && o.sigma_deg < 20)) throw InputError(label, 0, "sigma_deg", "must be in (0.2, 20) degrees");
+  if (!(o.loss_scale > 0) || !std::isfinite(o.loss_scale)) throw InputError(label, 0, "loss_scale", "must be > 0");
+  if (!(acceptance_deg > 0 && acceptance_deg < 180))
+    throw InputError(label, 0, "acceptance", "must be in (0, 180) degrees");
+  check_directions(eye, label);
+  if (eye.size() < 50)
+    throw InputError(label, 0, "ommatidia",
+                     "fitting needs at least 50 ommatidia in the eye, got " + std::to_string(eye.size()));
+
+  const std::vector<NeighbourMoments> moments = neighbour_moments(eye, o.sigma_deg);
+  std::vector<Target> targets;
+  for (std::size_t i = 0; i < eye.size(); ++i)
+    if (moments[i].interior) targets.push_back({eye[i].azimuth_deg, eye[i].elevation_deg, moments[i]});
+  if (targets.size() < 20)
+    throw InputError(label, 0, "ommatidia",
+                     "only " + std::to_string(targets.size()) +
+                         " ommatidia have a balanced neighbourhood; at least 20 are needed");
+
+  const ZoneRoutineOptions opt = clean_profile();
+  const InterommatidialAngles& s = o.start;
+  std::array<double, 5> g = {s.h_min_deg, s.h_mid_deg, s.h_max_deg, s.v_min_deg, s.v_max_deg};
+  ceres::Solver::Summary summary;
+  double initial_cost = -1;
+  int iterations = 0;
+  bool converged = true;
+  const BorderTables outline = outline_border(eye, o.border_band_deg, label);
+  for (int round = 0; round < kCorrectionRounds; ++round) {
+    if (round > 0) {
+      // Bias correction by simulation: the zone model's own eye at the
+      // current constants, its sums against the analytic prediction, carried
+      // to each target ommatidium from the nearest simulated one.
+      Species sim;
+      sim.angles = {g[0], g[1], g[2], g[3], g[4]};
+      sim.lateral = outline.lateral;
+      sim.frontal = outline.frontal;
+      sim.pole_guard_deg = 89.0;
+      sim.lateral_outside_deg = 0;
+      sim.frontal_outside_deg = 0;
+      const Eye sim_eye = generate_eye(sim, BorderMethod::Linear, opt);
+      std::vector<Direction> sd;
+      for (const Ommatidium& om : sim_eye.ommatidia) sd.push_back({om.azimuth_deg, om.elevation_deg});
+      const std::vector<NeighbourMoments> sm = neighbour_moments(sd, o.sigma_deg);
+      std::vector<std::array<double, 3>> ratio(sd.size(), {0, 0, 0});
+      std::vector<Vec3> sv;
+      std::vector<std::size_t> si;
+      for (std::size_t j = 0; j < sd.size(); ++j) {
+        if (!sm[j].interior) continue;
+        const auto h = horizontal_angle_deg(zone_of(sd[j].azimuth_deg, sd[j].elevation_deg), sd[j].azimuth_deg,
+                                            sd[j].elevation_deg, sim.angles, opt);
+        if (!h || !(*h > 0)) continue;
+        const NeighbourMoments p = predicted_moments(*h, row_distance_deg(sim.angles, sd[j].elevation_deg), o.sigma_deg);
+        const auto [sb, ss] = eigenvalues(sm[j]);
+        ratio[j] = {sm[j].s0 / p.s0, sb / std::max(p.sxx, p.syy), ss / std::min(p.sxx, p.syy)};
+        sv.push_back(unit(sd[j].azimuth_deg, sd[j].elevation_deg));
+        si.push_back(j);
+      }
+      if (sv.empty()) break;
+      for (Target& t : targets) {
+        const Vec3 tv = unit(t.a, t.e);
+        std::size_t best = 0;
+        double best_c = -2;
+        for (std::size_t k = 0; k < sv.size(); ++k) {
+          const double c = dot(tv, sv[k]);
+          if (c > best_c) best_c = c, best = k;
+        }
+        t.correction = ratio[si[best]];
+      }
+    }
+    ceres::Problem problem;
+    for (const Target& t : targets) {
+      auto* cost = new ceres::NumericDiffCostFunction<MomentResidual, ceres::CENTRAL, 3, 5>(
+          new MomentResidual(&t, o.sigma_deg, &opt));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(o.loss_scale), g.data());
+    }
+    for (int k = 0; k < 5; ++k) {
+      problem.SetParameterLowerBound(g.data(), k, 0.2);
+      problem.SetParameterUpperBound(g.data(), k, 30.0);
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = o.max_iterations;
+    so.logging_type = ceres::SILENT;
+    so.function_tolerance = 1e-10;
+    so.parameter_tolerance = 1e-10;
+    so.num_threads = 2;
+    ceres::Solve(so, &problem, &summary);
+    if (initial_cost < 0) initial_cost = summary.initial_cost;
+    iterations += static_cast<int>(summary.iterations.size());
+    converged = converged && summary.termination_type == ceres::CONVERGENCE;
+  }
+
+  SpeciesFit fit;
+  fit.fitted = {g[0], g[1], g[2], g[3], g[4]};
+  fit.ommatidia = eye.size();
+  fit.used = targets.size();
+  fit.initial_cost = initial_cost;
+  fit.final_cost = summary.final_cost;
+  fit.iterations = iterations;
+  fit.converged = converged;
+  double ss = 0;
+  std::size_t nres = 0;
+  for (const Target& t : targets) {
+    double r[3];
+    if (MomentResidual(&t, o.sigma_deg, &opt)(g.data(), r)) {
+      ss += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      nres += 3;
+    }
+  }
+  fit.rms_relative_residual = nres ? std::sqrt(ss / static_cast<double>(nres)) : 0.0;
+
+  Species sp;
+  sp.name = name;
+  sp.source = source;
+  sp.angles = fit.fitted;
+  sp.acceptance_deg = acceptance_deg;
+  BorderTables border = outline_border(eye, o.border_band_deg, label);
+  // Push the outline outwards by half a local spacing: the routine ends a row
+  // within one step of the border.
+  auto widen = [&](BorderTable& t, double sign) {
+    for (std::size_t i = 1; i + 1 < t.points.size(); ++i) {
+      BorderPoint& p = t.points[i];
+      const int zone = sign > 0 ? (p.elevation_deg >= 0 ? 1 : 2) : (p.elevation_deg <= 0 ? 3 : 4);
+      const auto h = horizontal_angle_deg(zone, p.azimuth_deg, p.elevation_deg, sp.angles, opt);
+      if (!h) continue;
+      const auto step = azimuth_step_deg(*h / 2, p.elevation_deg, kDeg);
+      if (step) p.azimuth_deg += sign * *step;
+    }
+  };
+  widen(border.lateral, +1);
+  widen(border.frontal, -1);
+  sp.lateral = std::move(border.lateral);
+  sp.frontal = std::move(border.frontal);
+  sp.pole_guard_deg = std::min(90.0, std::max(std::fabs(sp.lateral.min_elevation_deg()),
+                                              std::fabs(sp.lateral.max_elevation_deg())));
+  sp.lateral_outside_deg = 0.0;
+  sp.frontal_outside_deg = 0.0;
+  validate_species(sp, label);
+  fit.species = std::move(sp);
+  return fit;
+}
+
+std::string species_to_json(const Species& s) {
+  nlohmann::ordered_json j;
+  j["name"] = s.name;
+  j["source"] = s.source;
+  j["interommatidial_deg"] = {{"h_min", s.angles.h_min_deg}, {"h_mid", s.angles.h_mid_deg},
+                              {"h_max", s.angles.h_max_deg}, {"v_min", s.angles.v_min_deg},
+                              {"v_max", s.angles.v_max_deg}};
+  j["pole_guard_deg"] = s.pole_guard_deg;
+  j["acceptance_deg"] = s.acceptance_deg;
+  auto pts = [](const BorderTable& t) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const BorderPoint& p : t.points) a.push_back({p.elevation_deg, p.azimuth_deg});
+    return a;
+  };
+  j["border"] = {{"lateral", pts(s.lateral)},
+                 {"frontal", pts(s.frontal)},
+                 {"lateral_outside_deg", s.lateral_outside_deg},
+                 {"frontal_outside_deg", s.frontal_outside_deg}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace beeview::eye

@@ -1,0 +1,61 @@
+// beeview eye fit-border / --border fitted / fit-species from the command line.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "beeview/eyemodel/ommatidia_csv.h"
+#include "cli_util.h"
+#include "test_util.h"
+
+using beeview::test::read_text;
+using beeview::test::run_cli;
+using beeview::test::TempDir;
+using beeview::test::write_text;
+
+TEST(CliFit, FitBorderWritesBorderReportAndTable) {
+  TempDir dir;
+  const auto r = run_cli("eye fit-border -o fb.json --table fb.csv", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("fb.json")));
+  EXPECT_EQ(j["lateral"]["penalty"].get<double>(), 1e-3);
+  EXPECT_EQ(j["frontal"]["penalty"].get<double>(), 10.0);
+  EXPECT_LT(j["lateral"]["rms_deg"].get<double>(), 0.1);
+  EXPECT_EQ(j["frontal"]["points"].size(), 17u);
+  const auto& cv = j["frontal"]["cross_validation"];
+  EXPECT_LT(cv["fitted_rms_arc_deg"].get<double>(), cv["linear_rms_arc_deg"].get<double>());
+  const std::string md = read_text(dir.file("fb.md"));
+  EXPECT_NE(md.find("Leave-one-out"), std::string::npos);
+  EXPECT_NE(md.find("(cap, kept)"), std::string::npos);
+  // The tabulated border, used as a border table with linear interpolation,
+  // gives nearly the same eye as --border fitted.
+  ASSERT_EQ(run_cli("eye generate --border fitted -o fitted.csv", dir.path()).exit_code, 0);
+  ASSERT_EQ(run_cli("eye generate --border-table fb.csv -o table.csv", dir.path()).exit_code, 0);
+  const auto a = beeview::eye::load_ommatidia_csv(dir.file("fitted.csv"));
+  const auto b = beeview::eye::load_ommatidia_csv(dir.file("table.csv"));
+  EXPECT_EQ(a.size(), 5454u);
+  EXPECT_NEAR(static_cast<double>(b.size()), static_cast<double>(a.size()), 10.0);
+}
+
+TEST(CliFit, FitBorderWithTooFewPointsFailsClearly) {
+  TempDir dir;
+  write_text(dir.file("b.csv"),
+             "elevation_1_2,azimuth_max_1_2,elevation_3_4,azimuth_max_3_4\n-70,270,-70,-90\n0,156,0,-14\n69,270,69,-90\n");
+  const auto r = run_cli("eye fit-border --border-table b.csv -o x.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("b.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at least 7 points"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.json")));
+  const auto g = run_cli("eye generate --border fitted --border-table b.csv -o e.csv", dir.path());
+  EXPECT_EQ(g.exit_code, 2);
+  EXPECT_NE(g.err.find("at least 7 points"), std::string::npos) << g.err;
+}
+
+TEST(CliFit, FitSpeciesRejectsMalformedEyeFile) {
+  TempDir dir;
+  write_text(dir.file("bad.eye"), "1 0 0 1 0 0 0.045 0.2\n1 0 0 0 0 0 0.045 0.2\n");
+  const auto r = run_cli("eye fit-species --against bad.eye -o s.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.eye"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
+}
