@@ -1,5 +1,498 @@
-// beeview eye validate (issue 5, in progress)
+// beeview eye validate: how well the model eye (and, with --against, a real
+// eye) matches measurements. Writes OUTDIR/validation.md, validation.json and
+// PNG plots; definitions in docs/validation.md.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "beeview/atomic_file.h"
+#include "beeview/eyemodel/border.h"
+#include "beeview/eyemodel/eye_alignment.h"
+#include "beeview/eyemodel/eye_file.h"
+#include "beeview/eyemodel/eye_metrics.h"
+#include "beeview/input_error.h"
 #include "cli_common.h"
+#include "subprocess.h"
+
 namespace beeview::app {
-void add_eye_validate(CLI::App& eye) { (void)eye; }
+
+extern const char* const kPlotValidateScript;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kBandDeg = 10.0;          // elevation bands of the tables
+constexpr double kProfileStepDeg = 1.0;    // widths vs elevation
+constexpr double kDensityBinDeg = 10.0;    // density maps: 10 x 10 degrees
+constexpr double kRealOutlineBandDeg = 2.0;  // outline bands of unstructured (real) eyes
+
+// JSON number; NaN / infinity become null (JSON has no such numbers).
+json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json solid_json(const eye::SolidAngleSr& s) {
+  return {{"value", num(s.value)}, {"lower", num(s.lower)}, {"upper", num(s.upper)},
+          {"error_bound", num(s.error_bound())}};
+}
+
+json widths_json(const eye::LatitudeWidths& w) {
+  return {{"elevation_deg", w.elevation_deg},       {"right_deg", num(w.right_deg)},
+          {"left_deg", num(w.left_deg)},             {"both_deg", num(w.union_deg)},
+          {"overlap_frontal_deg", num(w.overlap_frontal_deg)}, {"overlap_caudal_deg", num(w.overlap_caudal_deg)},
+          {"blind_frontal_deg", num(w.blind_frontal_deg)},     {"blind_caudal_deg", num(w.blind_caudal_deg)}};
+}
+
+json side_json(const eye::SideDistances& s) {
+  json pts = json::array();
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    pts.push_back({{"elevation_deg", s.points[i].elevation_deg},
+                   {"azimuth_deg", s.points[i].azimuth_deg},
+                   {"distance_deg", num(s.distance_deg[i])}});
+  return {{"rms_deg", num(s.rms_deg)}, {"max_deg", num(s.max_deg)}, {"points", pts}};
+}
+
+json directions_json(const std::vector<eye::Direction>& d) {
+  json a = json::array(), e = json::array();
+  for (const auto& x : d) {
+    a.push_back(x.azimuth_deg);
+    e.push_back(x.elevation_deg);
+  }
+  return {{"azimuth_deg", a}, {"elevation_deg", e}};
+}
+
+// Median over ommatidia of the median angle to the 6 nearest neighbours (degrees).
+double median_spacing_deg(const std::vector<eye::Direction>& eye) {
+  const auto index = eye::DirectionIndex::from_directions(eye);
+  std::vector<double> m;
+  m.reserve(eye.size());
+  for (std::size_t i = 0; i < eye.size(); ++i) {
+    const auto nn = index.k_nearest(index.vector(i), 6, i);
+    if (nn.size() < 6) continue;
+    m.push_back(0.5 * (nn[2].second + nn[3].second));
+  }
+  if (m.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(m.begin(), m.begin() + static_cast<long>(m.size() / 2), m.end());
+  return m[m.size() / 2];
+}
+
+// Everything measured on one eye (right eye + left eye in the head frame).
+struct EyeReport {
+  std::string name;  // "linear", ..., or the .eye file
+  std::vector<eye::Direction> right, left;
+  std::vector<int> zone;  // per right-eye ommatidium
+  std::array<std::size_t, 4> zones{};
+  eye::EyeOutline outline;
+  eye::OutlineDistances distances;
+  eye::BinocularField field;
+  std::vector<eye::DensityBin> density;
+  std::vector<eye::DensityBand> density_bands;
+  double spacing_deg = 0;
+  // Model eyes: the interpolated border, for the plots.
+  std::vector<double> curve_e, curve_lateral, curve_frontal;
+};
+
+EyeReport measure(const std::string& name, std::vector<eye::Direction> right, std::vector<eye::Direction> left,
+                  double outline_band_deg, const eye::Species& species) {
+  EyeReport r;
+  r.name = name;
+  r.right = std::move(right);
+  r.left = std::move(left);
+  for (const auto& d : r.right) r.zone.push_back(eye::zone_of(d));
+  r.zones = eye::count_per_zone(r.right);
+  r.outline = eye::eye_outline(r.right, outline_band_deg);
+  r.distances = eye::border_to_outline_distances(r.outline, species.lateral, species.frontal);
+  const eye::Coverage rc(eye::coverage_cones(r.right)), lc(eye::coverage_cones(r.left));
+  r.field = eye::binocular_field(rc, lc, kBandDeg, kProfileStepDeg);
+  r.density = eye::density_map(r.right, kDensityBinDeg, kDensityBinDeg, -90.0);
+  r.density_bands = eye::density_by_elevation(r.right, rc, kBandDeg);
+  r.spacing_deg = median_spacing_deg(r.right);
+  return r;
+}
+
+json report_json(const EyeReport& r) {
+  json bands = json::array();
+  for (std::size_t k = 0; k < r.field.bands.size(); ++k) {
+    const auto& b = r.field.bands[k];
+    const double centre = 0.5 * (b.elevation_min_deg + b.elevation_max_deg);
+    const auto& w = r.field.profile[static_cast<std::size_t>(std::lround((centre + 90.0) / kProfileStepDeg))];
+    const auto& d = r.density_bands[k];
+    bands.push_back({{"elevation_min_deg", b.elevation_min_deg},
+                     {"elevation_max_deg", b.elevation_max_deg},
+                     {"right_sr", num(b.right_sr)},
+                     {"both_sr", num(b.union_sr)},
+                     {"overlap_sr", num(b.overlap_sr)},
+                     {"blind_sr", num(b.blind_sr)},
+                     {"overlap_frontal_deg_at_centre", num(w.overlap_frontal_deg)},
+                     {"blind_caudal_deg_at_centre", num(w.blind_caudal_deg)},
+                     {"ommatidia", d.count},
+                     {"fov_sr", num(d.fov_sr)},
+                     {"ommatidia_per_fov_sr", num(d.per_fov_sr)}});
+  }
+  json profile = json::array();
+  for (const auto& w : r.field.profile) profile.push_back(widths_json(w));
+  const int na = static_cast<int>(std::lround(360.0 / kDensityBinDeg)), ne = static_cast<int>(std::lround(180.0 / kDensityBinDeg));
+  json per_sr = json::array(), counts = json::array();
+  for (int ie = 0; ie < ne; ++ie) {
+    json row = json::array(), crow = json::array();
+    for (int ia = 0; ia < na; ++ia) {
+      const auto& b = r.density[static_cast<std::size_t>(ie * na + ia)];
+      row.push_back(num(b.per_sr));
+      crow.push_back(b.count);
+    }
+    per_sr.push_back(row);
+    counts.push_back(crow);
+  }
+  return {{"name", r.name},
+          {"ommatidia", r.right.size()},
+          {"ommatidia_left", r.left.size()},
+          {"zones", {r.zones[0], r.zones[1], r.zones[2], r.zones[3]}},
+          {"median_spacing_deg", num(r.spacing_deg)},
+          {"outline",
+           {{"band_width_deg", r.outline.band_width_deg},
+            {"lateral", side_json(r.distances.lateral)},
+            {"frontal", side_json(r.distances.frontal)}}},
+          {"fov",
+           {{"right_sr", solid_json(r.field.right_sr)},
+            {"left_sr", solid_json(r.field.left_sr)},
+            {"both_sr", solid_json(r.field.union_sr)},
+            {"overlap_sr", solid_json(r.field.overlap_sr)},
+            {"blind_sr", solid_json(r.field.blind_sr)}}},
+          {"equator", widths_json(r.field.equator)},
+          {"elevation_bands", bands},
+          {"elevation_profile", profile},
+          {"density_map",
+           {{"bin_deg", kDensityBinDeg}, {"azimuth_min_deg", -90.0}, {"elevation_min_deg", -90.0},
+            {"ommatidia_per_sr", per_sr}, {"count", counts}}}};
+}
+
+// Data the plot script needs beyond validation.json.
+json plot_json(const EyeReport& r) {
+  json j = {{"name", r.name},
+            {"right", directions_json(r.right)},
+            {"left", directions_json(r.left)},
+            {"zone", r.zone},
+            {"outline_lateral", directions_json(r.outline.lateral)},
+            {"outline_frontal", directions_json(r.outline.frontal)}};
+  if (!r.curve_e.empty())
+    j["border_curve"] = {{"elevation_deg", r.curve_e}, {"lateral_deg", r.curve_lateral}, {"frontal_deg", r.curve_frontal}};
+  return j;
+}
+
+std::string fmt(const char* f, double x) {
+  if (!std::isfinite(x)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+std::string markdown(const std::string& species, const std::string& profile, const std::vector<EyeReport>& models,
+                     const EyeReport* real, const eye::AlignedEye* aligned, const std::vector<std::string>& pngs) {
+  std::ostringstream m;
+  m << "# Eye validation: " << species << "\n\n";
+  m << "Written by `beeview eye validate` (" << profile
+    << " profile). Definitions: docs/validation.md in the beeview sources. Angles in degrees, solid angles in "
+       "steradians; a model's left eye is the mirror image of its right eye.\n\n";
+  m << "## Outline vs the measured border (Seidl & Kaiser 1981)\n\n"
+       "Great-circle distance from every border-table point to the eye's outline (the outermost ommatidium of "
+       "each row: largest azimuth = lateral side, smallest = frontal side).\n\n"
+       "| eye | ommatidia | zone 1 | zone 2 | zone 3 | zone 4 | lateral RMS | lateral max | frontal RMS | frontal max | "
+       "median spacing |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto row = [&](const EyeReport& r) {
+    m << "| " << r.name << " | " << r.right.size() << " | " << r.zones[0] << " | " << r.zones[1] << " | " << r.zones[2]
+      << " | " << r.zones[3] << " | " << fmt("%.2f", r.distances.lateral.rms_deg) << " | "
+      << fmt("%.2f", r.distances.lateral.max_deg) << " | " << fmt("%.2f", r.distances.frontal.rms_deg) << " | "
+      << fmt("%.2f", r.distances.frontal.max_deg) << " | " << fmt("%.2f", r.spacing_deg) << " |\n";
+  };
+  for (const auto& r : models) row(r);
+  if (real) row(*real);
+  m << "\n## Field of view\n\n"
+       "FOV = union of cones around the ommatidial axes, half-angle 0.75 x the median angle to the 6 nearest "
+       "neighbours; integrated on 0.05-degree latitude bands (± = rigorous bound). Widths are degrees of azimuth "
+       "on the equator.\n\n"
+       "| eye | one eye (sr) | both eyes (sr) | overlap (sr) | blind (sr) | overlap at equator, frontal | "
+       "blind at equator, caudal |\n|---|---|---|---|---|---|---|\n";
+  auto frow = [&](const EyeReport& r) {
+    const auto& f = r.field;
+    m << "| " << r.name << " | " << fmt("%.3f", f.right_sr.value) << " ± " << fmt("%.3f", f.right_sr.error_bound())
+      << " | " << fmt("%.3f", f.union_sr.value) << " ± " << fmt("%.3f", f.union_sr.error_bound()) << " | "
+      << fmt("%.3f", f.overlap_sr.value) << " | " << fmt("%.3f", f.blind_sr.value) << " | "
+      << fmt("%.2f", f.equator.overlap_frontal_deg) << " | " << fmt("%.2f", f.equator.blind_caudal_deg) << " |\n";
+  };
+  for (const auto& r : models) frow(r);
+  if (real) frow(*real);
+
+  auto band_table = [&](const EyeReport& r) {
+    m << "\n### " << r.name << ": per elevation band\n\n"
+         "| elevation | one eye (sr) | overlap (sr) | blind (sr) | overlap width at centre | blind width at centre | "
+         "ommatidia | ommatidia per sr of FOV |\n|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < r.field.bands.size(); ++k) {
+      const auto& b = r.field.bands[k];
+      const double centre = 0.5 * (b.elevation_min_deg + b.elevation_max_deg);
+      const auto& w = r.field.profile[static_cast<std::size_t>(std::lround((centre + 90.0) / kProfileStepDeg))];
+      const auto& d = r.density_bands[k];
+      m << "| " << fmt("%.0f", b.elevation_min_deg) << " … " << fmt("%.0f", b.elevation_max_deg) << " | "
+        << fmt("%.3f", b.right_sr) << " | " << fmt("%.3f", b.overlap_sr) << " | " << fmt("%.3f", b.blind_sr) << " | "
+        << fmt("%.1f", w.overlap_frontal_deg + w.overlap_caudal_deg) << " | "
+        << fmt("%.1f", w.blind_frontal_deg + w.blind_caudal_deg) << " | " << d.count << " | "
+        << (d.fov_sr > 0 ? fmt("%.0f", d.per_fov_sr) : std::string("–")) << " |\n";
+    }
+  };
+  for (const auto& r : models) band_table(r);
+  if (real) band_table(*real);
+
+  if (real && aligned) {
+    const auto& a = *aligned;
+    m << "\n## Against " << real->name << "\n\n"
+      << "The real eye is rotated about the x axis (pitch) onto the " << models.front().name
+      << " model eye (soft ICP, docs/validation.md \"Alignment\").\n\n"
+      << "| quantity | value |\n|---|---|\n"
+      << "| pitch (rotation about +x applied to the file) | " << fmt("%.3f", a.pitch_deg) << "° |\n"
+      << "| pitch standard error (Laplace) | " << fmt("%.2f", a.pitch_standard_error_deg) << "° |\n"
+      << "| 3-DOF check (rotation vector) | (" << fmt("%.3f", a.rotation_vector_3dof_deg[0]) << ", "
+      << fmt("%.4f", a.rotation_vector_3dof_deg[1]) << ", " << fmt("%.4f", a.rotation_vector_3dof_deg[2])
+      << ")°, yaw/roll " << fmt("%.4f", a.yaw_roll_3dof_deg) << "° |\n"
+      << "| residual to the nearest model ommatidium, RMS / median | " << fmt("%.3f", a.rms_mismatch_deg) << "° / "
+      << fmt("%.3f", a.median_mismatch_deg) << "° |\n"
+      << "| mirror asymmetry of the file | " << fmt("%.2g", a.mirror_asymmetry_deg) << "° |\n"
+      << "| solver | " << a.iterations << " iterations, " << a.outer_iterations << " re-matchings, "
+      << (a.converged ? "converged" : "NOT converged") << "; 3-DOF " << a.iterations_3dof << " iterations, "
+      << (a.converged_3dof ? "converged" : "NOT converged") << " |\n"
+      << "| ommatidia (right / left) | " << real->right.size() << " / " << real->left.size() << " |\n";
+  }
+  if (!pngs.empty()) {
+    m << "\n## Plots\n\n";
+    for (const auto& p : pngs) m << "![" << p << "](" << p << ")\n\n";
+  }
+  return m.str();
+}
+
+// Writes every (name, source path or content) into dir atomically as a set:
+// temporaries first, renamed only when all are written; on failure the
+// temporaries (and a folder this run created) are removed.
+struct OutputFile {
+  std::string name;
+  std::string content;   // used if source is empty
+  std::string source;    // a file to copy
+};
+
+void commit_outputs(const std::string& dir, const std::vector<OutputFile>& files, bool created_dir,
+                    const std::vector<std::string>& stale) {
+  std::vector<std::string> temps;
+  try {
+    for (const auto& f : files) {
+      const std::string final_path = (fs::path(dir) / f.name).string();
+      const std::string tmp = temporary_path_for(final_path);
+      temps.push_back(tmp);
+      if (f.source.empty()) {
+        write_file_atomic(tmp, f.content);  // the rename to the final name waits for the whole set
+      } else {
+        fs::copy_file(f.source, tmp, fs::copy_options::overwrite_existing);
+      }
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::string final_path = (fs::path(dir) / files[i].name).string();
+      fs::rename(temps[i], final_path);
+    }
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& t : temps) fs::remove(t, ec);
+    if (created_dir) fs::remove(dir, ec);  // only if still empty
+    throw;
+  }
+  std::error_code ec;
+  for (const auto& s : stale) fs::remove(fs::path(dir) / s, ec);
+}
+
+}  // namespace
+
+void add_eye_validate(CLI::App& eye_cmd) {
+  struct Opts {
+    EyeOptions eye;
+    std::string against;
+    std::string out = "validation";
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = eye_cmd.add_subcommand(
+      "validate",
+      "Validate the model eye: outline vs the measured border, ommatidia per zone, field of view (one eye, both "
+      "eyes, binocular overlap, blind sector), density; with --against, a real .eye eye aligned to the model. "
+      "Writes OUTDIR/validation.md, validation.json and PNG plots.");
+  // Like add_eye_options, with fitted and all among the border methods.
+  cmd->add_option("--species", o->eye.species_file, "species JSON file (default: built-in honeybee)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--border-table", o->eye.border_table,
+                  "border CSV in Seidl's layout replacing the species' border")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--border", o->eye.border, "border interpolation; all = linear, fritsch-carlson and fitted side by side")
+      ->check(CLI::IsMember({"linear", "fritsch-carlson", "fitted", "all"}))
+      ->capture_default_str();
+  cmd->add_option("--profile", o->eye.profile, "clean or thesis (see eye generate)")
+      ->check(CLI::IsMember({"clean", "thesis"}))
+      ->capture_default_str();
+  cmd->add_option("--zone3-factor", o->eye.zone3_factor, "continuous or thesis (see eye generate)")
+      ->check(CLI::IsMember({"continuous", "thesis"}));
+  cmd->add_option("--against", o->against,
+                  "a real eye in the .eye format (both eyes, e.g. data/eyes/AM_60185-real.eye): aligned to the "
+                  "model eye of the first border method and measured the same way");
+  cmd->add_option("-o,--out", o->out, "output folder (created if missing; the report files in it are replaced)")
+      ->capture_default_str();
+
+  cmd->callback([o]() {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    if (fs::exists(o->out) && !fs::is_directory(o->out))
+      throw InputError(o->out, 0, "--out", "exists and is not a folder");
+    const eye::Species species = load_species(o->eye);
+    std::vector<std::string> methods;
+    if (o->eye.border == "all") methods = {"linear", "fritsch-carlson", "fitted"};
+    else methods = {o->eye.border};
+
+    // The model eyes.
+    std::vector<EyeReport> models;
+    for (const auto& name : methods) {
+      std::cerr << "beeview: validating the " << name << " border ... (" << fmt("%.1f", elapsed()) << " s)\n";
+      EyeOptions eo = o->eye;
+      eo.border = name;
+      const eye::Eye e = generate(eo, species);
+      std::vector<eye::Direction> right;
+      for (const auto& p : e.ommatidia) right.push_back({p.azimuth_deg, p.elevation_deg});
+      EyeReport r = measure(name, right, eye::mirror_directions(right, -270.0), 0.0, species);
+      const auto method = eye::parse_border_method(name);
+      std::unique_ptr<eye::BorderFunction> lat, fro;
+      try {
+        lat = eye::make_border(species.lateral, method, species.lateral_outside_deg);
+        fro = eye::make_border(species.frontal, method, species.frontal_outside_deg);
+      } catch (const InputError& err) {
+        throw InputError(o->eye.species_file.empty() ? "<built-in honeybee>" : o->eye.species_file, err.line(),
+                         err.field(), err.reason());
+      }
+      for (int i = 0; i <= 1800; ++i) {
+        const double el = -90.0 + 0.1 * i;
+        r.curve_e.push_back(el);
+        r.curve_lateral.push_back(lat->azimuth_deg(el));
+        r.curve_frontal.push_back(fro->azimuth_deg(el));
+      }
+      models.push_back(std::move(r));
+    }
+
+    // The real eye.
+    std::unique_ptr<EyeReport> real;
+    std::unique_ptr<eye::AlignedEye> aligned;
+    eye::AlignmentProfile profile;
+    if (!o->against.empty()) {
+      std::cerr << "beeview: aligning " << o->against << " to the " << methods.front() << " model eye ... ("
+                << fmt("%.1f", elapsed()) << " s)\n";
+      const auto records = eye::load_eye_file(o->against);
+      const auto& ref = models.front().right;
+      aligned = std::make_unique<eye::AlignedEye>(eye::align_eye_file(records, ref, o->against));
+      std::vector<double> pitches;
+      for (int k = -15; k <= 15; ++k) pitches.push_back(2.0 * k);
+      pitches.push_back(aligned->pitch_deg);
+      std::sort(pitches.begin(), pitches.end());
+      profile = eye::alignment_profile(records, ref, o->against, pitches);
+      real = std::make_unique<EyeReport>(
+          measure(fs::path(o->against).filename().string(), aligned->right_eye, aligned->left_eye, kRealOutlineBandDeg, species));
+    }
+
+    // validation.json
+    json j;
+    j["species"] = species.name;
+    j["profile"] = o->eye.profile;
+    j["zone3_factor"] = o->eye.zone3_factor.empty() ? (o->eye.profile == "thesis" ? "thesis" : "continuous")
+                                                    : o->eye.zone3_factor;
+    j["definitions"] = {
+        {"fov", "union of cones around the ommatidial axes, half-angle 0.75 x median angle to the 6 nearest "
+                "neighbours; solid angles integrated on 0.05-degree latitude bands, [lower, upper] a rigorous "
+                "bracket"},
+        {"outline", "per row (model eyes) or 2-degree elevation band (real eyes) the ommatidium of largest "
+                    "(lateral) and smallest (frontal) azimuth, joined by great-circle arcs; distances are "
+                    "great-circle degrees from each border-table point to the outline side of the same name"},
+        {"zones", "1: a>=0,e>=0; 2: a>=0,e<0; 3: a<0,e<0; 4: a<0,e>=0 (right eye, model frame)"},
+        {"widths", "degrees of azimuth on a latitude circle; frontal half = azimuth in [-90, 90), caudal = [90, 270)"},
+        {"density", "ommatidia per steradian: 10 x 10-degree bins (bin solid angle (pi/180) da (sin e2 - sin e1)) and "
+                    "per steradian of the eye's own FOV in 10-degree elevation bands"}};
+    j["methods"] = json::array();
+    for (const auto& r : models) {
+      json mj = report_json(r);
+      mj["border"] = r.name;
+      j["methods"].push_back(mj);
+    }
+    if (real) {
+      const auto& a = *aligned;
+      json aj = report_json(*real);
+      aj["file"] = o->against;
+      aj["reference_border"] = methods.front();
+      aj["alignment"] = {{"pitch_deg", num(a.pitch_deg)},
+                         {"pitch_standard_error_deg", num(a.pitch_standard_error_deg)},
+                         {"pitch_curvature_per_rad2", num(a.pitch_curvature_per_rad2)},
+                         {"rotation_vector_3dof_deg",
+                          {num(a.rotation_vector_3dof_deg[0]), num(a.rotation_vector_3dof_deg[1]),
+                           num(a.rotation_vector_3dof_deg[2])}},
+                         {"yaw_roll_3dof_deg", num(a.yaw_roll_3dof_deg)},
+                         {"rms_mismatch_deg", num(a.rms_mismatch_deg)},
+                         {"median_mismatch_deg", num(a.median_mismatch_deg)},
+                         {"mirror_asymmetry_deg", num(a.mirror_asymmetry_deg)},
+                         {"objective", num(a.objective)},
+                         {"final_sigma_deg", num(a.final_sigma_deg)},
+                         {"iterations", a.iterations},
+                         {"outer_iterations", a.outer_iterations},
+                         {"converged", a.converged},
+                         {"iterations_3dof", a.iterations_3dof},
+                         {"converged_3dof", a.converged_3dof}};
+      json pp = json::array(), soft = json::array(), hard = json::array();
+      for (std::size_t k = 0; k < profile.pitch_deg.size(); ++k) {
+        pp.push_back(num(profile.pitch_deg[k]));
+        soft.push_back(num(profile.soft_objective[k]));
+        hard.push_back(num(profile.hard_icp_cauchy_deg2[k]));
+      }
+      aj["alignment_profile"] = {{"pitch_deg", pp}, {"soft_objective", soft}, {"hard_icp_cauchy_deg2", hard}};
+      j["against"] = aj;
+    }
+
+    // Plots.
+    std::vector<std::string> pngs = {"outline.png", "overlap.png", "density.png"};
+    if (real) pngs.insert(pngs.end(), {"against.png", "alignment.png"});
+    TemporaryDirectory tmp;
+    json pj;
+    pj["title"] = species.name + ", " + o->eye.profile + " profile";
+    pj["models"] = json::array();
+    for (const auto& r : models) pj["models"].push_back(plot_json(r));
+    pj["border_points"] = {{"lateral", json::array()}, {"frontal", json::array()}};
+    for (const auto& p : species.lateral.points) pj["border_points"]["lateral"].push_back({p.elevation_deg, p.azimuth_deg});
+    for (const auto& p : species.frontal.points) pj["border_points"]["frontal"].push_back({p.elevation_deg, p.azimuth_deg});
+    if (real) pj["real"] = plot_json(*real);
+    const std::string validation_json = j.dump(1) + "\n";
+    write_file_atomic(tmp.path() + "/validation.json", validation_json);
+    write_file_atomic(tmp.path() + "/plot_data.json", pj.dump() + "\n");
+    std::cerr << "beeview: plotting ... (" << fmt("%.1f", elapsed()) << " s)\n";
+    run_python_script(kPlotValidateScript, tmp.path(), {tmp.path(), tmp.path()});
+
+    std::vector<OutputFile> files = {{"validation.md", markdown(species.name, o->eye.profile, models, real.get(),
+                                                                aligned.get(), pngs),
+                                      ""},
+                                     {"validation.json", validation_json, ""}};
+    for (const auto& p : pngs) {
+      const std::string src = tmp.path() + "/" + p;
+      if (!fs::exists(src)) throw std::runtime_error("the plotting script did not write " + p);
+      files.push_back({p, "", src});
+    }
+    bool created = false;
+    if (!fs::exists(o->out)) created = fs::create_directories(o->out);
+    std::vector<std::string> stale;
+    if (!real) stale = {"against.png", "alignment.png"};
+    commit_outputs(o->out, files, created, stale);
+    std::cerr << "beeview: wrote " << o->out << "/ (validation.md, validation.json, " << pngs.size() << " PNGs) in "
+              << fmt("%.1f", elapsed()) << " s\n";
+  });
+}
+
 }  // namespace beeview::app

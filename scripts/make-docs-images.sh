@@ -14,6 +14,10 @@ done
 # The demo terrain (the default of `beeview render`): bee view and panorama from 5 m.
 $B render -o docs/demo_bee_view.png --force
 $B render --camera panoramic --width 1200 -o docs/demo_panorama.png
+# The same view through a real honeybee's eyes (micro-CT, data/eyes/AM_60185-real.eye;
+# credit: G. Taylor, MorphoSource 00000C646, .eye conversion by the CompoundRay authors,
+# CC BY 4.0): panel layout, per-ommatidium axes, acceptance angles and focal points.
+$B render --eye-file data/eyes/AM_60185-real.eye -o docs/demo_bee_view_am60185.png --force
 # Five frames of the demo flight (0, 30, 50, 70 and 100 s).
 T=$(mktemp -d)
 $B flight --samples 132 --fps 1 --out "$T" --no-movie

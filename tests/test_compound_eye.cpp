@@ -6,6 +6,7 @@
 
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/eyemodel/zone_routine.h"
+#include "beeview/input_error.h"
 #include "beeview/render/compound_eye.h"
 
 using namespace beeview;
@@ -108,4 +109,26 @@ TEST(CompoundEye, PaintFillsSquaresAndAgentOutputHasOneRecordEach) {
   EXPECT_EQ(row[1], 0.0);
   EXPECT_EQ(row[2], 0.0);  // (0, 0)
   EXPECT_EQ(row[6], 0.25);
+}
+
+// The zone-model path is unchanged by the .eye support: rows layout by
+// default, one ray origin per eye, the thesis image size; the panel layout
+// is available on request and switching back restores the rows.
+TEST(CompoundEye, ZoneModelEyeKeepsRowsLayoutAndOneOriginPerEye) {
+  CompoundEye eye(published(), 2.6);
+  EXPECT_TRUE(eye.has_rows());
+  EXPECT_EQ(eye.layout(), EyeLayout::Rows);
+  EXPECT_FALSE(eye.has_ommatidium_origins());
+  eye.set_offset_m(1, {1e-3, 0, 0});
+  EXPECT_FALSE(eye.has_ommatidium_origins());  // the eye offset is not a per-ommatidium origin
+  EXPECT_TRUE(eye.ray_origin_m(1, 5, Pose()).isApprox(Eigen::Vector3d(1e-3, 0, 0)));
+  eye.set_layout(EyeLayout::Panels);
+  EXPECT_NE(eye.image_width(4), 452);
+  eye.set_layout(EyeLayout::Rows);
+  EXPECT_EQ(eye.image_width(4), 452);
+  EXPECT_EQ(eye.image_height(4), 524);
+  EXPECT_THROW(eye.set_acceptance_deg(0, 0, 180.0), InputError);
+  eye.set_acceptance_deg(0, 3, 3.5);
+  EXPECT_EQ(eye.ommatidia(0)[3].acceptance_deg, 3.5);
+  EXPECT_EQ(eye.ommatidia(1)[3].acceptance_deg, 2.6);
 }

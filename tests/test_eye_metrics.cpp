@@ -92,8 +92,19 @@ TEST(EyeAlignment, VectorDirectionRoundTrip) {
 // Alignment
 
 namespace {
+// A coarser honeybee (all angles x 1.5, 2.4 k ommatidia) keeps the synthetic
+// alignments fast; it is both the reference and, rotated, the "real" eye.
+const std::vector<Direction>& coarse_bee() {
+  static const std::vector<Direction> d = [] {
+    Species s = honeybee();
+    auto& g = s.angles;
+    for (double* x : {&g.h_min_deg, &g.h_mid_deg, &g.h_max_deg, &g.v_min_deg, &g.v_max_deg}) *x *= 1.5;
+    return directions_of(generate_eye(s, BorderMethod::Linear, clean_profile()));
+  }();
+  return d;
+}
 std::vector<EyeFileOmmatidium> synthetic_eye_rotated(double pitch_deg) {
-  const auto recs = eye_file_from_directions(honeybee_clean_linear(), 2.6, 1.0, 0.0, 2.0);
+  const auto recs = eye_file_from_directions(coarse_bee(), 2.6, 1.0, 0.0, 2.0);
   return rotate_eye_records_about_x(recs, pitch_deg);
 }
 }  // namespace
@@ -107,27 +118,34 @@ TEST(EyeAlignment, RecoversKnownPitchFromSeveralStarts) {
     AlignmentOptions o;
     o.start_pitch_deg = start;
     o.fit_3dof_check = false;
-    const AlignedEye a = align_eye_file(eye, honeybee_clean_linear(), "synthetic.eye", o);
+    const AlignedEye a = align_eye_file(eye, coarse_bee(), "synthetic.eye", o);
     EXPECT_NEAR(a.pitch_deg, 17.0, 0.1) << "start " << start;
     EXPECT_TRUE(a.converged) << "start " << start;
     EXPECT_LT(a.median_mismatch_deg, 0.05) << "start " << start;
     EXPECT_LT(a.mirror_asymmetry_deg, 1e-9);
     EXPECT_GT(a.pitch_curvature_per_rad2, 0.0);
-    EXPECT_EQ(a.right_eye.size(), honeybee_clean_linear().size());
-    EXPECT_EQ(a.left_eye.size(), honeybee_clean_linear().size());
+    EXPECT_EQ(a.right_eye.size(), coarse_bee().size());
+    EXPECT_EQ(a.left_eye.size(), coarse_bee().size());
     std::printf("start %+.0f: pitch %.4f deg, %d iterations, %d re-matchings, rms %.3g deg\n", start, a.pitch_deg,
                 a.iterations, a.outer_iterations, a.rms_mismatch_deg);
   }
   // Another angle, the other way.
-  const AlignedEye b = align_eye_file(synthetic_eye_rotated(9.5), honeybee_clean_linear(), "synthetic.eye",
-                                      [] { AlignmentOptions o; o.fit_3dof_check = false; return o; }());
+  AlignmentOptions o;
+  o.fit_3dof_check = false;
+  const AlignedEye b = align_eye_file(synthetic_eye_rotated(9.5), coarse_bee(), "synthetic.eye", o);
   EXPECT_NEAR(b.pitch_deg, -9.5, 0.1);
+  // The honeybee eye itself (5464 ommatidia a side).
+  const auto bee = rotate_eye_records_about_x(eye_file_from_directions(honeybee_clean_linear(), 2.6, 1.0, 0.0, 2.0),
+                                              -17.0);
+  const AlignedEye c = align_eye_file(bee, honeybee_clean_linear(), "synthetic.eye", o);
+  EXPECT_NEAR(c.pitch_deg, 17.0, 0.1);
+  std::printf("honeybee: pitch %.4f deg\n", c.pitch_deg);
 }
 
 // The 3-DOF check, from the same start with yaw/roll off by 3 degrees, comes
 // back to the pitch with no yaw/roll (the eyes are mirror images).
 TEST(EyeAlignment, ThreeDofCheckFindsNoYawOrRoll) {
-  const AlignedEye a = align_eye_file(synthetic_eye_rotated(-17.0), honeybee_clean_linear(), "synthetic.eye");
+  const AlignedEye a = align_eye_file(synthetic_eye_rotated(-17.0), coarse_bee(), "synthetic.eye");
   EXPECT_NEAR(a.rotation_vector_3dof_deg[0], 17.0, 0.1);
   EXPECT_NEAR(a.rotation_vector_3dof_deg[0], a.pitch_deg, 0.01);
   EXPECT_LT(a.yaw_roll_3dof_deg, 0.01);
@@ -146,7 +164,7 @@ TEST(EyeAlignment, AsymmetricEyesUseBothSides) {
   left.insert(left.end(), right.begin(), right.end());
   AlignmentOptions o;
   o.fit_3dof_check = false;
-  const AlignedEye a = align_eye_file(left, honeybee_clean_linear(), "asym.eye", o);
+  const AlignedEye a = align_eye_file(left, coarse_bee(), "asym.eye", o);
   EXPECT_GT(a.mirror_asymmetry_deg, 1.0);
   EXPECT_GT(a.pitch_deg, 17.2);
   EXPECT_LT(a.pitch_deg, 18.8);
@@ -155,7 +173,7 @@ TEST(EyeAlignment, AsymmetricEyesUseBothSides) {
 // The aligned directions are the generating directions (right eye: as given;
 // left eye: mirrored, lateral azimuths negative).
 TEST(EyeAlignment, AlignedDirectionsMatchTheModelEye) {
-  const auto& ref = honeybee_clean_linear();
+  const auto& ref = coarse_bee();
   const auto eye = synthetic_eye_rotated(-17.0);
   AlignmentOptions o;
   o.fit_3dof_check = false;
@@ -181,7 +199,7 @@ TEST(EyeAlignment, ProfileMinimumAtTruePitch) {
   const auto eye = synthetic_eye_rotated(-17.0);
   std::vector<double> p;
   for (double x = -13; x <= 47; x += 5) p.push_back(x);
-  const auto prof = alignment_profile(eye, honeybee_clean_linear(), "synthetic.eye", p);
+  const auto prof = alignment_profile(eye, coarse_bee(), "synthetic.eye", p);
   ASSERT_EQ(prof.soft_objective.size(), p.size());
   std::size_t best = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -195,7 +213,7 @@ TEST(EyeAlignment, ProfileMinimumAtTruePitch) {
 
 TEST(EyeAlignment, BadInputNamesTheFile) {
   auto eye = synthetic_eye_rotated(0.0);
-  const auto& ref = honeybee_clean_linear();
+  const auto& ref = coarse_bee();
   AlignmentOptions o;
   o.fit_3dof_check = false;
   o.sigma_schedule_deg = {3.0};
@@ -493,39 +511,39 @@ TEST(EyeMetrics, DensityOfAKnownBand) {
 }
 
 // Acceptance: two mirror eyes of known extent overlap by the known width.
-// Right eye: a 0.5-degree grid over azimuth [-20, 150] x elevation [-60, 60],
-// cones of 0.5 degrees; the left eye is its mirror image.
+// Right eye: a 1-degree grid over azimuth [-20, 150] x elevation [-60, 60],
+// cones of 1 degree; the left eye is its mirror image.
 TEST(EyeMetrics, OverlapOfMirrorEyesHasTheKnownWidth) {
   std::vector<Direction> right;
-  for (int i = 0; i <= 240; ++i)
-    for (int j = 0; j <= 340; ++j) right.push_back({-20 + 0.5 * j, -60 + 0.5 * i});
+  for (int i = 0; i <= 120; ++i)
+    for (int j = 0; j <= 170; ++j) right.push_back({-20.0 + j, -60.0 + i});
   CoverageOptions o;
-  o.fixed_half_angle_deg = 0.5;
+  o.fixed_half_angle_deg = 1.0;
   const auto rc = coverage_cones(right, o);
   const auto f = binocular_field(rc, mirror_cones(rc), 10, 1);
-  // Equator: the cones of the edge columns reach 0.5 degrees beyond them.
-  EXPECT_NEAR(f.equator.overlap_frontal_deg, 41.0, 1e-9);
+  // Equator: the cones of the edge columns reach 1 degree beyond them.
+  EXPECT_NEAR(f.equator.overlap_frontal_deg, 42.0, 1e-9);
   EXPECT_NEAR(f.equator.overlap_caudal_deg, 0.0, 1e-9);
-  EXPECT_NEAR(f.equator.blind_caudal_deg, 360.0 - 2 * 150.5, 1e-9);
+  EXPECT_NEAR(f.equator.blind_caudal_deg, 360.0 - 2 * 151.0, 1e-9);
   EXPECT_NEAR(f.equator.blind_frontal_deg, 0.0, 1e-9);
-  EXPECT_NEAR(f.equator.right_deg, 170.0 + 1.0, 1e-9);
+  EXPECT_NEAR(f.equator.right_deg, 170.0 + 2.0, 1e-9);
   // Elevation 30: the edge cone cuts the latitude circle over acos((cos r - sin^2 e) / cos^2 e).
-  const double e = 30 * kPi / 180, r = 0.5 * kPi / 180;
+  const double e = 30 * kPi / 180, r = 1.0 * kPi / 180;
   const double w = std::acos((std::cos(r) - std::sin(e) * std::sin(e)) / (std::cos(e) * std::cos(e))) * 180 / kPi;
   const LatitudeWidths& at30 = f.profile[120];
   ASSERT_DOUBLE_EQ(at30.elevation_deg, 30.0);
   EXPECT_NEAR(at30.overlap_frontal_deg, 2 * (20 + w), 1e-9);
   EXPECT_NEAR(at30.blind_caudal_deg, 360 - 2 * (150 + w), 1e-9);
   // Above the eyes: nothing seen.
-  EXPECT_NEAR(f.profile[90 + 61].union_deg, 0.0, 1e-12);
-  EXPECT_NEAR(f.profile[90 + 61].blind_frontal_deg + f.profile[90 + 61].blind_caudal_deg, 360.0, 1e-9);
+  EXPECT_NEAR(f.profile[90 + 62].union_deg, 0.0, 1e-12);
+  EXPECT_NEAR(f.profile[90 + 62].blind_frontal_deg + f.profile[90 + 62].blind_caudal_deg, 360.0, 1e-9);
   // Solid angles: overlap + union = right + left (inclusion-exclusion), and
   // union + blind = 4 pi, within the brackets.
   EXPECT_NEAR(f.union_sr.value + f.overlap_sr.value, f.right_sr.value + f.left_sr.value, 1e-9);
   EXPECT_NEAR(f.union_sr.value + f.blind_sr.value, 4 * kPi, 1e-9);
-  // The right eye is the region [-20.5, 150.5] x [-60.5, 60.5] up to the
-  // cones' rounded corners and edges: within 0.5 % of the analytic box.
-  const double box = (171.0 * kPi / 180) * 2 * std::sin(60.5 * kPi / 180);
+  // The right eye is the region [-21, 151] x [-61, 61] up to the cones'
+  // rounded corners and scalloped edges: within 0.5 % of the analytic box.
+  const double box = (172.0 * kPi / 180) * 2 * std::sin(61.0 * kPi / 180);
   EXPECT_NEAR(f.right_sr.value, box, 0.005 * box);
   ASSERT_EQ(f.bands.size(), 18u);
   double band_sum = 0;

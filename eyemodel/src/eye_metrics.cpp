@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <queue>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "beeview/input_error.h"
 
@@ -81,6 +83,30 @@ void add_arc(Arcs& v, double centre_deg, double half_deg) {
   }
 }
 
+// As merge_arcs for input that is almost sorted by start (insertion sort:
+// O(n + inversions)).
+Arcs merge_nearly_sorted_arcs(Arcs v) {
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const auto x = v[i];
+    std::size_t j = i;
+    while (j > 0 && x < v[j - 1]) {
+      v[j] = v[j - 1];
+      --j;
+    }
+    v[j] = x;
+  }
+  Arcs out;
+  for (const auto& a : v) {
+    if (!(a.second > a.first)) continue;
+    if (!out.empty() && a.first <= out.back().second) {
+      out.back().second = std::max(out.back().second, a.second);
+    } else {
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
 Arcs intersect_arcs(const Arcs& a, const Arcs& b) {
   Arcs out;
   std::size_t i = 0, j = 0;
@@ -94,9 +120,15 @@ Arcs intersect_arcs(const Arcs& a, const Arcs& b) {
 }
 
 Arcs unite_arcs(const Arcs& a, const Arcs& b) {
-  Arcs v = a;
-  v.insert(v.end(), b.begin(), b.end());
-  return merge_arcs(std::move(v));
+  Arcs v;
+  v.reserve(a.size() + b.size());
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(v));
+  Arcs out;
+  for (const auto& x : v) {
+    if (!out.empty() && x.first <= out.back().second) out.back().second = std::max(out.back().second, x.second);
+    else out.push_back(x);
+  }
+  return out;
 }
 
 Arcs complement_arcs(const Arcs& a) {
@@ -443,9 +475,18 @@ Coverage::Coverage(const std::vector<CoverageCone>& cones, double latitude_step_
   mid_.assign(bands_, {});
   upper_.assign(bands_, {});
   edge_.assign(bands_ + 1, {});
-  // Cones per band.
-  std::vector<std::vector<std::size_t>> in_band(bands_);
+  // Cones per band, in order of azimuth (wrapped to [0, 360)), so that the
+  // arcs of a band arrive almost sorted.
+  std::vector<std::size_t> by_azimuth(cones.size());
   for (std::size_t i = 0; i < cones.size(); ++i) {
+    by_azimuth[i] = i;
+    check_direction(cones[i].axis);
+  }
+  std::sort(by_azimuth.begin(), by_azimuth.end(), [&](std::size_t a, std::size_t b) {
+    return wrap_deg(cones[a].axis.azimuth_deg, 0.0) < wrap_deg(cones[b].axis.azimuth_deg, 0.0);
+  });
+  std::vector<std::vector<std::size_t>> in_band(bands_);
+  for (std::size_t i : by_azimuth) {
     const auto& c = cones[i];
     check_direction(c.axis);
     if (!std::isfinite(c.half_angle_deg) || !(c.half_angle_deg > 0) || !(c.half_angle_deg <= 90))
@@ -458,38 +499,73 @@ Coverage::Coverage(const std::vector<CoverageCone>& cones, double latitude_step_
     const int b1 = std::clamp(static_cast<int>(std::floor((hi + 90.0) / step_deg_ + 1e-9)), 0, bands_ - 1);
     for (int b = b0; b <= b1; ++b) in_band[b].push_back(i);
   }
-  std::vector<Arcs> edge_raw(bands_ + 1);
-  for (int b = 0; b < bands_; ++b) {
-    const double e1 = -90.0 + b * step_deg_, e2 = (b + 1 == bands_) ? 90.0 : e1 + step_deg_;
-    const double em = 0.5 * (e1 + e2);
-    Arcs lo, mid, up;
-    for (std::size_t i : in_band[b]) {
-      const auto& c = cones[i];
-      const double ec = c.axis.elevation_deg, r = c.half_angle_deg, ac = c.axis.azimuth_deg;
-      const double w1 = cap_half_width_deg(e1, ec, r), w2 = cap_half_width_deg(e2, ec, r);
-      const double wm = cap_half_width_deg(em, ec, r);
-      double wmax = std::max(w1, w2);
-      const double cr = std::cos(r * kDeg);
-      if (cr > 1e-12) {
-        const double s = std::sin(ec * kDeg) / cr;  // widest latitude: sin e* = sin ec / cos r
-        if (std::fabs(s) <= 1.0) {
-          const double es = std::asin(s) / kDeg;
-          if (es > e1 && es < e2) wmax = std::max(wmax, cap_half_width_deg(es, ec, r));
-        }
-      }
-      wmax = std::max(wmax, wm);  // guards rounding
-      const double wmin = (w1 < 0 || w2 < 0) ? -1.0 : std::min(std::min(w1, w2), wm);
-      add_arc(lo, ac, wmin);
-      add_arc(mid, ac, wm);
-      add_arc(up, ac, wmax);
-      add_arc(edge_raw[b], ac, w1);
-      add_arc(edge_raw[b + 1], ac, w2);
+  // Per cone: the trigonometry the half-widths need.
+  struct ConeTrig {
+    double ac, ec, r, sin_c, cos_c, cos_r, e_star;  // e_star: widest latitude, NaN if none
+  };
+  std::vector<ConeTrig> trig(cones.size());
+  for (std::size_t i = 0; i < cones.size(); ++i) {
+    const auto& c = cones[i];
+    ConeTrig t{c.axis.azimuth_deg, c.axis.elevation_deg, c.half_angle_deg, std::sin(c.axis.elevation_deg * kDeg),
+               std::cos(c.axis.elevation_deg * kDeg), std::cos(c.half_angle_deg * kDeg),
+               std::numeric_limits<double>::quiet_NaN()};
+    if (t.cos_r > 1e-12) {
+      const double sv = t.sin_c / t.cos_r;  // widest latitude: sin e* = sin ec / cos r
+      if (std::fabs(sv) <= 1.0) t.e_star = std::asin(sv) / kDeg;
     }
-    lower_[b] = merge_arcs(std::move(lo));
-    mid_[b] = merge_arcs(std::move(mid));
-    upper_[b] = merge_arcs(std::move(up));
+    trig[i] = t;
   }
-  for (int k = 0; k <= bands_; ++k) edge_[k] = merge_arcs(std::move(edge_raw[k]));
+  // Half-width on latitude e (sin_e, cos_e given): as cap_half_width_deg.
+  auto half = [](const ConeTrig& t, double e, double sin_e, double cos_e) {
+    if (cos_e < 1e-12 || t.cos_c < 1e-12) return cap_half_width_deg(e, t.ec, t.r);
+    const double q = (t.cos_r - sin_e * t.sin_c) / (cos_e * t.cos_c);
+    if (q <= -1.0) return 180.0;
+    if (q >= 1.0) return -1.0;
+    return std::acos(q) / kDeg;
+  };
+  auto latitude = [&](int k) { return k == bands_ ? 90.0 : -90.0 + k * step_deg_; };
+  const std::vector<std::size_t> none;
+  // Bands (and their lower edges) are independent: split them over threads.
+  auto work = [&](int b_begin, int b_end) {
+    for (int b = b_begin; b < b_end; ++b) {
+      const double e1 = latitude(b), e2 = latitude(b + 1), em = 0.5 * (e1 + e2);
+      const double s1 = std::sin(e1 * kDeg), c1 = std::cos(e1 * kDeg), s2 = std::sin(e2 * kDeg),
+                   c2 = std::cos(e2 * kDeg), sm = std::sin(em * kDeg), cm = std::cos(em * kDeg);
+      Arcs lo, mid, up, edge;
+      for (std::size_t i : in_band[b]) {
+        const ConeTrig& t = trig[i];
+        const double w1 = half(t, e1, s1, c1), w2 = half(t, e2, s2, c2), wm = half(t, em, sm, cm);
+        double wmax = std::max(std::max(w1, w2), wm);
+        if (t.e_star > e1 && t.e_star < e2) wmax = std::max(wmax, cap_half_width_deg(t.e_star, t.ec, t.r));
+        const double wmin = (w1 < 0 || w2 < 0) ? -1.0 : std::min(std::min(w1, w2), wm);
+        add_arc(lo, t.ac, wmin);
+        add_arc(mid, t.ac, wm);
+        add_arc(up, t.ac, wmax);
+        add_arc(edge, t.ac, w1);
+      }
+      // The lower edge also meets the cones of the band below.
+      for (std::size_t i : (b > 0 ? in_band[b - 1] : none)) add_arc(edge, trig[i].ac, half(trig[i], e1, s1, c1));
+      lower_[b] = merge_nearly_sorted_arcs(std::move(lo));
+      mid_[b] = merge_nearly_sorted_arcs(std::move(mid));
+      upper_[b] = merge_nearly_sorted_arcs(std::move(up));
+      edge_[b] = merge_arcs(std::move(edge));  // two sorted runs
+    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = cones.size() < 500 ? 1 : static_cast<int>(std::min(4u, hw));
+  if (threads <= 1) {
+    work(0, bands_);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, bands_ * t / threads, bands_ * (t + 1) / threads);
+    work(0, bands_ / threads);
+    for (auto& th : pool) th.join();
+  }
+  {  // the top edge, e = 90
+    Arcs edge;
+    for (std::size_t i : in_band[bands_ - 1]) add_arc(edge, trig[i].ac, cap_half_width_deg(90.0, trig[i].ec, trig[i].r));
+    edge_[bands_] = merge_arcs(std::move(edge));
+  }
 }
 
 Coverage Coverage::united(const Coverage& o) const {
@@ -567,7 +643,13 @@ double Coverage::width_deg(double e, double from, double to) const {
 
 BinocularField binocular_field(const std::vector<CoverageCone>& right, const std::vector<CoverageCone>& left,
                                double band_deg, double profile_step_deg, double latitude_step_deg) {
-  const Coverage R(right, latitude_step_deg), L(left, latitude_step_deg);
+  return binocular_field(Coverage(right, latitude_step_deg), Coverage(left, latitude_step_deg), band_deg,
+                         profile_step_deg);
+}
+
+BinocularField binocular_field(const Coverage& R, const Coverage& L, double band_deg, double profile_step_deg) {
+  if (R.latitude_step_deg() != L.latitude_step_deg() || !(R.latitude_step_deg() > 0))
+    throw std::invalid_argument("binocular_field: the coverages need the same latitude grid");
   const double step = R.latitude_step_deg();
   for (double x : {band_deg, profile_step_deg})
     if (!std::isfinite(x) || !(x > 0) || !is_multiple(x, step) || !is_multiple(180.0, x))

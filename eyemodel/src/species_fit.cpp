@@ -16,7 +16,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
-constexpr double kCutoffSigmas = 5.0;
+// Neighbours per ommatidium (the hexagonal lattice's first shell) and the
+// search radius for them (degrees; beyond any bee's spacing).
+constexpr std::size_t kNeighbours = 6;
+constexpr double kSearchRadiusDeg = 8.0;
 constexpr double kMaxAbsElevationDeg = 75.0;
 constexpr double kBalanceLimit = 0.2;
 // Fit, then this many - 1 rounds of simulation-based bias correction.
@@ -43,38 +46,24 @@ double row_distance_deg(const InterommatidialAngles& g, double e) {
 
 struct Target {
   double a, e;
-  NeighbourMoments m;
-  std::array<double, 3> correction{1.0, 1.0, 1.0};  // simulated / predicted, per sum
+  LatticeMoments m;
+  std::array<double, 2> correction{1.0, 1.0};  // simulated / predicted, per residual
 };
 
-// Eigenvalues (larger, smaller) of the 2x2 moment tensor [sxx sxy; sxy syy].
-std::pair<double, double> eigenvalues(const NeighbourMoments& m) {
-  const double mean = 0.5 * (m.sxx + m.syy);
-  const double d = std::sqrt(std::max(0.0, 0.25 * (m.sxx - m.syy) * (m.sxx - m.syy) + m.sxy * m.sxy));
-  return {mean + d, mean - d};
-}
-
-// Residuals of one ommatidium: relative differences of the three sums.
+// Residuals of one ommatidium: relative differences of the two moments.
 struct MomentResidual {
-  MomentResidual(const Target* t, double sigma, const ZoneRoutineOptions* opt) : t_(t), sigma_(sigma), opt_(opt) {}
+  MomentResidual(const Target* t, const ZoneRoutineOptions* opt) : t_(t), opt_(opt) {}
   bool operator()(const double* const g, double* r) const {
     InterommatidialAngles a{g[0], g[1], g[2], g[3], g[4]};
     const auto h = horizontal_angle_deg(zone_of(t_->a, t_->e), t_->a, t_->e, a, *opt_);
     if (!h || !(*h > 0)) return false;
-    const NeighbourMoments p = predicted_moments(*h, row_distance_deg(a, t_->e), sigma_);
-    // Rotation-invariant comparison: the eigenvalues of the observed moment
-    // tensor against the predicted ones (a real eye's rows need not run
-    // along the latitude circles).
-    const double s0 = p.s0 * t_->correction[0];
-    const double big = std::max(p.sxx, p.syy) * t_->correction[1], small = std::min(p.sxx, p.syy) * t_->correction[2];
-    const auto [ob, os] = eigenvalues(t_->m);
-    r[0] = (t_->m.s0 - s0) / s0;
-    r[1] = (ob - big) / big;
-    r[2] = (os - small) / small;
-    return std::isfinite(r[0]) && std::isfinite(r[1]) && std::isfinite(r[2]);
+    const LatticeMoments p = predicted_lattice_moments(*h, row_distance_deg(a, t_->e));
+    const double xx = p.xx * t_->correction[0], yy = p.yy * t_->correction[1];
+    r[0] = (t_->m.xx - xx) / xx;
+    r[1] = (t_->m.yy - yy) / yy;
+    return std::isfinite(r[0]) && std::isfinite(r[1]);
   }
   const Target* t_;
-  double sigma_;
   const ZoneRoutineOptions* opt_;
 };
 
@@ -90,75 +79,87 @@ void check_directions(const std::vector<Direction>& eye, const std::string& labe
 
 }  // namespace
 
-std::vector<NeighbourMoments> neighbour_moments(const std::vector<Direction>& eye, double sigma_deg) {
+std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye) {
   const std::size_t n = eye.size();
-  const double cutoff = kCutoffSigmas * sigma_deg;
-  const double cos_cut = std::cos(std::min(cutoff, 179.0) * kDeg);
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   std::sort(order.begin(), order.end(),
             [&](std::size_t p, std::size_t q) { return eye[p].elevation_deg < eye[q].elevation_deg; });
   std::vector<Vec3> v(n);
   for (std::size_t i = 0; i < n; ++i) v[i] = unit(eye[i].azimuth_deg, eye[i].elevation_deg);
-  std::vector<NeighbourMoments> out(n);
+  std::vector<LatticeMoments> out(n);
+  struct Near {
+    double r, x, y;
+  };
   for (std::size_t oi = 0; oi < n; ++oi) {
     const std::size_t i = order[oi];
     const double a = eye[i].azimuth_deg * kDeg, e = eye[i].elevation_deg * kDeg;
     const Vec3 east{std::cos(a), 0.0, std::sin(a)};
     const Vec3 north{-std::sin(e) * std::sin(a), std::cos(e), std::sin(e) * std::cos(a)};
-    double s0 = 0, sxx = 0, syy = 0, sxy = 0, sx = 0, sy = 0, sr = 0;
+    std::vector<Near> near;
     auto visit = [&](std::size_t j) {
       const double c = dot(v[i], v[j]);
-      if (c < cos_cut) return;
       const double px = dot(v[j], east), py = dot(v[j], north);
       const double s = std::sqrt(px * px + py * py);
       if (!(s > 0)) return;
       const double r = std::atan2(s, c) / kDeg;  // great-circle angle, degrees
-      const double x = r * px / s, y = r * py / s;
-      const double w = std::exp(-r * r / (2 * sigma_deg * sigma_deg));
-      s0 += w;
-      sxx += w * x * x;
-      syy += w * y * y;
-      sxy += w * x * y;
-      sx += w * x;
-      sy += w * y;
-      sr += w * r;
+      if (r > kSearchRadiusDeg) return;
+      near.push_back({r, r * px / s, r * py / s});
     };
-    for (std::size_t oj = oi + 1; oj < n && eye[order[oj]].elevation_deg - eye[i].elevation_deg <= cutoff; ++oj)
+    for (std::size_t oj = oi + 1; oj < n && eye[order[oj]].elevation_deg - eye[i].elevation_deg <= kSearchRadiusDeg;
+         ++oj)
       visit(order[oj]);
-    for (std::size_t oj = oi; oj-- > 0 && eye[i].elevation_deg - eye[order[oj]].elevation_deg <= cutoff;)
+    for (std::size_t oj = oi; oj-- > 0 && eye[i].elevation_deg - eye[order[oj]].elevation_deg <= kSearchRadiusDeg;)
       visit(order[oj]);
-    NeighbourMoments& m = out[i];
-    m.s0 = s0;
-    m.sxx = sxx;
-    m.syy = syy;
-    m.sxy = sxy;
-    m.interior = s0 > 0 && sr > 0 && std::sqrt(sx * sx + sy * sy) < kBalanceLimit * sr &&
+    LatticeMoments& m = out[i];
+    if (near.size() < kNeighbours) continue;
+    std::partial_sort(near.begin(), near.begin() + kNeighbours, near.end(),
+                      [](const Near& p, const Near& q) { return p.r < q.r; });
+    double sx = 0, sy = 0, sr = 0;
+    for (std::size_t k = 0; k < kNeighbours; ++k) {
+      m.xx += near[k].x * near[k].x / kNeighbours;
+      m.yy += near[k].y * near[k].y / kNeighbours;
+      sx += near[k].x;
+      sy += near[k].y;
+      sr += near[k].r;
+    }
+    m.interior = std::sqrt(sx * sx + sy * sy) < kBalanceLimit * sr &&
                  std::fabs(eye[i].elevation_deg) <= kMaxAbsElevationDeg;
   }
   return out;
 }
 
-NeighbourMoments predicted_moments(double h_deg, double row_deg, double sigma_deg) {
-  NeighbourMoments p;
-  if (!(h_deg > 0) || !(row_deg > 0) || !(sigma_deg > 0)) return p;  // all zero: caller rejects
-  const double cutoff = kCutoffSigmas * sigma_deg;
-  const double s2 = sigma_deg * sigma_deg;
-  // Own row: points at x = +-m h.
-  for (int m = 1; m * h_deg <= cutoff; ++m) {
-    const double x = m * h_deg;
-    const double w = std::exp(-x * x / (2 * s2));
-    p.s0 += 2 * w;
-    p.sxx += 2 * w * x * x;
-  }
-  // Other rows at y = n row: phase-averaged line density 1/h along x.
-  const double line = std::sqrt(2 * kPi) * sigma_deg / h_deg;
-  for (int n = 1; n * row_deg <= cutoff; ++n) {
-    const double y = n * row_deg;
-    const double g = std::exp(-y * y / (2 * s2));
-    p.s0 += 2 * line * g;
-    p.sxx += 2 * line * g * s2;
-    p.syy += 2 * line * g * y * y;
+LatticeMoments predicted_lattice_moments(double h_deg, double row_deg) {
+  LatticeMoments p;
+  if (!(h_deg > 0) || !(row_deg > 0) || !std::isfinite(h_deg) || !std::isfinite(row_deg)) return p;
+  // The candidate shells of the lattice (m h + (n odd ? h/2 : 0), n row):
+  // every shell that can hold one of the six nearest points. The six nearest
+  // are taken shell by shell; a tied shell at the sixth place shares the
+  // remaining weight, so the moments are continuous in h and row.
+  struct Shell {
+    double r2, x2, y2;
+    int count;
+  };
+  const double h = h_deg, q = row_deg;
+  std::array<Shell, 6> shells = {{{h * h, h * h, 0, 2},
+                                  {h * h / 4 + q * q, h * h / 4, q * q, 4},
+                                  {4 * q * q, 0, 4 * q * q, 2},
+                                  {4 * h * h, 4 * h * h, 0, 2},
+                                  {9 * h * h / 4 + q * q, 9 * h * h / 4, q * q, 4},
+                                  {h * h + 4 * q * q, h * h, 4 * q * q, 4}}};
+  std::sort(shells.begin(), shells.end(), [](const Shell& a, const Shell& b) { return a.r2 < b.r2; });
+  double need = static_cast<double>(kNeighbours);
+  for (std::size_t k = 0; k < shells.size() && need > 1e-12;) {
+    std::size_t end = k;
+    int count = 0;
+    while (end < shells.size() && shells[end].r2 <= shells[k].r2 * (1 + 1e-9)) count += shells[end++].count;
+    const double take = std::min(need, static_cast<double>(count)) / count;
+    for (std::size_t j = k; j < end; ++j) {
+      p.xx += take * shells[j].count * shells[j].x2 / kNeighbours;
+      p.yy += take * shells[j].count * shells[j].y2 / kNeighbours;
+    }
+    need -= take * count;
+    k = end;
   }
   p.interior = true;
   return p;
@@ -204,7 +205,6 @@ BorderTables outline_border(const std::vector<Direction>& eye, double band_deg, 
 
 SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg, const std::string& name,
                        const std::string& source, const SpeciesFitOptions& o, const std::string& label) {
-  if (!(o.sigma_deg > 0.2 && o.sigma_deg < 20)) throw InputError(label, 0, "sigma_deg", "must be in (0.2, 20) degrees");
   if (!(o.loss_scale > 0) || !std::isfinite(o.loss_scale)) throw InputError(label, 0, "loss_scale", "must be > 0");
   if (!(acceptance_deg > 0 && acceptance_deg < 180))
     throw InputError(label, 0, "acceptance", "must be in (0, 180) degrees");
@@ -213,7 +213,7 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
     throw InputError(label, 0, "ommatidia",
                      "fitting needs at least 50 ommatidia in the eye, got " + std::to_string(eye.size()));
 
-  const std::vector<NeighbourMoments> moments = neighbour_moments(eye, o.sigma_deg);
+  const std::vector<LatticeMoments> moments = lattice_moments(eye);
   std::vector<Target> targets;
   for (std::size_t i = 0; i < eye.size(); ++i)
     if (moments[i].interior) targets.push_back({eye[i].azimuth_deg, eye[i].elevation_deg, moments[i]});
@@ -245,8 +245,8 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
       const Eye sim_eye = generate_eye(sim, BorderMethod::Linear, opt);
       std::vector<Direction> sd;
       for (const Ommatidium& om : sim_eye.ommatidia) sd.push_back({om.azimuth_deg, om.elevation_deg});
-      const std::vector<NeighbourMoments> sm = neighbour_moments(sd, o.sigma_deg);
-      std::vector<std::array<double, 3>> ratio(sd.size(), {0, 0, 0});
+      const std::vector<LatticeMoments> sm = lattice_moments(sd);
+      std::vector<std::array<double, 2>> ratio(sd.size(), {0, 0});
       std::vector<Vec3> sv;
       std::vector<std::size_t> si;
       for (std::size_t j = 0; j < sd.size(); ++j) {
@@ -254,9 +254,8 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
         const auto h = horizontal_angle_deg(zone_of(sd[j].azimuth_deg, sd[j].elevation_deg), sd[j].azimuth_deg,
                                             sd[j].elevation_deg, sim.angles, opt);
         if (!h || !(*h > 0)) continue;
-        const NeighbourMoments p = predicted_moments(*h, row_distance_deg(sim.angles, sd[j].elevation_deg), o.sigma_deg);
-        const auto [sb, ss] = eigenvalues(sm[j]);
-        ratio[j] = {sm[j].s0 / p.s0, sb / std::max(p.sxx, p.syy), ss / std::min(p.sxx, p.syy)};
+        const LatticeMoments p = predicted_lattice_moments(*h, row_distance_deg(sim.angles, sd[j].elevation_deg));
+        ratio[j] = {sm[j].xx / p.xx, sm[j].yy / p.yy};
         sv.push_back(unit(sd[j].azimuth_deg, sd[j].elevation_deg));
         si.push_back(j);
       }
@@ -274,8 +273,8 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
     }
     ceres::Problem problem;
     for (const Target& t : targets) {
-      auto* cost = new ceres::NumericDiffCostFunction<MomentResidual, ceres::CENTRAL, 3, 5>(
-          new MomentResidual(&t, o.sigma_deg, &opt));
+      auto* cost = new ceres::NumericDiffCostFunction<MomentResidual, ceres::CENTRAL, 2, 5>(
+          new MomentResidual(&t, &opt));
       problem.AddResidualBlock(cost, new ceres::HuberLoss(o.loss_scale), g.data());
     }
     for (int k = 0; k < 5; ++k) {
@@ -306,10 +305,10 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
   double ss = 0;
   std::size_t nres = 0;
   for (const Target& t : targets) {
-    double r[3];
-    if (MomentResidual(&t, o.sigma_deg, &opt)(g.data(), r)) {
-      ss += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      nres += 3;
+    double r[2];
+    if (MomentResidual(&t, &opt)(g.data(), r)) {
+      ss += r[0] * r[0] + r[1] * r[1];
+      nres += 2;
     }
   }
   fit.rms_relative_residual = nres ? std::sqrt(ss / static_cast<double>(nres)) : 0.0;

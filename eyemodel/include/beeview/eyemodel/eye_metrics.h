@@ -12,7 +12,7 @@
 // cones") around the ommatidial axes. The half-angle of ommatidium i is
 // spacing_factor x (median angle to its `neighbours` nearest neighbours);
 // the default 0.75 x median of 6 covers hexagonal (needs 0.577), square
-// (0.707) and the zone routine's stretched lattices (<= 0.56) without gaps,
+// (0.707) and the zone routine's stretched lattices (<= 0.6) without gaps,
 // and puts the FOV edge about 3/4 of a spacing beyond the outermost axes (the
 // conventional "half an interommatidial angle" plus the scallops between the
 // cones). A fixed half-angle (e.g. half the acceptance angle) can be given
@@ -206,6 +206,9 @@ struct BinocularField {
 BinocularField binocular_field(const std::vector<CoverageCone>& right, const std::vector<CoverageCone>& left,
                                double band_deg = 10, double profile_step_deg = 1,
                                double latitude_step_deg = 0.05);
+// The same from coverages built already (same latitude step).
+BinocularField binocular_field(const Coverage& right, const Coverage& left, double band_deg = 10,
+                               double profile_step_deg = 1);
 
 // ---------------------------------------------------------------------------
 // Density.

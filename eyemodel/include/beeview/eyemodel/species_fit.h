@@ -5,29 +5,26 @@
 // (for a .eye scan: after eye_alignment). Output: the five interommatidial
 // constants and a border table, i.e. a Species the zone routine can run.
 //
-// Constants — lattice-moment matching. For every ommatidium i, Gaussian-
-// weighted neighbour sums over the other ommatidia within 5 sigma
-// (w = exp(-r^2 / 2 sigma^2), r the great-circle angle, offsets (x, y) east
-// and north in the ommatidium's tangent plane, degrees):
-//   S0 = sum w,  and the moment tensor Sxx = sum w x^2, Syy = sum w y^2,
-//   Sxy = sum w x y, compared through its eigenvalues (rotation-invariant:
-//   a real eye's rows need not run along latitude circles).
-// The zone model predicts them from its local spacings h = h(zone, a, e)
-// along a row and v(e)/2 between rows: the own row contributes the points at
-// x = +-m h; every other row n (at y = n v/2) contributes its points at a
-// phase that drifts along the eye, so on average
-//   (1/h) integral w(x, y_n) [1, x^2, y_n^2] dx   (closed-form Gaussian integrals).
-// Ceres minimises the relative differences (S_obs - S_pred) / S_pred of S0
-// and of the two eigenvalues over all interior ommatidia (neighbourhood balanced: the mean
-// neighbour offset below 20 % of the mean neighbour distance, |e| <= 75 deg)
-// under a Huber loss, the five constants bounded to [0.2, 30] degrees. The
-// lattice prediction is biased (row phases are not random near the midline,
-// spacings vary within the neighbourhood), so two more rounds correct it by
-// simulation: the zone model's own eye at the current constants gives
-// simulated/predicted ratios of the sums, carried to each target ommatidium
-// from the nearest simulated one, and the fit is repeated with them.
-// Measured: an eye generated with Stürzl's constants is recovered within
-// 1.3 % per constant; one with constants perturbed by up to 20 % within 3.5 %.
+// Constants — lattice-moment matching. For every ommatidium i, its six
+// nearest neighbours (the first shell of a hexagonal lattice) with their
+// offsets (x, y) east and north in the ommatidium's tangent plane (great-circle
+// angle and bearing, degrees) give two moments:
+//   Mxx = mean x^2,  Myy = mean y^2   (degrees^2).
+// The zone model predicts them from its local spacings: rows along latitude
+// circles, h = h(zone, a, e) apart within a row, rows v(e)/2 apart, every
+// other row shifted by h/2 — the six nearest points of that lattice (a tied
+// shell shares the weight). Where 2 v/2 = h the first shell changes between
+// in-row and vertical neighbours and the oriented moments swap (as the data's
+// do); bee lattices lie well to one side (Stürzl's honeybee: v/h = 0.3–1). Ceres minimises the
+// relative differences (M_obs - M_pred) / M_pred over all interior
+// ommatidia (neighbourhood balanced: the mean neighbour offset below 20 % of
+// the mean neighbour distance, |e| <= 75 deg) under a Huber loss, the five
+// constants bounded to [0.2, 30] degrees. The zone model's own rows do not
+// keep the h/2 shift away from the midline (each row steps with its own h),
+// so two more rounds correct the prediction by simulation: the zone model's
+// eye at the current constants gives simulated/predicted ratios of the
+// moments, carried to each target ommatidium from the nearest simulated one,
+// and the fit is repeated with them.
 //
 // Border: the outline of the eye in elevation bands of border_band_deg: per
 // band the largest azimuth (lateral) and the smallest (frontal), moved
@@ -46,7 +43,6 @@
 namespace beeview::eye {
 
 struct SpeciesFitOptions {
-  double sigma_deg = 2.5;          // neighbour weight width, (0.2, 20)
   double loss_scale = 0.1;         // Huber scale of the relative residuals, > 0
   double border_band_deg = 5.0;    // elevation band of the outline, [1, 30]
   InterommatidialAngles start;     // Ceres' starting point (default: Stürzl's honeybee)
@@ -64,16 +60,16 @@ struct SpeciesFit {
   bool converged = false;
 };
 
-// Neighbour sums of one ommatidium (see above). Exposed for tests.
-struct NeighbourMoments {
-  double s0 = 0, sxx = 0, syy = 0, sxy = 0;
-  bool interior = false;
+// The two moments of one ommatidium (see above). Exposed for tests.
+struct LatticeMoments {
+  double xx = 0, yy = 0;  // degrees^2
+  bool interior = false;  // six neighbours found and balanced, |e| <= 75 deg
 };
-std::vector<NeighbourMoments> neighbour_moments(const std::vector<Direction>& eye, double sigma_deg);
+std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye);
 
-// The zone model's prediction of the sums for local spacings h_deg (along
-// the row) and row distance row_deg (= v/2), both > 0.
-NeighbourMoments predicted_moments(double h_deg, double row_deg, double sigma_deg);
+// The zone model's prediction for spacing h_deg within a row and row
+// distance row_deg (= v/2), both > 0 (otherwise all zero).
+LatticeMoments predicted_lattice_moments(double h_deg, double row_deg);
 
 // Fits constants and border. `right_eye` in the model frame (azimuth
 // [-90, 270), elevation [-90, 90], degrees), at least 50 ommatidia;

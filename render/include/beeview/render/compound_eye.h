@@ -58,6 +58,7 @@ enum class EyeLayout {
   // if that angle is at most kPanelCutoff x the angle from that ommatidium
   // to the farthest of its 6 nearest neighbours (its local spacing, so that
   // anisotropic lattices leave no holes); black otherwise (outside the eye).
+  // An eye reaching more than 180 degrees of azimuth from a_c is cut there.
   Panels,
 };
 EyeLayout parse_eye_layout(const std::string& name);  // "rows" / "panels"
