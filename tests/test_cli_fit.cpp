@@ -59,3 +59,25 @@ TEST(CliFit, FitSpeciesRejectsMalformedEyeFile) {
   EXPECT_NE(r.err.find("2"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
 }
+
+TEST(CliFit, RendererRendersOtherSpeciesAndTheFittedBorder) {
+  // The bumblebee fitted to its micro-CT eye, and the honeybee with the fitted
+  // border: the agent output has one record per ommatidium of both eyes.
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-scene --out demo --triangles 10000 --texture-px 128", dir.path()).exit_code, 0);
+  const std::string species = "'" BEEVIEW_SOURCE_DIR "/data/species/fitted/BT_77970.json'";
+  ASSERT_EQ(run_cli("eye generate --species " + species + " -o bt.csv", dir.path()).exit_code, 0);
+  const auto bt = beeview::eye::load_ommatidia_csv(dir.file("bt.csv"));
+  const auto r = run_cli("render --scene demo/scene.obj --height-above-ground 3 --samples 4 --species " + species +
+                             " -o bt.png --agent bt_agent.csv",
+                         dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_text(dir.file("bt_agent.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(2 * bt.size() + 1));
+  const auto f = run_cli("render --scene demo/scene.obj --height-above-ground 3 --samples 4 --border fitted -o f.png "
+                         "--agent f_agent.csv",
+                         dir.path());
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const std::string fcsv = read_text(dir.file("f_agent.csv"));
+  EXPECT_EQ(std::count(fcsv.begin(), fcsv.end(), '\n'), 2 * 5454 + 1);
+}

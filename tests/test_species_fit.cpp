@@ -117,3 +117,15 @@ TEST(SpeciesFit, BadInputIsAClearError) {
   EXPECT_EQ(back.angles.h_mid_deg, 3.7);
   EXPECT_EQ(back.lateral.points.size(), honeybee().lateral.points.size());
 }
+
+TEST(SpeciesFiles, EveryShippedSpeciesLoadsAndGeneratesAnEye) {
+  // data/species: the honeybee, the template and the fitted scans.
+  for (const char* f : {"honeybee.json", "template.json", "fitted/AM_60185.json", "fitted/AM_60186.json",
+                        "fitted/BT_77970.json"}) {
+    const Species s = load_species_file(std::string(BEEVIEW_SOURCE_DIR) + "/data/species/" + f);
+    const Eye e = generate_eye(s, BorderMethod::Linear, clean_profile());
+    EXPECT_GT(e.ommatidia.size(), 2000u) << f;
+    EXPECT_LT(e.ommatidia.size(), 8000u) << f;
+    for (const auto& om : e.ommatidia) ASSERT_TRUE(std::isfinite(om.azimuth_deg) && std::isfinite(om.elevation_deg)) << f;
+  }
+}
