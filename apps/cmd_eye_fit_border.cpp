@@ -11,8 +11,11 @@
 #include "beeview/eyemodel/fitted_border.h"
 #include "beeview/input_error.h"
 #include "cli_common.h"
+#include "subprocess.h"
 
 namespace beeview::app {
+
+extern const char* const kPlotBorderScript;
 
 namespace {
 
@@ -98,6 +101,7 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
     std::string out = "fitted_border.json";
     std::string report;
     std::string table;
+    std::string plot;
     double loss_scale_deg = 1.0;
   };
   auto o = std::make_shared<Opts>();
@@ -111,6 +115,9 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
   cmd->add_option("--table", o->table,
                   "also tabulate the fitted border every 0.5 deg in Seidl's CSV layout (usable as "
                   "--border-table with --border linear)");
+  cmd->add_option("--plot", o->plot,
+                  "also draw linear, Fritsch-Carlson and fitted borders with the points and the "
+                  "fitted residuals (PNG, matplotlib)");
   cmd->add_option("--loss-scale-deg", o->loss_scale_deg, "robust loss scale (great-circle degrees, > 0)")
       ->capture_default_str();
   cmd->callback([o]() {
@@ -178,8 +185,43 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
     }
     const std::string report =
         !o->report.empty() ? o->report : std::filesystem::path(o->out).replace_extension(".md").string();
+    if (!o->plot.empty() && std::filesystem::path(o->plot).extension() != ".png")
+      throw CLI::ValidationError("--plot", "must name a .png file");
+    TemporaryDirectory plot_dir;
+    std::string plot_tmp;
+    if (!o->plot.empty()) {
+      // Drawn first (into a temporary), so a plotting failure leaves no output at all.
+      std::string pts = "side,elevation,azimuth,residual\n", curves = "elevation,side,linear,fritsch_carlson,fitted\n";
+      char buf[200];
+      for (int side = 0; side < 2; ++side) {
+        const eye::BorderTable& t = side ? s.frontal : s.lateral;
+        const eye::BorderSideFit& f = side ? fro : lat;
+        const char* name = side ? "frontal" : "lateral";
+        for (std::size_t i = 0; i < t.points.size(); ++i) {
+          std::snprintf(buf, sizeof buf, "%s,%.17g,%.17g,%.17g\n", name, t.points[i].elevation_deg,
+                        t.points[i].azimuth_deg, f.residual_deg[i]);
+          pts += buf;
+        }
+        const eye::LinearBorder lin(t, 0.0);
+        const eye::FritschCarlsonBorder fc(t, 0.0);
+        const eye::FittedBorder fit(f, 0.0);
+        const double lo = t.min_elevation_deg(), hi = t.max_elevation_deg();
+        for (int k = 0; k <= 1000; ++k) {
+          const double e = k == 1000 ? hi : lo + (hi - lo) * k / 1000.0;
+          std::snprintf(buf, sizeof buf, "%.17g,%s,%.17g,%.17g,%.17g\n", e, name, lin.azimuth_deg(e),
+                        fc.azimuth_deg(e), fit.azimuth_deg(e));
+          curves += buf;
+        }
+      }
+      write_file_atomic(plot_dir.path() + "/points.csv", pts);
+      write_file_atomic(plot_dir.path() + "/curves.csv", curves);
+      plot_tmp = temporary_path_for(o->plot);
+      run_python_script(kPlotBorderScript, plot_dir.path(),
+                        {plot_dir.path(), plot_tmp, "Eye border of " + s.name + ": linear, Fritsch-Carlson, fitted"});
+    }
     write_file_atomic(o->out, j.dump(2) + "\n");
     write_file_atomic(report, md);
+    if (!plot_tmp.empty()) std::filesystem::rename(plot_tmp, o->plot);
     if (!o->table.empty()) write_file_atomic(o->table, csv);
     std::cerr << "beeview: lateral: penalty " << lat.penalty << ", residual RMS " << fmt(lat.rms_deg) << " deg, max "
               << fmt(lat.max_abs_deg) << " deg; leave-one-out RMS (great-circle deg) linear "
@@ -190,7 +232,7 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
               << fmt(fro.cv_linear_rms_arc_deg) << ", Fritsch-Carlson " << fmt(fro.cv_fc_rms_arc_deg) << ", fitted "
               << fmt(fro.cv_rms_arc_deg) << "\n";
     std::cerr << "beeview: wrote " << o->out << " and " << report << (o->table.empty() ? "" : " and " + o->table)
-              << "\n";
+              << (o->plot.empty() ? "" : " and " + o->plot) << "\n";
   });
 }
 

@@ -81,3 +81,13 @@ TEST(CliFit, RendererRendersOtherSpeciesAndTheFittedBorder) {
   const std::string fcsv = read_text(dir.file("f_agent.csv"));
   EXPECT_EQ(std::count(fcsv.begin(), fcsv.end(), '\n'), 2 * 5454 + 1);
 }
+
+TEST(CliFit, FitBorderPlotIsAPngAndBadNameIsRefused) {
+  TempDir dir;
+  const auto r = run_cli("eye fit-border -o fb.json --plot border.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(beeview::test::png_size(read_text(dir.file("border.png"))), std::make_pair(1400, 600));
+  const auto bad = run_cli("eye fit-border -o x.json --plot border.jpg", dir.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.json")));
+}
