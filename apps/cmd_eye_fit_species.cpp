@@ -25,6 +25,9 @@ std::string fmt(double v, int digits = 3) {
   return buf;
 }
 
+// A fitted constant on the bounds [0.2, 30] deg of the fit: not determined by the eye.
+bool at_bound_k(double v) { return v <= 0.2 + 1e-6 || v >= 30.0 - 1e-6; }
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -76,18 +79,31 @@ void add_eye_fit_species(CLI::App& eye_cmd) {
                 {"right_eye_ommatidia", aligned.right_eye.size()},
                 {"ommatidia_in_objective", fit.used},
                 {"rms_relative_residual", fit.rms_relative_residual},
+                {"standard_error_deg", [&] {
+                   nlohmann::json a = nlohmann::json::array();
+                   const double fv[5] = {fit.fitted.h_min_deg, fit.fitted.h_mid_deg, fit.fitted.h_max_deg,
+                                         fit.fitted.v_min_deg, fit.fitted.v_max_deg};
+                   for (int k = 0; k < 5; ++k)
+                     a.push_back(std::isfinite(fit.standard_error_deg[k]) && !at_bound_k(fv[k])
+                                     ? nlohmann::json(fit.standard_error_deg[k])
+                                     : nlohmann::json());
+                   return a;
+                 }()},
                 {"ceres_iterations", fit.iterations},
                 {"converged", fit.converged},
                 {"regenerated_ommatidia", regenerated.ommatidia.size()},
                 {"sturzl_2010_honeybee", {{"h_min", 2.4}, {"h_mid", 3.7}, {"h_max", 4.6}, {"v_min", 1.5}, {"v_max", 4.5}}}};
     const auto& g = fit.fitted;
     std::string md = "# Zone model fitted to " + stem + "\n\n" + source + "\n\n";
-    md += "| constant | fitted (deg) | Stürzl et al. 2010 honeybee (deg) | ratio |\n|---|---:|---:|---:|\n";
+    md += "| constant | fitted (deg) | standard error (deg) | Stürzl et al. 2010 honeybee (deg) | ratio |\n"
+          "|---|---:|---:|---:|---:|\n";
     const double f[5] = {g.h_min_deg, g.h_mid_deg, g.h_max_deg, g.v_min_deg, g.v_max_deg};
     const double ref[5] = {2.4, 3.7, 4.6, 1.5, 4.5};
     const char* names[5] = {"h_min", "h_mid", "h_max", "v_min", "v_max"};
     for (int k = 0; k < 5; ++k)
-      md += std::string("| ") + names[k] + " | " + fmt(f[k]) + " | " + fmt(ref[k], 1) + " | " + fmt(f[k] / ref[k]) + " |\n";
+      md += std::string("| ") + names[k] + " | " + fmt(f[k]) + " | " +
+            (at_bound_k(f[k]) ? std::string("at bound") : std::isfinite(fit.standard_error_deg[k]) ? fmt(fit.standard_error_deg[k]) : std::string("undetermined")) + " | " +
+            fmt(ref[k], 1) + " | " + fmt(f[k] / ref[k]) + " |\n";
     md += "\nRight eye: " + std::to_string(aligned.right_eye.size()) + " ommatidia, " + std::to_string(fit.used) +
           " with a balanced neighbourhood used in the objective; RMS relative residual " +
           fmt(fit.rms_relative_residual, 4) + "; Ceres " + std::to_string(fit.iterations) + " iterations, " +
@@ -98,10 +114,10 @@ void add_eye_fit_species(CLI::App& eye_cmd) {
           std::to_string(fit.species.lateral.points.size()) + " lateral, " +
           std::to_string(fit.species.frontal.points.size()) + " frontal points).\n\n";
     bool at_bound = false;
-    for (double v : f) at_bound = at_bound || v <= 0.2 + 1e-6 || v >= 30.0 - 1e-6;
+    for (double v : f) at_bound = at_bound || at_bound_k(v);
     if (at_bound)
-      md += "**Warning:** constants at the bounds [0.2, 30] deg: the fit is degenerate and the species is not "
-            "physically meaningful (see docs/eyemodel.md, \"Real scans: not solved yet\").\n\n";
+      md += "**Warning:** constants at the bounds [0.2, 30] deg are not determined by this eye; the species "
+            "is provisional (see docs/eyemodel.md, \"Real scans\").\n\n";
     j["fit"]["constants_at_bounds"] = at_bound;
     md += "Method: docs/eyemodel.md, \"Fitting a species to a real eye\".\n";
     const std::string report =
@@ -113,8 +129,8 @@ void add_eye_fit_species(CLI::App& eye_cmd) {
               << " deg (Stürzl: 2.4/3.7/4.6, 1.5/4.5); regenerated eye " << regenerated.ommatidia.size()
               << " ommatidia\n";
     if (at_bound)
-      std::cerr << "beeview: warning: constants at the bounds [0.2, 30] deg: the fit is degenerate "
-                   "(docs/eyemodel.md, \"Real scans: not solved yet\")\n";
+      std::cerr << "beeview: warning: constants at the bounds [0.2, 30] deg are not determined by this eye "
+                   "(docs/eyemodel.md, \"Real scans\")\n";
     std::cerr << "beeview: wrote " << o->out << " and " << report << "\n";
   });
 }

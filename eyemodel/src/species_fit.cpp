@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "beeview/eyemodel/zone_routine.h"
 #include "beeview/input_error.h"
@@ -16,6 +17,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 // Neighbours per ommatidium (the hexagonal lattice's first shell) and the
 // search radius for them (degrees; beyond any bee's spacing).
 constexpr std::size_t kNeighbours = 6;
@@ -226,6 +228,7 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
   const InterommatidialAngles& s = o.start;
   std::array<double, 5> g = {s.h_min_deg, s.h_mid_deg, s.h_max_deg, s.v_min_deg, s.v_max_deg};
   ceres::Solver::Summary summary;
+  std::array<double, 5> std_error = {kInf, kInf, kInf, kInf, kInf};
   double initial_cost = -1;
   int iterations = 0;
   bool converged = true;
@@ -292,9 +295,28 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
     if (initial_cost < 0) initial_cost = summary.initial_cost;
     iterations += static_cast<int>(summary.iterations.size());
     converged = converged && summary.termination_type == ceres::CONVERGENCE;
+    if (round + 1 == kCorrectionRounds) {
+      // Standard errors from the Gauss-Newton covariance at the solution,
+      // scaled by the residual variance; rank-deficient directions (constants
+      // the eye does not determine) come out as infinite.
+      ceres::Covariance::Options co;
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      co.min_reciprocal_condition_number = 1e-12;
+      ceres::Covariance cov(co);
+      std::vector<std::pair<const double*, const double*>> blocks = {{g.data(), g.data()}};
+      const std::size_t n_res = 2 * targets.size();
+      if (n_res > 5 && cov.Compute(blocks, &problem)) {
+        double c[25];
+        cov.GetCovarianceBlock(g.data(), g.data(), c);
+        const double var = 2.0 * summary.final_cost / static_cast<double>(n_res - 5);
+        for (int k = 0; k < 5; ++k) std_error[k] = c[6 * k] >= 0 ? std::sqrt(c[6 * k] * var) : kInf;
+      }
+    }
   }
 
   SpeciesFit fit;
+  fit.standard_error_deg = std_error;
   fit.fitted = {g[0], g[1], g[2], g[3], g[4]};
   fit.ommatidia = eye.size();
   fit.used = targets.size();

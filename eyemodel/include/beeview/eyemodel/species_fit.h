@@ -34,6 +34,7 @@
 // (270 / -90).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,11 @@ struct SpeciesFit {
   std::size_t used = 0;            // interior ommatidia in the objective
   double rms_relative_residual = 0;  // over all used residuals, at the solution
   double initial_cost = 0, final_cost = 0;
+  // Standard error of each constant (h_min, h_mid, h_max, v_min, v_max;
+  // degrees) from the Gauss-Newton covariance scaled by the residual
+  // variance; infinity where the eye does not determine the constant. The
+  // Huber loss and the correlated residuals make these indicative only.
+  std::array<double, 5> standard_error_deg{};
   int iterations = 0;
   bool converged = false;
 };
