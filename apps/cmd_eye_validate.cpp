@@ -352,6 +352,9 @@ void add_eye_validate(CLI::App& eye_cmd) {
     if (fs::exists(o->out) && !fs::is_directory(o->out))
       throw InputError(o->out, 0, "--out", "exists and is not a folder");
     const eye::Species species = load_species(o->eye);
+    // The real eye is read first: bad input fails before any work.
+    std::vector<eye::EyeFileOmmatidium> records;
+    if (!o->against.empty()) records = eye::load_eye_file(o->against);
     std::vector<std::string> methods;
     if (o->eye.border == "all") methods = {"linear", "fritsch-carlson", "fitted"};
     else methods = {o->eye.border};
@@ -360,21 +363,26 @@ void add_eye_validate(CLI::App& eye_cmd) {
     std::vector<EyeReport> models;
     for (const auto& name : methods) {
       std::cerr << "beeview: validating the " << name << " border ... (" << fmt("%.1f", elapsed()) << " s)\n";
-      EyeOptions eo = o->eye;
-      eo.border = name;
-      const eye::Eye e = generate(eo, species);
-      std::vector<eye::Direction> right;
-      for (const auto& p : e.ommatidia) right.push_back({p.azimuth_deg, p.elevation_deg});
-      EyeReport r = measure(name, right, eye::mirror_directions(right, -270.0), 0.0, species);
+      // Errors of the border fit concern the table: name its file.
+      const std::string species_label = !o->eye.border_table.empty() ? o->eye.border_table
+                                        : o->eye.species_file.empty() ? "<built-in honeybee>"
+                                                                      : o->eye.species_file;
       const auto method = eye::parse_border_method(name);
+      // The borders are built once (the fitted one runs a Ceres fit) and drive
+      // both the zone routine and the plotted curve.
       std::unique_ptr<eye::BorderFunction> lat, fro;
+      eye::Eye e;
       try {
         lat = eye::make_border(species.lateral, method, species.lateral_outside_deg);
         fro = eye::make_border(species.frontal, method, species.frontal_outside_deg);
+        e = eye::generate_eye(species, *lat, *fro, routine_options(o->eye));
       } catch (const InputError& err) {
-        throw InputError(o->eye.species_file.empty() ? "<built-in honeybee>" : o->eye.species_file, err.line(),
-                         err.field(), err.reason());
+        if (!err.file().empty()) throw;
+        throw InputError(species_label, err.line(), err.field(), err.reason());
       }
+      std::vector<eye::Direction> right;
+      for (const auto& p : e.ommatidia) right.push_back({p.azimuth_deg, p.elevation_deg});
+      EyeReport r = measure(name, right, eye::mirror_directions(right, -270.0), 0.0, species);
       for (int i = 0; i <= 1800; ++i) {
         const double el = -90.0 + 0.1 * i;
         r.curve_e.push_back(el);
@@ -391,13 +399,10 @@ void add_eye_validate(CLI::App& eye_cmd) {
     if (!o->against.empty()) {
       std::cerr << "beeview: aligning " << o->against << " to the " << methods.front() << " model eye ... ("
                 << fmt("%.1f", elapsed()) << " s)\n";
-      const auto records = eye::load_eye_file(o->against);
       const auto& ref = models.front().right;
       aligned = std::make_unique<eye::AlignedEye>(eye::align_eye_file(records, ref, o->against));
-      std::vector<double> pitches;
-      for (int k = -15; k <= 15; ++k) pitches.push_back(2.0 * k);
-      pitches.push_back(aligned->pitch_deg);
-      std::sort(pitches.begin(), pitches.end());
+      std::vector<double> pitches;  // a uniform scan (shows the hard-ICP ripples honestly)
+      for (int k = -30; k <= 30; ++k) pitches.push_back(aligned->pitch_deg + k);
       profile = eye::alignment_profile(records, ref, o->against, pitches);
       real = std::make_unique<EyeReport>(
           measure(fs::path(o->against).filename().string(), aligned->right_eye, aligned->left_eye, kRealOutlineBandDeg, species));

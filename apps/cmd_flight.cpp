@@ -169,6 +169,23 @@ void add_flight(CLI::App& app) {
     }
     char checksum[32];
     std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(fnv1a64(track_text)));
+    // The eye's identity: every ommatidium's direction, acceptance and ray
+    // origin (a different eye of the same size must not resume these frames).
+    std::string eye_bytes;
+    for (int side = 0; side < 2; ++side) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "offset %.17g %.17g %.17g\n", eye.offset_m(side).x(), eye.offset_m(side).y(),
+                    eye.offset_m(side).z());
+      eye_bytes += buf;
+      for (const auto& om : eye.ommatidia(side)) {
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %.17g\n", om.azimuth_deg, om.elevation_deg,
+                      om.acceptance_deg, om.origin_m.x(), om.origin_m.y(), om.origin_m.z());
+        eye_bytes += buf;
+      }
+    }
+    char eye_checksum[32];
+    std::snprintf(eye_checksum, sizeof eye_checksum, "%016llx",
+                  static_cast<unsigned long long>(fnv1a64(eye_bytes)));
     const nlohmann::json sidecar = {
         {"beeview", "0.1.0"},
         {"track", track_label},
@@ -181,6 +198,9 @@ void add_flight(CLI::App& app) {
         {"samples", sampler.sample_count()},
         {"sampler", o->view.sampler},
         {"ommatidia", eye.size()},
+        {"eye_fnv1a64", eye_checksum},
+        {"eye_file", o->view.eye_file},
+        {"eye_csv", o->view.eye_csv},
         {"ommatidium_px", o->ommatidium_px},
         {"skydome", scene.skydome != nullptr},
         {"frames", frames}};

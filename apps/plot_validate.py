@@ -21,6 +21,16 @@ AZ_LABEL = "azimuth (°; 0 = ahead, positive = lateral side of the right eye)"
 EL_LABEL = "elevation (°)"
 
 
+def legend(ax, **kw):
+    """A legend whose scatter markers have a readable, uniform size."""
+    leg = ax.legend(**kw)
+    handles = leg.legend_handles if hasattr(leg, "legend_handles") else leg.legendHandles
+    for h in handles:
+        if hasattr(h, "set_sizes"):
+            h.set_sizes([25])
+    return leg
+
+
 def load(path):
     with open(path) as f:
         return json.load(f)
@@ -68,9 +78,11 @@ def outline_lines(ax, eye, colour, label):
 def plot_outline(data, plot, out):
     models = plot["models"]
     n = len(models)
-    fig = plt.figure(figsize=(12, 4.6 * n + 0.6), dpi=100)
+    height = 4.7 * n + 0.8
+    fig, axs = plt.subplots(n, 1, figsize=(12, height), dpi=100, squeeze=False)
+    fig.subplots_adjust(left=0.06, right=0.79, top=1 - 0.85 / height, bottom=0.6 / height, hspace=0.30)
     for i, (eye, res) in enumerate(zip(models, data["methods"])):
-        ax = fig.add_axes([0.06, 1 - (i + 1) * (4.6 / (4.6 * n + 0.6)) + 0.05 / n, 0.66, 0.80 * 4.6 / (4.6 * n + 0.6)])
+        ax = axs[i][0]
         for z in (1, 2, 3, 4):
             a = [x for x, zz in zip(eye["right"]["azimuth_deg"], eye["zone"]) if zz == z]
             e = [x for x, zz in zip(eye["right"]["elevation_deg"], eye["zone"]) if zz == z]
@@ -83,14 +95,13 @@ def plot_outline(data, plot, out):
         if i == n - 1:
             ax.set_xlabel(AZ_LABEL)
         o = res["outline"]
-        ax.set_title("%s border: %d ommatidia; border point → outline distance: lateral RMS %.2f°, max %.2f°; "
+        ax.set_title("%s border: %d ommatidia. Border point to outline: lateral RMS %.2f°, max %.2f°; "
                      "frontal RMS %.2f°, max %.2f°" % (eye["name"], res["ommatidia"], o["lateral"]["rms_deg"],
                                                       o["lateral"]["max_deg"], o["frontal"]["rms_deg"],
                                                       o["frontal"]["max_deg"]), fontsize=9.5)
-        leg = ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.9, markerscale=5)
-        del leg
-    fig.suptitle(plot["title"] + ": eye outline (outermost ommatidium per row) vs the measured border",
-                 fontsize=11, y=0.995)
+        legend(ax, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, framealpha=0.9)
+    fig.suptitle(plot["title"] + ": eye outline (outermost ommatidium of each row) vs the measured border",
+                 fontsize=11)
     fig.savefig(out, format="png", dpi=100)
     plt.close(fig)
 
@@ -105,7 +116,8 @@ def eyes_of(data):
 def plot_overlap(data, out):
     fig, axs = plt.subplots(1, 2, figsize=(12, 6.5), dpi=100, sharey=True)
     for name, res, colour, style in eyes_of(data):
-        prof = res["elevation_profile"]
+        # The poles themselves (a latitude "circle" of one point) are left out.
+        prof = [p for p in res["elevation_profile"] if abs(p["elevation_deg"]) < 90]
         e = [p["elevation_deg"] for p in prof]
         axs[0].plot([p["overlap_frontal_deg"] for p in prof], e, style, color=colour, linewidth=1.5,
                     label=name + ", frontal")
@@ -127,11 +139,11 @@ def plot_overlap(data, out):
         ax.axhline(0, color="grey", linewidth=0.6)
         ax.legend(fontsize=8, loc="upper right", framealpha=0.9)
     axs[0].set_ylabel(EL_LABEL)
-    eq = ["%s: overlap %.1f°, blind %.1f°" % (n, r["equator"]["overlap_frontal_deg"], r["equator"]["blind_caudal_deg"])
+    eq = ["%s %.1f° / %.1f°" % (n, r["equator"]["overlap_frontal_deg"], r["equator"]["blind_caudal_deg"])
           for n, r, _, _ in eyes_of(data)]
-    fig.suptitle(data["species"] + ": overlap and blind sector vs elevation (at the equator: " + "; ".join(eq) + ")",
-                 fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.suptitle(data["species"] + ": binocular overlap and blind sector vs elevation (cone coverage, both eyes)\n"
+                 "at the equator, frontal overlap / caudal blind sector: " + "; ".join(eq), fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.savefig(out, format="png", dpi=100)
     plt.close(fig)
 
@@ -139,9 +151,10 @@ def plot_overlap(data, out):
 def plot_density(data, out):
     eyes = eyes_of(data)
     n = len(eyes)
-    fig = plt.figure(figsize=(13, 3.6 * n + 0.9), dpi=100)
-    gs = fig.add_gridspec(n, 2, width_ratios=[2.6, 1.0], left=0.06, right=0.97, top=1 - 0.6 / (3.6 * n + 0.9),
-                          bottom=0.5 / (3.6 * n + 0.9) + 0.04, wspace=0.28, hspace=0.35)
+    height = 3.3 * n + 1.0
+    fig = plt.figure(figsize=(13, height), dpi=100)
+    gs = fig.add_gridspec(n, 3, width_ratios=[2.5, 0.06, 1.0], left=0.055, right=0.975, top=1 - 0.75 / height,
+                          bottom=0.6 / height, wspace=0.12, hspace=0.45)
     vmax = 1.0
     for _, res, _, _ in eyes:
         for row in res["density_map"]["ommatidia_per_sr"]:
@@ -160,18 +173,18 @@ def plot_density(data, out):
         mesh = ax.pcolormesh(xs, ys, z, cmap="viridis", norm=norm, shading="flat")
         ax.set_xlim(-90, 270)
         ax.set_ylim(-90, 90)
-        ax.set_aspect("equal")
         ax.set_xticks(range(-90, 271, 30))
         ax.set_yticks(range(-90, 91, 30))
-        ax.grid(True, linewidth=0.3, alpha=0.5, color="white")
+        ax.grid(True, linewidth=0.3, alpha=0.5, color="grey")
         ax.set_ylabel(EL_LABEL)
-        ax.set_title("%s: ommatidia per steradian in 10° × 10° bins (%d ommatidia)" % (name, res["ommatidia"]),
+        ax.set_title("%s: ommatidia per steradian, 10° × 10° bins (%d ommatidia)" % (name, res["ommatidia"]),
                      fontsize=9.5)
         if i == n - 1:
             ax.set_xlabel(AZ_LABEL, fontsize=9)
-    cb = fig.colorbar(mesh, ax=[fig.axes[k] for k in range(n)], fraction=0.025, pad=0.01)
-    cb.set_label("ommatidia per steradian")
-    ax = fig.add_subplot(gs[:, 1])
+    cax = fig.add_subplot(gs[:, 1])
+    cb = fig.colorbar(mesh, cax=cax)
+    cb.set_label("ommatidia per steradian (empty bins white)")
+    ax = fig.add_subplot(gs[:, 2])
     for name, res, colour, style in eyes:
         bands = res["elevation_bands"]
         e = [0.5 * (b["elevation_min_deg"] + b["elevation_max_deg"]) for b in bands]
@@ -179,12 +192,14 @@ def plot_density(data, out):
         ax.plot(v, e, style, marker="o", markersize=3.5, color=colour, label=name)
     ax.set_ylim(-90, 90)
     ax.set_yticks(range(-90, 91, 15))
-    ax.set_xlabel("ommatidia per steradian of the eye's own FOV")
+    ax.set_xlabel("ommatidia per sr of the eye's own FOV", fontsize=9)
+    ax.yaxis.set_label_position("right")
+    ax.yaxis.tick_right()
     ax.set_ylabel(EL_LABEL)
-    ax.set_title("density per 10° elevation band", fontsize=9.5)
+    ax.set_title("mean density per 10° elevation band", fontsize=9.5)
     ax.grid(True, linewidth=0.3, alpha=0.6)
     ax.legend(fontsize=8)
-    fig.suptitle(data["species"] + ": ommatidial density (right eye)", fontsize=11)
+    fig.suptitle(data["species"] + ": ommatidial density of the right eye", fontsize=11)
     fig.savefig(out, format="png", dpi=100)
     plt.close(fig)
 
@@ -209,7 +224,7 @@ def plot_against(data, plot, out):
     eye_axes(ax)
     ax.set_xlabel(AZ_LABEL)
     ax.set_ylabel(EL_LABEL)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=8, markerscale=6, framealpha=0.9)
+    legend(ax, loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=8, framealpha=0.9)
     ax.set_position([0.06, 0.50, 0.70, 0.42])
     ax.set_title("directions in the model frame (right eyes)", fontsize=10)
 
@@ -275,7 +290,10 @@ def plot_alignment(data, out):
              label="hard ICP (rejected): mean Cauchy cost of the nearest-neighbour angle")
     ax2.set_ylabel("hard-ICP cost − minimum (deg², Cauchy scale 1°)", color="#ff7f0e")
     ax.axvline(al["pitch_deg"], color="black", linewidth=1.0, linestyle="--")
-    ax.text(al["pitch_deg"], ax.get_ylim()[1] * 0.92, "  fitted %.2f°" % al["pitch_deg"], fontsize=9)
+    se = al["pitch_standard_error_deg"]
+    ax.text(al["pitch_deg"], ax.get_ylim()[1] * 0.55,
+            "  fitted pitch %.2f°\n  (± %s Laplace s.e.)" % (al["pitch_deg"], ("%.1f°" % se) if finite(se) else "–"),
+            fontsize=9)
     ax.grid(True, linewidth=0.3, alpha=0.6)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()

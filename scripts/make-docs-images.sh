@@ -24,3 +24,10 @@ $B flight --samples 132 --fps 1 --out "$T" --no-movie
 oiiotool "$T"/frames/frame_000000.png "$T"/frames/frame_000030.png "$T"/frames/frame_000050.png \
   "$T"/frames/frame_000070.png "$T"/frames/frame_000100.png --mosaic 5x1 -o docs/demo_flight_frames.png
 rm -rf "$T"
+
+# --- Validation (docs/validation.md): `beeview eye validate` with the three
+# borders and against the scanned honeybee AM_60185 (CC BY 4.0, credit above).
+V=$(mktemp -d)
+$B eye validate --border all --against data/eyes/AM_60185-real.eye -o "$V"
+for p in outline overlap density against alignment; do cp "$V/$p.png" "docs/validation-$p.png"; done
+rm -rf "$V"

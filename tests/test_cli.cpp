@@ -290,6 +290,10 @@ TEST(Cli, FlightSurvivesSigkillAndShardsAddUpToTheSameFrames) {
                                dir.path());
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_NE(mixed.err.find("different flight"), std::string::npos) << mixed.err;
+  // So is a different eye of the same size (the same ommatidia, another acceptance angle).
+  const CliRun other_eye = run_cli(flight_args(scene, "track.csv", "ref") + " --acceptance-deg 3 --no-movie", dir.path());
+  EXPECT_EQ(other_eye.exit_code, 2);
+  EXPECT_NE(other_eye.err.find("different flight"), std::string::npos) << other_eye.err;
   EXPECT_EQ(frame_files(dir.file("ref/frames")).size(), 12u);
 
   // Start a render and kill it after a few frames.

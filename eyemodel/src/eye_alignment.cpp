@@ -7,12 +7,9 @@
 #include <ceres/rotation.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <limits>
 #include <cmath>
-#include <memory>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -347,9 +344,6 @@ FitResult fit(const RealSet& real, const std::vector<Vec3>& ref, const Direction
       for (int k = 0; k < n; ++k)
         if (!std::isfinite(params[k])) throw std::runtime_error("eye alignment: the solver produced a non-finite rotation");
       r.objective = summary.final_cost;
-      if (std::getenv("BEEVIEW_ALIGN_DEBUG"))
-        std::fprintf(stderr, "sigma %.2f n %d: %s  p0 %.6f  it %zu  cost %.12f\n", sigma, n, summary.message.c_str(),
-                     params[0] / kDeg, summary.iterations.size(), summary.final_cost);
       const bool solver_ok = summary.termination_type == ceres::CONVERGENCE;
       if (rotation_change_deg(params, start, n) <= margin_deg) {
         level_ok = solver_ok;
@@ -359,6 +353,22 @@ FitResult fit(const RealSet& real, const std::vector<Vec3>& ref, const Direction
     r.converged = r.converged && level_ok;
   }
   return r;
+}
+
+// Largest angle from a direction of one eye to the nearest mirrored
+// direction of the other (both ways; file frame).
+double mirror_asymmetry_deg(const SplitEye& split) {
+  const DirectionIndex left_index(split.left);  // the left eye is stored mirrored
+  const DirectionIndex right_index(split.right);
+  double a = 0;
+  for (const auto& v : split.right) a = std::max(a, left_index.nearest(v).second);
+  for (const auto& v : split.left) a = std::max(a, right_index.nearest(v).second);
+  return a;
+}
+
+constexpr double kSymmetricDeg = 1e-9;
+bool is_mirror_symmetric(const SplitEye& split) {
+  return split.left.size() == split.right.size() && mirror_asymmetry_deg(split) <= kSymmetricDeg;
 }
 
 double wrap_pitch_deg(double deg) {
@@ -437,12 +447,7 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye, const std::
   out.label = label;
   out.final_sigma_deg = options.sigma_schedule_deg.back();
 
-  const DirectionIndex left_index(split.left);  // mirrored left eye, file frame
-  const DirectionIndex right_index(split.right);
-  double asym = 0, asym_back = 0;
-  for (const auto& v : split.right) asym = std::max(asym, left_index.nearest(v).second);
-  for (const auto& v : split.left) asym_back = std::max(asym_back, right_index.nearest(v).second);
-  out.mirror_asymmetry_deg = std::max(asym, asym_back);
+  out.mirror_asymmetry_deg = mirror_asymmetry_deg(split);
 
   // The pitch. A rotation about x commutes with the mirror, so for a
   // mirror-symmetric file (asymmetry <= 1e-9 degrees) the mirrored left eye
@@ -450,7 +455,7 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye, const std::
   // objective at half the cost.
   RealSet right_only;
   for (const auto& v : split.right) right_only.x.push_back(v), right_only.mirrored.push_back(0);
-  const bool symmetric = out.mirror_asymmetry_deg <= 1e-9 && split.left.size() == split.right.size();
+  const bool symmetric = out.mirror_asymmetry_deg <= kSymmetricDeg && split.left.size() == split.right.size();
   double pitch = options.start_pitch_deg * kDeg;
   const FitResult f1 = fit(symmetric ? right_only : real, ref, index, options, 1, &pitch);
   out.pitch_deg = wrap_pitch_deg(pitch / kDeg);
@@ -544,7 +549,11 @@ AlignmentProfile alignment_profile(const std::vector<EyeFileOmmatidium>& eye,
     throw InputError(label, 0, e.field(), e.reason());
   }
   const DirectionIndex index(ref);
-  const RealSet real = real_set(split);
+  RealSet real = real_set(split);
+  if (is_mirror_symmetric(split)) {  // the mirrored left eye repeats the right eye's terms
+    real = RealSet{};
+    for (const auto& v : split.right) real.x.push_back(v), real.mirrored.push_back(0);
+  }
   const SoftObjective obj(&ref, &index, sigma_deg, o.kernel_cutoff_sigmas, outlier_weight);
   for (double p : pitches_deg)
     if (!std::isfinite(p)) throw InputError(label, 0, "options", "profile pitches must be finite");

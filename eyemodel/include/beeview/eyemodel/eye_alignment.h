@@ -22,7 +22,9 @@
 //
 // Objective (a soft, robust ICP). Both eyes are used: the right eye against
 // the reference, the mirrored left eye against the same reference (the
-// mirror of a rotation about x is itself). Each real direction y = R x scores
+// mirror of a rotation about x is itself; for an exactly mirror-symmetric
+// file the left eye repeats the right eye's terms, so the pitch fit then uses
+// the right eye alone: the same objective). Each real direction y = R x scores
 //     l(y) = -log( (1 - w) * mean_j vMF_kappa(y . m_j) + w / (4 pi) ),
 // the negative log-likelihood of y under a mixture of von Mises-Fisher
 // kernels (a spherical Gaussian of width sigma, kappa = 1/sigma^2) centred on
@@ -31,25 +33,27 @@
 // t it grows like t^2 / (2 sigma^2) and it is bounded by -log(w / 4 pi), so a
 // real ommatidium far outside the reference field costs a constant and cannot
 // pull the fit (a redescending loss, stronger than Cauchy). The kernels are
-// truncated at 3.5 sigma (C1 taper); the candidate reference directions of every real
-// direction are re-matched at the start of each outer iteration (with a
-// margin), and an outer iteration is repeated when the rotation moved by more
-// than the margin. sigma is annealed (default 4, then 2 degrees): each level
-// starts from the previous solution.
+// truncated at 3.5 sigma with a C1 taper (the kernel minus its tangent at the
+// cutoff); the candidate reference directions of every real direction are
+// re-matched at the start of each outer iteration (with a margin of
+// max(sigma, 1.5) degrees), and an outer iteration is repeated when the
+// rotation moved by more than the margin. sigma is annealed (default 4, then
+// 2 degrees): each level starts from the previous solution. Ceres'
+// GradientProblemSolver (BFGS line search) minimises the mean of l.
 //
 // Why not hard ICP (nearest reference direction, Cauchy loss)? The scanned
 // eyes lie inside the much larger reference field, so every real direction
 // finds a reference direction within about half a lattice spacing at almost
-// any pitch: over +-20 degrees the hard-ICP cost changes by only 6-11 % and,
+// any pitch: over +-20 degrees the hard-ICP cost changes by only 7-12 % and,
 // on a 1-degree scan over +-60 degrees, it has about 30 lattice-sized local
 // minima for each of the three scanned eyes (alignment_profile() computes
 // both curves). A kernel wider than the reference spacing (sigma >= 1.2 x
 // the honeybee's median nearest-neighbour spacing of 1.64 degrees) makes the
 // objective smooth; it then measures how well the real ommatidia sit in the
 // dense parts of the reference eye. On the same scan it has exactly one
-// minimum (at sigma 4 and 2) for all three eyes, so the fit converges to the
-// same pitch from any start in +-40 degrees or more; the kernel's C1 taper
-// at the cutoff keeps the line search smooth. On a synthetic eye (the
+// minimum (at sigma 4 and 2) for all three eyes, and the fit converges to the
+// same pitch (to 1e-4 degrees) from every start tried, -45 to +45 degrees;
+// the kernel's C1 taper keeps the line search smooth. On a synthetic eye (the
 // reference itself, rotated) the minimum lies within 0.02 degrees of the true
 // pitch at sigma = 2 (the residual bias of a finite kernel at the eye's edge).
 #pragma once
@@ -158,7 +162,8 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye,
 // The objectives along a pitch scan, for reports: at each pitch, the mean
 // soft objective l (at sigma_deg) and the mean hard-ICP cost (Cauchy loss of
 // the nearest-reference angle, scale cauchy_scale_deg: s^2 log(1 + (t/s)^2),
-// degrees^2), both eyes. Same input checks as align_eye_file.
+// degrees^2), means over both eyes (the right eye alone when the file is
+// mirror-symmetric: the same values). Same input checks as align_eye_file.
 struct AlignmentProfile {
   std::vector<double> pitch_deg, soft_objective, hard_icp_cauchy_deg2;
 };
