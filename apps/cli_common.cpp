@@ -6,15 +6,19 @@
 
 namespace beeview::app {
 
-void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile) {
+void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile, bool with_all_borders) {
   cmd->add_option("--species", o.species_file, "species JSON file (default: built-in honeybee)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--border-table", o.border_table,
                   "border CSV in Seidl's layout (elevation_1_2,azimuth_max_1_2,elevation_3_4,"
                   "azimuth_max_3_4) replacing the species' border")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--border", o.border, "border: linear or fritsch-carlson interpolation, or the Ceres fit (see eye fit-border)")
-      ->check(CLI::IsMember({"linear", "fritsch-carlson", "fitted"}))
+  std::vector<std::string> borders = {"linear", "fritsch-carlson", "fitted"};
+  if (with_all_borders) borders.push_back("all");
+  cmd->add_option("--border", o.border,
+                  with_all_borders ? "border: linear, fritsch-carlson, fitted, or all three side by side"
+                                   : "border: linear or fritsch-carlson interpolation, or the Ceres fit (see eye fit-border)")
+      ->check(CLI::IsMember(borders))
       ->capture_default_str();
   if (with_profile) {
     cmd->add_option("--profile", o.profile,

@@ -20,8 +20,8 @@ struct EyeOptions {
 };
 
 // Registers --species, --border-table, --border (and --profile, --zone3-factor
-// when with_profile) on cmd.
-void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile);
+// when with_profile) on cmd; with_all_borders adds "all" to the border names.
+void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile, bool with_all_borders = false);
 
 // The species the options name (validated; throws InputError).
 eye::Species load_species(const EyeOptions& o);

@@ -326,20 +326,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
       "Validate the model eye: outline vs the measured border, ommatidia per zone, field of view (one eye, both "
       "eyes, binocular overlap, blind sector), density; with --against, a real .eye eye aligned to the model. "
       "Writes OUTDIR/validation.md, validation.json and PNG plots.");
-  // Like add_eye_options, with fitted and all among the border methods.
-  cmd->add_option("--species", o->eye.species_file, "species JSON file (default: built-in honeybee)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--border-table", o->eye.border_table,
-                  "border CSV in Seidl's layout replacing the species' border")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--border", o->eye.border, "border interpolation; all = linear, fritsch-carlson and fitted side by side")
-      ->check(CLI::IsMember({"linear", "fritsch-carlson", "fitted", "all"}))
-      ->capture_default_str();
-  cmd->add_option("--profile", o->eye.profile, "clean or thesis (see eye generate)")
-      ->check(CLI::IsMember({"clean", "thesis"}))
-      ->capture_default_str();
-  cmd->add_option("--zone3-factor", o->eye.zone3_factor, "continuous or thesis (see eye generate)")
-      ->check(CLI::IsMember({"continuous", "thesis"}));
+  add_eye_options(cmd, o->eye, true, /*with_all_borders=*/true);
   cmd->add_option("--against", o->against,
                   "a real eye in the .eye format (both eyes, e.g. data/eyes/AM_60185-real.eye): aligned to the "
                   "model eye of the first border method and measured the same way");
