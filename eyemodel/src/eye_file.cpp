@@ -35,7 +35,7 @@ std::vector<EyeFileOmmatidium> parse_eye_file(const std::string& text, const std
     if (!(len > 1e-9)) throw InputError(label, n, "axis", "zero-length axis direction");
     if (!(v[6] > 0 && v[6] < kPi)) throw InputError(label, n, "acceptance_rad", "must be in (0, pi) radians");
     if (v[7] < 0) throw InputError(label, n, "focal_offset", "must be >= 0");
-    out.push_back({{v[0], v[1], v[2]}, {v[3] / len, v[4] / len, v[5] / len}, v[6], v[7]});
+    out.push_back({{v[0], v[1], v[2]}, {v[3] / len, v[4] / len, v[5] / len}, v[6], v[7], n});
   }
   if (out.empty()) throw InputError(label, 0, "", "no ommatidia in file");
   return out;

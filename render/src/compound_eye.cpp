@@ -116,18 +116,17 @@ CompoundEye::CompoundEye(const std::vector<eye::Direction>& right, double accept
 }
 
 CompoundEye CompoundEye::from_eye_file(const std::vector<eye::EyeFileOmmatidium>& records, double scale_m_per_mm,
-                                       const std::string& label, const std::vector<int>& lines) {
+                                       const std::string& label) {
   if (!std::isfinite(scale_m_per_mm) || !(scale_m_per_mm > 0))
     throw InputError(label, 0, "scale_m_per_mm", "must be a finite number > 0 (metres per file unit)");
   CompoundEye out;
   out.cache_ = std::make_shared<Cache>();
   out.has_rows_ = false;
   out.layout_ = EyeLayout::Panels;
-  const bool have_lines = lines.size() == records.size();
   for (std::size_t k = 0; k < records.size(); ++k) {
     const auto& r = records[k];
-    const int line = have_lines ? lines[k] : 0;
-    const std::string where = have_lines ? "" : "record " + std::to_string(k + 1) + ": ";
+    const int line = r.line;
+    const std::string where = line > 0 ? "" : "record " + std::to_string(k + 1) + ": ";
     const Eigen::Vector3d p(r.position_mm[0], r.position_mm[1], r.position_mm[2]);
     const Eigen::Vector3d axis(r.direction[0], r.direction[1], r.direction[2]);
     if (!p.allFinite()) throw InputError(label, line, "position", where + "not finite");
@@ -372,21 +371,7 @@ Image CompoundEye::paint(const std::vector<Rgb>& colours, int s) const {
 }
 
 CompoundEye load_eye_file_eye(const std::string& path, double scale_m_per_mm) {
-  const std::string text = read_text_file(path);
-  const auto records = eye::parse_eye_file(text, path);
-  // Line numbers of the records: the parser skips blank lines and lines
-  // whose first non-blank character is '#', and reads one record per other line.
-  std::vector<int> lines;
-  std::size_t at = 0;
-  for (int n = 1; at <= text.size(); ++n) {
-    const std::size_t end = std::min(text.find('\n', at), text.size());
-    const std::string line = text.substr(at, end - at);
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first != std::string::npos && line[first] != '#') lines.push_back(n);
-    if (end == text.size()) break;
-    at = end + 1;
-  }
-  return CompoundEye::from_eye_file(records, scale_m_per_mm, path, lines);
+  return CompoundEye::from_eye_file(eye::load_eye_file(path), scale_m_per_mm, path);
 }
 
 LocalAcceptance apply_local_acceptance(CompoundEye& eye, double reference_acceptance_deg) {

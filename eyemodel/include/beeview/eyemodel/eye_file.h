@@ -22,6 +22,7 @@ struct EyeFileOmmatidium {
   std::array<double, 3> direction;  // unit length (normalised on read)
   double acceptance_rad;
   double focal_offset_mm;
+  int line = 0;  // 1-based line of the record in its file (0: not read from a file)
 };
 
 // Parses a .eye file. Blank lines and '#' comments are skipped. Every line

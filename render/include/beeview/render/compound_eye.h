@@ -85,11 +85,11 @@ class CompoundEye {
   // direction = the record's unit axis, acceptance = acceptance_rad, ray
   // origin = scale_m_per_mm x (position_mm - focal_offset_mm x axis).
   // scale_m_per_mm: metres per file unit, finite and > 0 (1e-3: millimetres).
-  // label names the file in errors; lines[k] is the 1-based line of record k
-  // (empty: record numbers are reported instead). Layout: Panels. Throws
+  // label names the file in errors, with each record's line (records not read
+  // from a file, line 0, are named by their number instead). Layout: Panels. Throws
   // InputError(label, line, field, ...) for x == 0, an empty eye, bad values.
   static CompoundEye from_eye_file(const std::vector<eye::EyeFileOmmatidium>& records, double scale_m_per_mm = 1e-3,
-                                   const std::string& label = "", const std::vector<int>& lines = {});
+                                   const std::string& label = "");
 
   // eye: 0 = left, 1 = right.
   const std::vector<EyeOmmatidium>& ommatidia(int eye) const { return eyes_[eye]; }
