@@ -91,3 +91,22 @@ TEST(CliFit, FitBorderPlotIsAPngAndBadNameIsRefused) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.json")));
 }
+
+TEST(CliFit, FitSpeciesOnTheScannedHoneybeeConvergesAndReproducesTheShippedFit) {
+  TempDir dir;
+  const auto r = run_cli("eye fit-species --against '" BEEVIEW_SOURCE_DIR "/data/eyes/AM_60185-real.eye' -o s.json",
+                         dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto got = nlohmann::json::parse(read_text(dir.file("s.json")));
+  const auto shipped =
+      nlohmann::json::parse(read_text(BEEVIEW_SOURCE_DIR "/data/species/fitted/AM_60185.json"));
+  EXPECT_TRUE(got["fit"]["converged"].get<bool>());
+  for (const char* k : {"h_min", "h_mid", "h_max", "v_min", "v_max"})
+    EXPECT_NEAR(got["interommatidial_deg"][k].get<double>(), shipped["interommatidial_deg"][k].get<double>(), 1e-3) << k;
+  // The well-determined frontal constants lie near Stürzl's honeybee values.
+  EXPECT_NEAR(got["interommatidial_deg"]["h_mid"].get<double>(), 3.7, 0.4);
+  EXPECT_NEAR(got["interommatidial_deg"]["v_min"].get<double>(), 1.5, 0.2);
+  // The species it wrote is usable.
+  ASSERT_EQ(run_cli("eye generate --species s.json -o e.csv", dir.path()).exit_code, 0);
+  EXPECT_NE(read_text(dir.file("s.md")).find("standard error"), std::string::npos);
+}

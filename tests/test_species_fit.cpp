@@ -82,6 +82,7 @@ TEST(SpeciesFit, RecoversPerturbedConstants) {
   s.angles = {2.4 * 1.1, 3.7 * 0.9, 4.6 * 1.15, 1.5 * 1.2, 4.5 * 0.9};
   // From the default start (Stürzl's constants).
   const SpeciesFit f = fit_species(directions_of(s), 2.6, "synthetic", "test", {}, "synthetic");
+  EXPECT_TRUE(f.converged);
   expect_recovered(s.angles, f.fitted, 0.02);
 }
 

@@ -47,7 +47,7 @@ struct SpeciesFitOptions {
   double loss_scale = 0.1;         // Huber scale of the relative residuals, > 0
   double border_band_deg = 5.0;    // elevation band of the outline, [1, 30]
   InterommatidialAngles start;     // Ceres' starting point (default: Stürzl's honeybee)
-  int max_iterations = 100;
+  int max_iterations = 400;  // Ceres iterations per round (the moments have kinks: LM needs many small steps)
 };
 
 struct SpeciesFit {
