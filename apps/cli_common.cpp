@@ -65,7 +65,12 @@ eye::Eye generate(const EyeOptions& o, const eye::Species& species) {
     return eye::generate_eye(species, border_method(o), routine_options(o));
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
-    throw InputError(o.species_file.empty() ? "<built-in honeybee>" : o.species_file, e.line(), e.field(), e.reason());
+    // Errors of the border come from --border-table when one is given.
+    const bool border_error = e.field().rfind("border", 0) == 0;
+    const std::string label = border_error && !o.border_table.empty() ? o.border_table
+                              : o.species_file.empty()                ? "<built-in honeybee>"
+                                                                      : o.species_file;
+    throw InputError(label, e.line(), e.field(), e.reason());
   }
 }
 

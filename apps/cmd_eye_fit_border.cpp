@@ -19,6 +19,10 @@ extern const char* const kPlotBorderScript;
 
 namespace {
 
+// Points whose great-circle residual exceeds this many loss scales are
+// flagged: the robust fit has essentially ignored them.
+constexpr double kOutlierScales = 3.0;
+
 std::string fmt(double v, int digits = 3) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -77,7 +81,10 @@ std::string side_markdown(const std::string& name, const eye::BorderTable& table
     const double e = table.points[i].elevation_deg;
     md += "| " + fmt(e, 1) + " | " + fmt(table.points[i].azimuth_deg, 1) + " | " + fmt(border.azimuth_deg(e)) +
           " | " + fmt(f.residual_deg[i]) + " | " + fmt(f.residual_arc_deg[i]) +
-          (i == 0 || i + 1 == table.points.size() ? " (cap, kept)" : "") + " |\n";
+          (i == 0 || i + 1 == table.points.size() ? " (cap, kept)"
+           : std::abs(f.residual_arc_deg[i]) > kOutlierScales * o.loss_scale_deg ? " (**treated as an outlier**)"
+                                                                               : "") +
+          " |\n";
   }
   md += "\nResiduals: RMS " + fmt(f.rms_deg) + " deg, max " + fmt(f.max_abs_deg) + " deg (great-circle: RMS " +
         fmt(f.rms_arc_deg) + " deg, max " + fmt(f.max_abs_arc_deg) + " deg).\n\n";
@@ -123,6 +130,19 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
   cmd->callback([o]() {
     if (!(o->loss_scale_deg > 0) || !std::isfinite(o->loss_scale_deg))
       throw CLI::ValidationError("--loss-scale-deg", "must be a positive number of degrees");
+    if (!o->plot.empty() && std::filesystem::path(o->plot).extension() != ".png")
+      throw CLI::ValidationError("--plot", "must name a .png file");
+    const std::string report =
+        !o->report.empty() ? o->report : std::filesystem::path(o->out).replace_extension(".md").string();
+    {
+      std::vector<std::string> paths = {o->out, report};
+      if (!o->table.empty()) paths.push_back(o->table);
+      if (!o->plot.empty()) paths.push_back(o->plot);
+      for (std::size_t a = 0; a < paths.size(); ++a)
+        for (std::size_t b = a + 1; b < paths.size(); ++b)
+          if (std::filesystem::weakly_canonical(paths[a]) == std::filesystem::weakly_canonical(paths[b]))
+            throw CLI::ValidationError("-o/--report/--table/--plot", "two outputs name the same file: " + paths[a]);
+    }
     const eye::Species s = load_species(o->eye);
     const std::string label = !o->eye.border_table.empty() ? o->eye.border_table
                               : !o->eye.species_file.empty() ? o->eye.species_file
@@ -183,10 +203,6 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
         csv += row + "\n";
       }
     }
-    const std::string report =
-        !o->report.empty() ? o->report : std::filesystem::path(o->out).replace_extension(".md").string();
-    if (!o->plot.empty() && std::filesystem::path(o->plot).extension() != ".png")
-      throw CLI::ValidationError("--plot", "must name a .png file");
     TemporaryDirectory plot_dir;
     std::string plot_tmp;
     if (!o->plot.empty()) {
@@ -215,14 +231,14 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
       }
       write_file_atomic(plot_dir.path() + "/points.csv", pts);
       write_file_atomic(plot_dir.path() + "/curves.csv", curves);
-      plot_tmp = temporary_path_for(o->plot);
+      plot_tmp = plot_dir.path() + "/border.png";
       run_python_script(kPlotBorderScript, plot_dir.path(),
                         {plot_dir.path(), plot_tmp, "Eye border of " + s.name + ": linear, Fritsch-Carlson, fitted"});
     }
-    write_file_atomic(o->out, j.dump(2) + "\n");
-    write_file_atomic(report, md);
-    if (!plot_tmp.empty()) std::filesystem::rename(plot_tmp, o->plot);
-    if (!o->table.empty()) write_file_atomic(o->table, csv);
+    std::vector<OutputFile> outputs = {{o->out, j.dump(2) + "\n", ""}, {report, md, ""}};
+    if (!o->table.empty()) outputs.push_back({o->table, csv, ""});
+    if (!plot_tmp.empty()) outputs.push_back({o->plot, "", plot_tmp});
+    write_files_atomic(outputs);
     std::cerr << "beeview: lateral: penalty " << lat.penalty << ", residual RMS " << fmt(lat.rms_deg) << " deg, max "
               << fmt(lat.max_abs_deg) << " deg; leave-one-out RMS (great-circle deg) linear "
               << fmt(lat.cv_linear_rms_arc_deg) << ", Fritsch-Carlson " << fmt(lat.cv_fc_rms_arc_deg) << ", fitted "
@@ -231,6 +247,15 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
               << fmt(fro.max_abs_deg) << " deg; leave-one-out RMS (great-circle deg) linear "
               << fmt(fro.cv_linear_rms_arc_deg) << ", Fritsch-Carlson " << fmt(fro.cv_fc_rms_arc_deg) << ", fitted "
               << fmt(fro.cv_rms_arc_deg) << "\n";
+    for (int side = 0; side < 2; ++side) {
+      const eye::BorderTable& t = side ? s.frontal : s.lateral;
+      const eye::BorderSideFit& f = side ? fro : lat;
+      for (std::size_t i = 1; i + 1 < t.points.size(); ++i)
+        if (std::abs(f.residual_arc_deg[i]) > kOutlierScales * fo.loss_scale_deg)
+          std::cerr << "beeview: warning: " << (side ? "frontal" : "lateral") << " point at elevation "
+                    << t.points[i].elevation_deg << " deg is " << fmt(f.residual_arc_deg[i], 2)
+                    << " deg (great circle) off the fitted border: treated as an outlier\n";
+    }
     std::cerr << "beeview: wrote " << o->out << " and " << report << (o->table.empty() ? "" : " and " + o->table)
               << (o->plot.empty() ? "" : " and " + o->plot) << "\n";
   });

@@ -52,6 +52,16 @@ void add_eye_fit_species(CLI::App& eye_cmd) {
   cmd->add_option("--name", o->name, "species name (default: from the file name)");
   cmd->add_option("--credit", o->credit, "provenance/credit of the eye data, stored in the species' source");
   cmd->callback([o]() {
+    const std::string report =
+        !o->report.empty() ? o->report : std::filesystem::path(o->out).replace_extension(".md").string();
+    if (std::filesystem::weakly_canonical(report) == std::filesystem::weakly_canonical(o->out))
+      throw CLI::ValidationError("--report", "the report and the species file name the same file: " + report);
+    // Names and credit go into JSON: refuse invalid UTF-8 before the work.
+    try {
+      (void)nlohmann::json({o->name, o->credit, o->against}).dump();
+    } catch (const nlohmann::json::exception&) {
+      throw CLI::ValidationError("--name/--credit/--against", "must be valid UTF-8");
+    }
     const auto records = eye::load_eye_file(o->against);
     std::cerr << "beeview: " << records.size() << " ommatidia in " << o->against << "; aligning to the honeybee model eye...\n";
     std::vector<eye::Direction> reference;
@@ -120,10 +130,7 @@ void add_eye_fit_species(CLI::App& eye_cmd) {
             "is provisional (see docs/eyemodel.md, \"Real scans\").\n\n";
     j["fit"]["constants_at_bounds"] = at_bound;
     md += "Method: docs/eyemodel.md, \"Fitting a species to a real eye\".\n";
-    const std::string report =
-        !o->report.empty() ? o->report : std::filesystem::path(o->out).replace_extension(".md").string();
-    write_file_atomic(o->out, j.dump(2) + "\n");
-    write_file_atomic(report, md);
+    write_files_atomic({{o->out, j.dump(2) + "\n", ""}, {report, md, ""}});
     std::cerr << "beeview: fitted h_min " << fmt(g.h_min_deg) << ", h_mid " << fmt(g.h_mid_deg) << ", h_max "
               << fmt(g.h_max_deg) << ", v_min " << fmt(g.v_min_deg) << ", v_max " << fmt(g.v_max_deg)
               << " deg (Stürzl: 2.4/3.7/4.6, 1.5/4.5); regenerated eye " << regenerated.ommatidia.size()

@@ -286,25 +286,12 @@ struct OutputFile {
 
 void commit_outputs(const std::string& dir, const std::vector<OutputFile>& files, bool created_dir,
                     const std::vector<std::string>& stale) {
-  std::vector<std::string> temps;
+  std::vector<beeview::OutputFile> out;
+  for (const auto& f : files) out.push_back({(fs::path(dir) / f.name).string(), f.content, f.source});
   try {
-    for (const auto& f : files) {
-      const std::string final_path = (fs::path(dir) / f.name).string();
-      const std::string tmp = temporary_path_for(final_path);
-      temps.push_back(tmp);
-      if (f.source.empty()) {
-        write_file_atomic(tmp, f.content);  // the rename to the final name waits for the whole set
-      } else {
-        fs::copy_file(f.source, tmp, fs::copy_options::overwrite_existing);
-      }
-    }
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      const std::string final_path = (fs::path(dir) / files[i].name).string();
-      fs::rename(temps[i], final_path);
-    }
+    write_files_atomic(out);
   } catch (...) {
     std::error_code ec;
-    for (const auto& t : temps) fs::remove(t, ec);
     if (created_dir) fs::remove(dir, ec);  // only if still empty
     throw;
   }

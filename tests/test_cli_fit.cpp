@@ -17,7 +17,7 @@ TEST(CliFit, FitBorderWritesBorderReportAndTable) {
   const auto r = run_cli("eye fit-border -o fb.json --table fb.csv", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(read_text(dir.file("fb.json")));
-  EXPECT_EQ(j["lateral"]["penalty"].get<double>(), 1e-3);
+  EXPECT_LE(j["lateral"]["penalty"].get<double>(), 0.1);
   EXPECT_EQ(j["frontal"]["penalty"].get<double>(), 10.0);
   EXPECT_LT(j["lateral"]["rms_deg"].get<double>(), 0.1);
   EXPECT_EQ(j["frontal"]["points"].size(), 17u);
@@ -48,6 +48,7 @@ TEST(CliFit, FitBorderWithTooFewPointsFailsClearly) {
   const auto g = run_cli("eye generate --border fitted --border-table b.csv -o e.csv", dir.path());
   EXPECT_EQ(g.exit_code, 2);
   EXPECT_NE(g.err.find("at least 7 points"), std::string::npos) << g.err;
+  EXPECT_NE(g.err.find("b.csv"), std::string::npos) << g.err;  // the border table, not the species
 }
 
 TEST(CliFit, FitSpeciesRejectsMalformedEyeFile) {
@@ -56,7 +57,8 @@ TEST(CliFit, FitSpeciesRejectsMalformedEyeFile) {
   const auto r = run_cli("eye fit-species --against bad.eye -o s.json", dir.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.eye"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.eye:2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("axis"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
 }
 
@@ -109,4 +111,23 @@ TEST(CliFit, FitSpeciesOnTheScannedHoneybeeConvergesAndReproducesTheShippedFit) 
   // The species it wrote is usable.
   ASSERT_EQ(run_cli("eye generate --species s.json -o e.csv", dir.path()).exit_code, 0);
   EXPECT_NE(read_text(dir.file("s.md")).find("standard error"), std::string::npos);
+}
+
+TEST(CliFit, OutputsAreWrittenTogetherOrNotAtAll) {
+  TempDir dir;
+  // The table cannot be written: neither the border nor the report appear.
+  const auto r = run_cli("eye fit-border -o fb.json --table nodir/fb.csv", dir.path());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("fb.json")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("fb.md")));
+  // Two outputs naming one file are refused before any work.
+  const auto same = run_cli("eye fit-border -o fb.md", dir.path());
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_NE(same.err.find("same file"), std::string::npos) << same.err;
+  const auto species = run_cli("eye fit-species --against '" BEEVIEW_SOURCE_DIR
+                               "/data/eyes/1000-equidistant.eye' -o s.json --report nodir/s.md",
+                               dir.path());
+  EXPECT_NE(species.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
+  EXPECT_EQ(beeview::test::files_in(dir.path()), std::vector<std::string>{});
 }

@@ -69,7 +69,8 @@ TEST(FittedBorder, HoneybeeResidualsAreSmallAndCapsExact) {
   EXPECT_LT(lat.max_abs_deg, 0.2);
   EXPECT_LT(fro.rms_deg, 0.4);
   EXPECT_LT(fro.max_abs_deg, 0.8);
-  EXPECT_EQ(lat.penalty, 1e-3);
+  // The lateral LOO error is flat over 1e-3 .. 0.1 (a near-tie); frontal has a clear minimum.
+  EXPECT_LE(lat.penalty, 0.1);
   EXPECT_EQ(fro.penalty, 10.0);
   // The great-circle residual is the azimuth residual shrunk by cos(e).
   EXPECT_NEAR(fro.residual_arc_deg[15], fro.residual_deg[15] * std::cos(68.1 * kDeg), 1e-4);
@@ -218,4 +219,22 @@ TEST(FittedBorder, DrivesTheZoneRoutine) {
   EXPECT_EQ(lin.ommatidia.size(), 5464u);
   EXPECT_NEAR(static_cast<double>(fit.ommatidia.size()), 5464.0, 0.02 * 5464);
   EXPECT_NE(fit.ommatidia.size(), lin.ommatidia.size());
+}
+
+TEST(FittedBorder, FlatDataGiveAFlatCurveAndBadTablesAreInputErrors) {
+  // A plateau: the held steps keep the curve flat (no invented turning points).
+  const BorderTable flat = table_of({{-70, 270}, {-50, 170}, {-30, 170}, {-10, 170}, {10, 170}, {30, 170},
+                                     {50, 170}, {69, 270}});
+  const BorderSideFit f = fit_border_side_cv(flat, {}, "flat", "border");
+  const FittedBorder b(f, 0.0);
+  for (double e = -50; e <= 50; e += 0.25) ASSERT_NEAR(b.azimuth_deg(e), 170.0, 1e-6) << e;
+  // Unsorted, NaN or duplicate points given directly: InputError, not a crash.
+  BorderTable raw;
+  raw.points = {{-70, 270}, {-40, 170}, {-10, 158}, {10, 158}, {40, 180}, {69, 270}, {0, NAN}};
+  EXPECT_THROW(fit_border_side(raw, 1.0, {}, "raw", "border"), beeview::InputError);
+  raw.points.back() = {10, 150};
+  EXPECT_THROW(fit_border_side(raw, 1.0, {}, "raw", "border"), beeview::InputError);
+  raw.points.back() = {0, 157};  // unsorted but valid: sorted on the way in
+  EXPECT_NO_THROW(fit_border_side(raw, 1.0, {}, "raw", "border"));
+  EXPECT_THROW(FittedBorder(BorderSideFit{}, 0.0), std::invalid_argument);
 }

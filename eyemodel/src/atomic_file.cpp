@@ -1,5 +1,7 @@
 #include "beeview/atomic_file.h"
 
+#include <filesystem>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -67,6 +69,26 @@ void write_via_temporary(const std::string& path,
     const int err = errno;
     std::remove(tmp.c_str());
     fail("cannot rename temporary file into place", path, err);
+  }
+}
+
+void write_files_atomic(const std::vector<OutputFile>& files) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> temps;
+  try {
+    for (const OutputFile& f : files) {
+      temps.push_back(temporary_path_for(f.path));
+      if (f.source.empty()) {
+        write_file_atomic(temps.back(), f.content);  // complete and flushed; renamed below with the others
+      } else {
+        fs::copy_file(f.source, temps.back(), fs::copy_options::overwrite_existing);
+      }
+    }
+    for (std::size_t i = 0; i < files.size(); ++i) fs::rename(temps[i], files[i].path);
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& t : temps) fs::remove(t, ec);
+    throw;
   }
 }
 

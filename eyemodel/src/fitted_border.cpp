@@ -76,7 +76,7 @@ std::vector<double> knots_at(const std::vector<double>& x) {
 }
 
 // Parameters theta = (c_0, u_0 .. u_{K-2}); coefficient steps
-// d_j = sign_j exp(u_j) (sign +-1) or d_j = u_j (sign 0, free).
+// d_j = sign_j exp(u_j) (sign +-1) or d_j = 0 (sign 0; u_j unused, held constant).
 struct Parametrisation {
   std::vector<int> signs;  // K - 1
   void coefficients(const double* theta, std::vector<double>& c, std::vector<double>& dstep) const {
@@ -86,9 +86,8 @@ struct Parametrisation {
     c[0] = theta[0];
     for (std::size_t j = 0; j + 1 < k; ++j) {
       const double u = theta[j + 1];
-      dstep[j] = signs[j] == 0 ? 1.0 : signs[j] * std::exp(u);
-      const double step = signs[j] == 0 ? u : dstep[j];
-      c[j + 1] = c[j] + step;
+      dstep[j] = signs[j] == 0 ? 0.0 : signs[j] * std::exp(u);
+      c[j + 1] = c[j] + dstep[j];
     }
   }
 };
@@ -138,7 +137,10 @@ std::vector<double> median3(const std::vector<double>& y) {
 }
 
 // Sign of each coefficient step: the sign of the smoothed data's secant on the
-// data interval holding the midpoint of the two coefficients' Greville abscissae.
+// data interval holding the midpoint of the two coefficients' Greville
+// abscissae; where the smoothed data are flat (median-of-3 flattens an
+// extreme), the raw data's secant; where those are flat too, 0 (the step is
+// held at zero: flat data give a flat curve).
 std::vector<int> step_signs_for(const std::vector<double>& t, const std::vector<double>& x,
                                 const std::vector<double>& y) {
   const int k = static_cast<int>(t.size()) - kDegree - 1;
@@ -146,12 +148,13 @@ std::vector<int> step_signs_for(const std::vector<double>& t, const std::vector<
   std::vector<double> g(k);
   for (int j = 0; j < k; ++j) g[j] = (t[j + 1] + t[j + 2] + t[j + 3]) / 3.0;
   std::vector<int> signs(k - 1);
+  auto sign = [](double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); };
   for (int j = 0; j + 1 < k; ++j) {
     const double mid = 0.5 * (g[j] + g[j + 1]);
     int i = static_cast<int>(std::upper_bound(x.begin(), x.end(), mid) - x.begin()) - 1;
     i = std::clamp(i, 0, static_cast<int>(x.size()) - 2);
-    const double s = ys[i + 1] - ys[i];
-    signs[j] = s > 0 ? 1 : (s < 0 ? -1 : 0);
+    signs[j] = sign(ys[i + 1] - ys[i]);
+    if (signs[j] == 0) signs[j] = sign(y[i + 1] - y[i]);
   }
   return signs;
 }
@@ -187,7 +190,7 @@ RawFit fit_points(const std::vector<double>& x, const std::vector<double>& y, do
     for (int j = 0; j + 1 < k; ++j) {
       const double d = c[j + 1] - c[j];
       if (par.signs[j] == 0) {
-        theta[j + 1] = d;
+        theta[j + 1] = 0.0;
       } else {
         const double mag = d * par.signs[j];
         theta[j + 1] = std::clamp(std::log(std::max(mag, 1e-3)), kLogStepMin, kLogStepMax);
@@ -233,12 +236,16 @@ RawFit fit_points(const std::vector<double>& x, const std::vector<double>& y, do
                                theta.data());
     }
   }
+  std::vector<int> held;
   for (int j = 0; j + 1 < k; ++j) {
     if (par.signs[j] != 0) {
       problem.SetParameterLowerBound(theta.data(), j + 1, kLogStepMin);
       problem.SetParameterUpperBound(theta.data(), j + 1, kLogStepMax);
+    } else {
+      held.push_back(j + 1);
     }
   }
+  if (!held.empty()) problem.SetManifold(theta.data(), new ceres::SubsetManifold(k, held));
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
@@ -326,9 +333,11 @@ double BSplineCurve::second_derivative(double e_deg) const {
 
 // ---------------------------------------------------------------- fits
 
-BorderSideFit fit_border_side(const BorderTable& table, double penalty, const BorderFitOptions& options,
+BorderSideFit fit_border_side(const BorderTable& raw_table, double penalty, const BorderFitOptions& options,
                               const std::string& label, const std::string& field) {
   check_options(options, label, field);
+  // Sorted, finite, no duplicate elevations (tables built by hand may not be).
+  const BorderTable table = make_border_table(raw_table.points, label, field);
   const std::size_t n = table.points.size();
   if (n < 6)
     throw InputError(label, 0, field,
@@ -365,9 +374,10 @@ BorderSideFit fit_border_side(const BorderTable& table, double penalty, const Bo
   return fit;
 }
 
-BorderSideFit fit_border_side_cv(const BorderTable& table, const BorderFitOptions& options,
+BorderSideFit fit_border_side_cv(const BorderTable& raw_table, const BorderFitOptions& options,
                                  const std::string& label, const std::string& field) {
   check_options(options, label, field);
+  const BorderTable table = make_border_table(raw_table.points, label, field);
   const std::size_t n = table.points.size();
   if (n < 7)
     throw InputError(label, 0, field,
@@ -434,7 +444,7 @@ BorderSideFit fit_border_side_cv(const BorderTable& table, const BorderFitOption
 // ---------------------------------------------------------------- FittedBorder
 
 FittedBorder::FittedBorder(const BorderSideFit& fit, double outside_deg)
-    : curve_(fit.curve),
+    : curve_(fit.curve.knots().empty() ? throw std::invalid_argument("FittedBorder: the fit has no curve") : fit.curve),
       lower_(fit.lower_cap),
       upper_(fit.upper_cap),
       lower_join_deg_(fit.curve.evaluate(fit.curve.knots().front())),

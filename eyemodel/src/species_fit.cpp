@@ -18,14 +18,21 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Bounds of the fitted constants (degrees).
+constexpr double kLowerBoundDeg = 0.2;
+constexpr double kUpperBoundDeg = 30.0;
 // Neighbours per ommatidium (the hexagonal lattice's first shell) and the
 // search radius for them (degrees; beyond any bee's spacing).
 constexpr std::size_t kNeighbours = 6;
+// Width of the soft selection at the sixth neighbour (relative to its
+// distance), and how far beyond it weights are summed (in widths).
+constexpr double kSoftWidth = 0.05;
+constexpr double kSoftCutoff = 12.0;
 constexpr double kSearchRadiusDeg = 8.0;
 constexpr double kMaxAbsElevationDeg = 75.0;
 constexpr double kBalanceLimit = 0.2;
 // Fit, then this many - 1 rounds of simulation-based bias correction.
-constexpr int kCorrectionRounds = 3;
+constexpr int kCorrectionRounds = 5;  // the fit and four corrections
 
 struct Vec3 {
   double x, y, z;
@@ -46,13 +53,77 @@ double row_distance_deg(const InterommatidialAngles& g, double e) {
   return 0.5 * (g.v_min_deg + (g.v_max_deg - g.v_min_deg) * std::fabs(e) / 90.0);
 }
 
+// Soft six-neighbour moments of offsets sorted by distance: weights
+// w = 1 / (1 + exp((r - rho) / tau)) with rho halfway between the 6th and 7th
+// distance and tau = kSoftWidth rho, so the moments change continuously when
+// two neighbours swap places (where a lattice's first shell changes).
+struct Offset {
+  double r, x, y;
+};
+// balance: |sum w offset| / sum w r (0 for a symmetric neighbourhood).
+bool soft_moments(std::vector<Offset>& near, double& xx, double& yy, double* balance = nullptr) {
+  if (near.size() < kNeighbours + 1) return false;
+  std::sort(near.begin(), near.end(), [](const Offset& p, const Offset& q) { return p.r < q.r; });
+  const double rho = 0.5 * (near[kNeighbours - 1].r + near[kNeighbours].r);
+  if (!(rho > 0)) return false;
+  const double tau = kSoftWidth * rho;
+  double w_sum = 0, sxx = 0, syy = 0, sx = 0, sy = 0, sr = 0;
+  for (const Offset& o : near) {
+    if (o.r > rho + kSoftCutoff * tau) break;
+    const double w = 1.0 / (1.0 + std::exp((o.r - rho) / tau));
+    w_sum += w;
+    sxx += w * o.x * o.x;
+    syy += w * o.y * o.y;
+    sx += w * o.x;
+    sy += w * o.y;
+    sr += w * o.r;
+  }
+  xx = sxx / w_sum;
+  yy = syy / w_sum;
+  if (balance) *balance = std::sqrt(sx * sx + sy * sy) / sr;
+  return true;
+}
+
+// The lattice with unit in-row spacing and row distance q (rows along x,
+// every other row shifted by 1/2): its soft moments, tabulated over log q.
+struct LatticeTable {
+  static constexpr int kSize = 4001;
+  static constexpr double kLogMin = -6.2, kLogMax = 4.7;  // q in [0.002, 110]
+  std::array<double, kSize> xx{}, yy{};
+  LatticeTable() {
+    for (int i = 0; i < kSize; ++i) {
+      const double q = std::exp(kLogMin + (kLogMax - kLogMin) * i / (kSize - 1));
+      // All points within a radius that holds the first shells in both the
+      // dense direction (spacing min(1, 2q)) and by area (1 point per q).
+      const double radius = 1.6 * std::max(4.0 * std::min(1.0, 2.0 * q), std::sqrt(40.0 * q / kPi));
+      std::vector<Offset> pts;
+      const int nmax = static_cast<int>(std::ceil(radius / q)) + 1;
+      const int mmax = static_cast<int>(std::ceil(radius)) + 1;
+      for (int n = -nmax; n <= nmax; ++n)
+        for (int m = -mmax; m <= mmax; ++m) {
+          if (m == 0 && n == 0) continue;
+          const double x = m + ((n % 2) != 0 ? 0.5 : 0.0), y = n * q;
+          const double r = std::hypot(x, y);
+          if (r <= radius) pts.push_back({r, x, y});
+        }
+      soft_moments(pts, xx[i], yy[i]);
+    }
+  }
+  static const LatticeTable& get() {
+    static const LatticeTable table;
+    return table;
+  }
+};
+
 struct Target {
   double a, e;
   LatticeMoments m;
-  std::array<double, 2> correction{1.0, 1.0};  // simulated / predicted, per residual
+  // Simulated minus predicted moments, in units of the predicted xx + yy.
+  std::array<double, 2> correction{0.0, 0.0};
 };
 
-// Residuals of one ommatidium: relative differences of the two moments.
+// Residuals of one ommatidium: the differences of the two moments, relative
+// to the predicted xx + yy (one of the two may be ~0 for extreme lattices).
 struct MomentResidual {
   MomentResidual(const Target* t, const ZoneRoutineOptions* opt) : t_(t), opt_(opt) {}
   bool operator()(const double* const g, double* r) const {
@@ -60,9 +131,10 @@ struct MomentResidual {
     const auto h = horizontal_angle_deg(zone_of(t_->a, t_->e), t_->a, t_->e, a, *opt_);
     if (!h || !(*h > 0)) return false;
     const LatticeMoments p = predicted_lattice_moments(*h, row_distance_deg(a, t_->e));
-    const double xx = p.xx * t_->correction[0], yy = p.yy * t_->correction[1];
-    r[0] = (t_->m.xx - xx) / xx;
-    r[1] = (t_->m.yy - yy) / yy;
+    const double scale = p.xx + p.yy;
+    if (!(scale > 0)) return false;
+    r[0] = (t_->m.xx - p.xx) / scale - t_->correction[0];
+    r[1] = (t_->m.yy - p.yy) / scale - t_->correction[1];
     return std::isfinite(r[0]) && std::isfinite(r[1]);
   }
   const Target* t_;
@@ -73,9 +145,10 @@ void check_directions(const std::vector<Direction>& eye, const std::string& labe
   for (std::size_t i = 0; i < eye.size(); ++i) {
     const Direction& d = eye[i];
     if (!std::isfinite(d.azimuth_deg) || !std::isfinite(d.elevation_deg) || d.elevation_deg < -90 ||
-        d.elevation_deg > 90)
+        d.elevation_deg > 90 || d.azimuth_deg < -90 || d.azimuth_deg >= 270)
       throw InputError(label, 0, "ommatidium " + std::to_string(i + 1),
-                       "direction must be finite with elevation in [-90, 90] degrees");
+                       "direction must be finite with azimuth in [-90, 270) and elevation in [-90, 90] degrees "
+                       "(the right eye in the model frame)");
   }
 }
 
@@ -90,15 +163,12 @@ std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye) {
   std::vector<Vec3> v(n);
   for (std::size_t i = 0; i < n; ++i) v[i] = unit(eye[i].azimuth_deg, eye[i].elevation_deg);
   std::vector<LatticeMoments> out(n);
-  struct Near {
-    double r, x, y;
-  };
   for (std::size_t oi = 0; oi < n; ++oi) {
     const std::size_t i = order[oi];
     const double a = eye[i].azimuth_deg * kDeg, e = eye[i].elevation_deg * kDeg;
     const Vec3 east{std::cos(a), 0.0, std::sin(a)};
     const Vec3 north{-std::sin(e) * std::sin(a), std::cos(e), std::sin(e) * std::cos(a)};
-    std::vector<Near> near;
+    std::vector<Offset> near;
     auto visit = [&](std::size_t j) {
       const double c = dot(v[i], v[j]);
       const double px = dot(v[j], east), py = dot(v[j], north);
@@ -114,19 +184,9 @@ std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye) {
     for (std::size_t oj = oi; oj-- > 0 && eye[i].elevation_deg - eye[order[oj]].elevation_deg <= kSearchRadiusDeg;)
       visit(order[oj]);
     LatticeMoments& m = out[i];
-    if (near.size() < kNeighbours) continue;
-    std::partial_sort(near.begin(), near.begin() + kNeighbours, near.end(),
-                      [](const Near& p, const Near& q) { return p.r < q.r; });
-    double sx = 0, sy = 0, sr = 0;
-    for (std::size_t k = 0; k < kNeighbours; ++k) {
-      m.xx += near[k].x * near[k].x / kNeighbours;
-      m.yy += near[k].y * near[k].y / kNeighbours;
-      sx += near[k].x;
-      sy += near[k].y;
-      sr += near[k].r;
-    }
-    m.interior = std::sqrt(sx * sx + sy * sy) < kBalanceLimit * sr &&
-                 std::fabs(eye[i].elevation_deg) <= kMaxAbsElevationDeg;
+    double balance = 1;
+    if (!soft_moments(near, m.xx, m.yy, &balance)) continue;
+    m.interior = balance < kBalanceLimit && std::fabs(eye[i].elevation_deg) <= kMaxAbsElevationDeg;
   }
   return out;
 }
@@ -134,35 +194,14 @@ std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye) {
 LatticeMoments predicted_lattice_moments(double h_deg, double row_deg) {
   LatticeMoments p;
   if (!(h_deg > 0) || !(row_deg > 0) || !std::isfinite(h_deg) || !std::isfinite(row_deg)) return p;
-  // The candidate shells of the lattice (m h + (n odd ? h/2 : 0), n row):
-  // every shell that can hold one of the six nearest points. The six nearest
-  // are taken shell by shell; a tied shell at the sixth place shares the
-  // remaining weight, so the moments are continuous in h and row.
-  struct Shell {
-    double r2, x2, y2;
-    int count;
-  };
-  const double h = h_deg, q = row_deg;
-  std::array<Shell, 6> shells = {{{h * h, h * h, 0, 2},
-                                  {h * h / 4 + q * q, h * h / 4, q * q, 4},
-                                  {4 * q * q, 0, 4 * q * q, 2},
-                                  {4 * h * h, 4 * h * h, 0, 2},
-                                  {9 * h * h / 4 + q * q, 9 * h * h / 4, q * q, 4},
-                                  {h * h + 4 * q * q, h * h, 4 * q * q, 4}}};
-  std::sort(shells.begin(), shells.end(), [](const Shell& a, const Shell& b) { return a.r2 < b.r2; });
-  double need = static_cast<double>(kNeighbours);
-  for (std::size_t k = 0; k < shells.size() && need > 1e-12;) {
-    std::size_t end = k;
-    int count = 0;
-    while (end < shells.size() && shells[end].r2 <= shells[k].r2 * (1 + 1e-9)) count += shells[end++].count;
-    const double take = std::min(need, static_cast<double>(count)) / count;
-    for (std::size_t j = k; j < end; ++j) {
-      p.xx += take * shells[j].count * shells[j].x2 / kNeighbours;
-      p.yy += take * shells[j].count * shells[j].y2 / kNeighbours;
-    }
-    need -= take * count;
-    k = end;
-  }
+  const LatticeTable& t = LatticeTable::get();
+  const double u = (std::log(row_deg / h_deg) - LatticeTable::kLogMin) / (LatticeTable::kLogMax - LatticeTable::kLogMin) *
+                   (LatticeTable::kSize - 1);
+  if (!(u >= 0 && u <= LatticeTable::kSize - 1)) return p;  // outside the table: no prediction
+  const int i = std::min(static_cast<int>(u), LatticeTable::kSize - 2);
+  const double f = u - i;
+  p.xx = h_deg * h_deg * ((1 - f) * t.xx[i] + f * t.xx[i + 1]);
+  p.yy = h_deg * h_deg * ((1 - f) * t.yy[i] + f * t.yy[i + 1]);
   p.interior = true;
   return p;
 }
@@ -186,7 +225,8 @@ BorderTables outline_border(const std::vector<Direction>& eye, double band_deg, 
   for (int b = 0; b < bands; ++b) {
     if (count[b] == 0) continue;
     const double e = e_lo + (b + 0.5) * band_deg;
-    lp.push_back({std::clamp(e, -90.0, 90.0), lat[b]});
+    // Both sides measure from the midline: the lateral border is >= 0 too.
+    lp.push_back({std::clamp(e, -90.0, 90.0), std::max(lat[b], 0.0)});
     // The zone model's rows all start at the midline: the frontal border is <= 0.
     fp.push_back({std::clamp(e, -90.0, 90.0), std::min(fro[b], 0.0)});
   }
@@ -208,6 +248,10 @@ BorderTables outline_border(const std::vector<Direction>& eye, double band_deg, 
 SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg, const std::string& name,
                        const std::string& source, const SpeciesFitOptions& o, const std::string& label) {
   if (!(o.loss_scale > 0) || !std::isfinite(o.loss_scale)) throw InputError(label, 0, "loss_scale", "must be > 0");
+  if (o.max_iterations < 1) throw InputError(label, 0, "max_iterations", "must be >= 1");
+  for (double v : {o.start.h_min_deg, o.start.h_mid_deg, o.start.h_max_deg, o.start.v_min_deg, o.start.v_max_deg})
+    if (!(v >= kLowerBoundDeg && v <= kUpperBoundDeg))
+      throw InputError(label, 0, "start", "starting constants must lie in [0.2, 30] degrees");
   if (!(acceptance_deg > 0 && acceptance_deg < 180))
     throw InputError(label, 0, "acceptance", "must be in (0, 180) degrees");
   check_directions(eye, label);
@@ -249,7 +293,7 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
       std::vector<Direction> sd;
       for (const Ommatidium& om : sim_eye.ommatidia) sd.push_back({om.azimuth_deg, om.elevation_deg});
       const std::vector<LatticeMoments> sm = lattice_moments(sd);
-      std::vector<std::array<double, 2>> ratio(sd.size(), {0, 0});
+      std::vector<std::array<double, 2>> ratio(sd.size(), {0, 0});  // (simulated - predicted) / (xx + yy)
       std::vector<Vec3> sv;
       std::vector<std::size_t> si;
       for (std::size_t j = 0; j < sd.size(); ++j) {
@@ -258,7 +302,9 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
                                             sd[j].elevation_deg, sim.angles, opt);
         if (!h || !(*h > 0)) continue;
         const LatticeMoments p = predicted_lattice_moments(*h, row_distance_deg(sim.angles, sd[j].elevation_deg));
-        ratio[j] = {sm[j].xx / p.xx, sm[j].yy / p.yy};
+        const double scale = p.xx + p.yy;
+        if (!(scale > 0)) continue;
+        ratio[j] = {(sm[j].xx - p.xx) / scale, (sm[j].yy - p.yy) / scale};
         sv.push_back(unit(sd[j].azimuth_deg, sd[j].elevation_deg));
         si.push_back(j);
       }
@@ -281,8 +327,8 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
       problem.AddResidualBlock(cost, new ceres::HuberLoss(o.loss_scale), g.data());
     }
     for (int k = 0; k < 5; ++k) {
-      problem.SetParameterLowerBound(g.data(), k, 0.2);
-      problem.SetParameterUpperBound(g.data(), k, 30.0);
+      problem.SetParameterLowerBound(g.data(), k, kLowerBoundDeg);
+      problem.SetParameterUpperBound(g.data(), k, kUpperBoundDeg);
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
@@ -292,6 +338,8 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
     so.parameter_tolerance = 1e-10;
     so.num_threads = 2;
     ceres::Solve(so, &problem, &summary);
+    if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable())
+      throw InputError(label, 0, "ommatidia", "the fit failed: " + summary.message);
     if (initial_cost < 0) initial_cost = summary.initial_cost;
     iterations += static_cast<int>(summary.iterations.size());
     converged = converged && summary.termination_type == ceres::CONVERGENCE;
@@ -306,11 +354,16 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
       ceres::Covariance cov(co);
       std::vector<std::pair<const double*, const double*>> blocks = {{g.data(), g.data()}};
       const std::size_t n_res = 2 * targets.size();
-      if (n_res > 5 && cov.Compute(blocks, &problem)) {
+      if (n_res > 5 && summary.IsSolutionUsable() && cov.Compute(blocks, &problem)) {
         double c[25];
         cov.GetCovarianceBlock(g.data(), g.data(), c);
         const double var = 2.0 * summary.final_cost / static_cast<double>(n_res - 5);
-        for (int k = 0; k < 5; ++k) std_error[k] = c[6 * k] >= 0 ? std::sqrt(c[6 * k] * var) : kInf;
+        // The pseudo-inverse gives 0 in directions the data do not see, and a
+        // constant on a bound is not determined either: both are infinite.
+        for (int k = 0; k < 5; ++k) {
+          const bool at_bound = g[k] <= kLowerBoundDeg + 1e-9 || g[k] >= kUpperBoundDeg - 1e-9;
+          std_error[k] = c[6 * k] > 1e-18 && !at_bound ? std::sqrt(c[6 * k] * var) : kInf;
+        }
       }
     }
   }

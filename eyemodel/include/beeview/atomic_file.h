@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace beeview {
 
@@ -18,6 +19,20 @@ void write_file_atomic(const std::string& path, const std::string& content);
 // temporary file is removed and the exception propagates.
 void write_via_temporary(const std::string& path,
                          const std::function<void(const std::string& tmp_path)>& write);
+
+// A set of outputs that appear together: write_files_atomic writes every
+// temporary first (content, or a copy of `source` if that is not empty) and
+// renames them into place only when all are written; if any write fails, the
+// temporaries are removed and nothing is replaced. (The renames themselves
+// are separate system calls: a crash between two of them can leave the set
+// half-updated, never a half-written file.) Throws std::runtime_error /
+// std::filesystem::filesystem_error naming the path.
+struct OutputFile {
+  std::string path;
+  std::string content;
+  std::string source;  // an existing file to copy instead of content
+};
+void write_files_atomic(const std::vector<OutputFile>& files);
 
 // The temporary name used for `path` by this process.
 std::string temporary_path_for(const std::string& path);

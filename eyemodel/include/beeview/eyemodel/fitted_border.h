@@ -8,11 +8,14 @@
 // segments to the curve. Between them (points 1 .. n-2) a clamped cubic
 // B-spline in elevation whose knots are those points' elevations. Its shape
 // is constrained through the coefficients: the coefficient sequence rises
-// where the (median-of-3 smoothed) data rise and falls where they fall. By
-// the variation-diminishing property of B-splines the curve then has no more
-// turning points than the data (no dents, no overshoot between neighbouring
-// points), and on every knot interval whose three governing coefficient
-// steps share a sign it is monotone.
+// where the (median-of-3 smoothed) data rise and falls where they fall
+// (where the smoothed data are flat, the raw data decide; where those are
+// flat too, the step is held at 0). By the variation-diminishing property of
+// B-splines the curve then has no more turning points than that sign pattern
+// (no dents between neighbouring points), and on every knot interval whose
+// three governing coefficient steps share a sign it is monotone. At a
+// turning interval the smooth extreme may lie slightly beyond both
+// neighbouring values.
 //
 // Objective (all in degrees): for every interior point the horizontal
 // great-circle residual cos(e_i) (s(e_i) - a_i) under a robust loss of scale

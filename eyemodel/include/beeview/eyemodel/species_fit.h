@@ -5,33 +5,32 @@
 // (for a .eye scan: after eye_alignment). Output: the five interommatidial
 // constants and a border table, i.e. a Species the zone routine can run.
 //
-// Constants — lattice-moment matching. For every ommatidium i, its six
-// nearest neighbours (the first shell of a hexagonal lattice) with their
-// offsets (x, y) east and north in the ommatidium's tangent plane (great-circle
-// angle and bearing, degrees) give two moments:
-//   Mxx = mean x^2,  Myy = mean y^2   (degrees^2).
+// Constants — lattice-moment matching. For every ommatidium i, its
+// neighbours' offsets (x, y) east and north in its tangent plane (great-circle
+// angle and bearing, degrees) give two soft six-neighbour moments
+//   Mxx = sum w x^2 / sum w,  Myy = sum w y^2 / sum w   (degrees^2),
+// w = 1 / (1 + exp((r - rho) / tau)), rho halfway between the 6th and 7th
+// neighbour distance, tau = 0.05 rho: continuous when neighbours swap places.
 // The zone model predicts them from its local spacings: rows along latitude
 // circles, h = h(zone, a, e) apart within a row, rows v(e)/2 apart, every
-// other row shifted by h/2 — the six nearest points of that lattice (a tied
-// shell shares the weight). Where 2 v/2 = h the first shell changes between
-// in-row and vertical neighbours and the oriented moments swap (as the data's
-// do); bee lattices lie well to one side (Stürzl's honeybee: v/h = 0.3–1). Ceres minimises the
-// relative differences (M_obs - M_pred) / M_pred over all interior
-// ommatidia (neighbourhood balanced: the mean neighbour offset below 20 % of
-// the mean neighbour distance, |e| <= 75 deg) under a Huber loss, the five
-// constants bounded to [0.2, 30] degrees. The zone model's own rows do not
-// keep the h/2 shift away from the midline (each row steps with its own h),
-// so two more rounds correct the prediction by simulation: the zone model's
-// eye at the current constants gives simulated/predicted ratios of the
-// moments, carried to each target ommatidium from the nearest simulated one,
-// and the fit is repeated with them.
+// other row shifted by h/2; the same soft moments of that lattice are h^2
+// times a function of (v/2)/h, tabulated once. Ceres minimises the moment
+// differences relative to the predicted Mxx + Myy over all interior
+// ommatidia (weighted mean offset below 20 % of the weighted mean distance,
+// |e| <= 75 deg) under a Huber loss, the constants bounded to [0.2, 30] deg.
+// The zone model's own rows do not keep the h/2 shift away from the midline
+// (each row steps with its own h), so four more rounds correct the
+// prediction by simulation: the zone model's eye at the current constants
+// gives simulated - predicted moments, carried to each target ommatidium
+// from the nearest simulated one, and the fit is repeated with them.
 //
 // Border: the outline of the eye in elevation bands of border_band_deg: per
-// band the largest azimuth (lateral) and the smallest (frontal), moved
-// outwards by half the band's median same-row spacing (the zone routine stops
-// a row within one spacing of the border). Caps as in Seidl's table: at half
-// a band beyond the outermost bands the border meets the hard limits
-// (270 / -90).
+// band the largest azimuth (lateral) and the smallest (frontal, clamped to
+// <= 0: the model's rows start at the midline), each pushed outwards by half
+// the model's h at the fitted constants (the routine stops a row within one
+// step of the border). The outline closes half a band beyond the outermost
+// bands at the mean of the last band's two sides. The pole guard is the
+// larger extent; rows beyond the smaller one keep their a = 0 ommatidium.
 #pragma once
 
 #include <array>
@@ -69,12 +68,13 @@ struct SpeciesFit {
 // The two moments of one ommatidium (see above). Exposed for tests.
 struct LatticeMoments {
   double xx = 0, yy = 0;  // degrees^2
-  bool interior = false;  // six neighbours found and balanced, |e| <= 75 deg
+  bool interior = false;  // seven neighbours within 8 deg, balanced, |e| <= 75 deg
 };
 std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye);
 
 // The zone model's prediction for spacing h_deg within a row and row
-// distance row_deg (= v/2), both > 0 (otherwise all zero).
+// distance row_deg (= v/2), both > 0 with row/h in [0.002, 110] (otherwise
+// all zero and interior false).
 LatticeMoments predicted_lattice_moments(double h_deg, double row_deg);
 
 // Fits constants and border. `right_eye` in the model frame (azimuth
