@@ -33,6 +33,8 @@ constexpr double kMaxAbsElevationDeg = 75.0;
 constexpr double kBalanceLimit = 0.2;
 // Fit, then this many - 1 rounds of simulation-based bias correction.
 constexpr int kCorrectionRounds = 5;  // the fit and four corrections
+// Cap of the simulated eyes of the correction rounds (a bee eye has < 10^4).
+constexpr std::size_t kMaxSimulatedOmmatidia = 100000;
 
 struct Vec3 {
   double x, y, z;
@@ -289,7 +291,17 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
       sim.pole_guard_deg = 89.0;
       sim.lateral_outside_deg = 0;
       sim.frontal_outside_deg = 0;
-      const Eye sim_eye = generate_eye(sim, BorderMethod::Linear, opt);
+      ZoneRoutineOptions sim_opt = opt;
+      sim_opt.max_ommatidia = kMaxSimulatedOmmatidia;
+      Eye sim_eye;
+      try {
+        sim_eye = generate_eye(sim, BorderMethod::Linear, sim_opt);
+      } catch (const InputError&) {
+        throw InputError(label, 0, "ommatidia",
+                         "the fitted constants give a model eye of more than " +
+                             std::to_string(kMaxSimulatedOmmatidia) +
+                             " ommatidia (angles far below any bee's); the eye does not fit the zone model");
+      }
       std::vector<Direction> sd;
       for (const Ommatidium& om : sim_eye.ommatidia) sd.push_back({om.azimuth_deg, om.elevation_deg});
       const std::vector<LatticeMoments> sm = lattice_moments(sd);
