@@ -11,7 +11,6 @@ add_library(beeview_render STATIC
   src/camera.cpp
   src/sampler.cpp
   src/compound_eye.cpp
-  src/direction_index.cpp
   src/renderer.cpp
   src/demo_scene.cpp
   src/skydome.cpp)

@@ -13,7 +13,7 @@
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/input_error.h"
 #include "beeview/render/compound_eye.h"
-#include "beeview/render/direction_index.h"
+#include "beeview/render/directions.h"
 #include "beeview/render/directions.h"
 #include "beeview/render/renderer.h"
 #include "test_util.h"
@@ -446,25 +446,8 @@ TEST(LocalAcceptance, NeighbourSearchMatchesBruteForceAndIsFastFor13000Ommatidia
     const double mean = (a[0] + a[1] + a[2] + a[3] + a[4] + a[5]) / 6 / kDeg;
     ASSERT_NEAR(right[i], mean, 1e-12) << i;
   }
-  // The DirectionIndex's nearest() with a cut-off, against brute force.
-  std::vector<Eigen::Vector3d> dirs;
-  for (std::size_t j = 0; j < m; ++j) dirs.push_back(eye.direction(1, j));
-  const DirectionIndex index(dirs);
-  std::uniform_real_distribution<double> u(-1, 1);
-  int found = 0;
-  for (int q = 0; q < 500; ++q) {
-    const Eigen::Vector3d d = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
-    long best = -1;
-    double best_a = 1e9;
-    for (std::size_t j = 0; j < m; ++j) {
-      const double a = angle_between_rad(d, dirs[j]);
-      if (a < best_a) best_a = a, best = static_cast<long>(j);
-    }
-    const double cut = 1.5 * kDeg;
-    EXPECT_EQ(index.nearest(d, cut), best_a <= cut ? best : -1) << q;
-    found += best_a <= cut;
-  }
-  EXPECT_GT(found, 50);
+  // (The nearest-neighbour index itself is tested against brute force in
+  // EyeMetrics.DirectionIndexMatchesBruteForce.)
 }
 
 // Panels layout: every ommatidium's own colour is at the pixel of its own

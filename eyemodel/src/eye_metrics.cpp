@@ -52,8 +52,8 @@ bool is_multiple(double x, double step) {
 
 // ---- arcs on [0, 360] ----------------------------------------------------
 
-Arcs merge_arcs(Arcs v) {
-  std::sort(v.begin(), v.end());
+// Union of arcs already sorted by start (empty arcs dropped).
+Arcs merge_sorted_arcs(const Arcs& v) {
   Arcs out;
   for (const auto& a : v) {
     if (!(a.second > a.first)) continue;
@@ -64,6 +64,11 @@ Arcs merge_arcs(Arcs v) {
     }
   }
   return out;
+}
+
+Arcs merge_arcs(Arcs v) {
+  std::sort(v.begin(), v.end());
+  return merge_sorted_arcs(v);
 }
 
 // Adds the arc [c - w, c + w] (degrees, w in (0, 180]) to v, split at 360.
@@ -95,16 +100,7 @@ Arcs merge_nearly_sorted_arcs(Arcs v) {
     }
     v[j] = x;
   }
-  Arcs out;
-  for (const auto& a : v) {
-    if (!(a.second > a.first)) continue;
-    if (!out.empty() && a.first <= out.back().second) {
-      out.back().second = std::max(out.back().second, a.second);
-    } else {
-      out.push_back(a);
-    }
-  }
-  return out;
+  return merge_sorted_arcs(v);
 }
 
 Arcs intersect_arcs(const Arcs& a, const Arcs& b) {

@@ -8,7 +8,7 @@
 #include <numeric>
 
 #include "beeview/input_error.h"
-#include "beeview/render/direction_index.h"
+#include "beeview/eyemodel/eye_metrics.h"
 #include "beeview/render/directions.h"
 
 namespace beeview::render {
@@ -167,6 +167,19 @@ Eigen::Vector3d CompoundEye::direction(int eye, std::size_t index) const {
   return direction_from_angles(o.azimuth_deg, o.elevation_deg);
 }
 
+namespace {
+// The unit viewing directions of one eye, for eye::DirectionIndex.
+std::vector<std::array<double, 3>> unit_vectors_of(const CompoundEye& c, int eye) {
+  std::vector<std::array<double, 3>> v;
+  v.reserve(c.ommatidia(eye).size());
+  for (std::size_t i = 0; i < c.ommatidia(eye).size(); ++i) {
+    const Eigen::Vector3d d = c.direction(eye, i).normalized();
+    v.push_back({d.x(), d.y(), d.z()});
+  }
+  return v;
+}
+}  // namespace
+
 Eigen::Vector3d CompoundEye::ray_origin_m(int eye, std::size_t index, const Pose& pose) const {
   return pose.position() + pose.rotation() * (offsets_[eye] + eyes_[eye][index].origin_m);
 }
@@ -190,20 +203,14 @@ const std::vector<double>& CompoundEye::interommatidial_angles_deg(int eye) cons
       throw InputError("", 0, "ommatidia",
                        std::string(eye == 0 ? "left" : "right") +
                            " eye: interommatidial angles need at least 2 ommatidia in an eye");
-    std::vector<Eigen::Vector3d> dirs;
-    dirs.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) dirs.push_back(direction(eye, i));
-    const DirectionIndex index(dirs);
+    const eye::DirectionIndex index(unit_vectors_of(*this, eye));
     std::vector<double> mean(n), reach(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const auto nn = index.nearest_k(i, 6);  // never empty: n >= 2
+      const auto nn = index.k_nearest(index.vector(i), 6, i);  // never empty: n >= 2
       double sum = 0, far = 0;
-      for (std::size_t j : nn) {
-        const double a = angle_between_rad(index.direction(i), index.direction(j));
-        sum += a, far = std::max(far, a);
-      }
-      mean[i] = sum / static_cast<double>(nn.size()) / kDegToRad;
-      reach[i] = far / kDegToRad;
+      for (const auto& [j, angle_deg] : nn) sum += angle_deg, far = std::max(far, angle_deg);
+      mean[i] = sum / static_cast<double>(nn.size());
+      reach[i] = far;
     }
     cache_->spacing_deg[eye] = std::move(mean);
     cache_->reach_deg[eye] = std::move(reach);
@@ -282,10 +289,8 @@ const CompoundEye::Panels& CompoundEye::panels(int s) const {
   p->owner.assign(static_cast<std::size_t>(p->width) * p->height, -1);
   for (int e = 0; e < 2; ++e) {
     if (eyes_[e].empty()) continue;
-    std::vector<Eigen::Vector3d> dirs;
-    for (std::size_t i = 0; i < eyes_[e].size(); ++i) dirs.push_back(direction(e, i));
-    const DirectionIndex index(dirs);
-    const double search_rad = worst[e] * kDegToRad;
+    const eye::DirectionIndex index(unit_vectors_of(*this, e));
+    const double search_deg = worst[e];
     const std::int32_t base = e == 0 ? 0 : static_cast<std::int32_t>(eyes_[0].size());
     for (int y = 0; y < p->height; ++y) {
       const double el = p->top_deg - (y + 0.5) / p->px_per_deg;
@@ -295,9 +300,8 @@ const CompoundEye::Panels& CompoundEye::panels(int s) const {
         if (!(std::fabs(xd) <= 180 * ce)) continue;  // outside the projection's outline
         const double az = p->centre_deg[e] + (ce > 0 ? xd / ce : 0.0);
         const Eigen::Vector3d q = direction_from_angles(az, el);
-        const long j = index.nearest(q, search_rad);
-        if (j < 0) continue;
-        if (angle_between_rad(q, index.direction(j)) > cutoff[e][j] * kDegToRad) continue;
+        const auto [j, angle_deg] = index.nearest({q.x(), q.y(), q.z()});
+        if (j == eye::DirectionIndex::npos || angle_deg > search_deg || angle_deg > cutoff[e][j]) continue;
         p->owner[static_cast<std::size_t>(y) * p->width + p->x0[e] + x] = base + static_cast<std::int32_t>(j);
       }
     }

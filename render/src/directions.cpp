@@ -20,4 +20,8 @@ void angles_from_direction(const Eigen::Vector3d& d, double& azimuth_deg, double
   azimuth_deg = horizontal > 0 ? std::atan2(d.x(), -d.z()) / kDegToRad : 0.0;
 }
 
+double angle_between_rad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
 }  // namespace beeview::render

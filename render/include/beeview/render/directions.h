@@ -8,12 +8,16 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace beeview::render {
 
 // Unit viewing direction of (azimuth_deg, elevation_deg) in the camera frame.
 // Any finite angles are accepted (periodic); non-finite input gives NaN components.
 Eigen::Vector3d direction_from_angles(double azimuth_deg, double elevation_deg);
+
+// Great-circle angle (radians, [0, pi]) between two non-zero vectors.
+double angle_between_rad(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
 // Inverse of direction_from_angles for a non-zero d: azimuth in (-180, 180],
 // elevation in [-90, 90] (degrees). At the poles the azimuth is 0.
