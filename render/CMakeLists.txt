@@ -13,7 +13,8 @@ add_library(beeview_render STATIC
   src/compound_eye.cpp
   src/renderer.cpp
   src/demo_scene.cpp
-  src/skydome.cpp)
+  src/skydome.cpp
+  src/accuracy.cpp)
 target_include_directories(beeview_render PUBLIC include)
 target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embree
   PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader_double TBB::tbb nlohmann_json::nlohmann_json)

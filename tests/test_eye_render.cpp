@@ -14,9 +14,9 @@
 #include "beeview/input_error.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/directions.h"
-#include "beeview/render/directions.h"
 #include "beeview/render/renderer.h"
 #include "test_util.h"
+#include "scene_util.h"
 #include "texture_builder.h"
 
 using namespace beeview;
@@ -41,31 +41,10 @@ Rgb smooth(double u, double v) {
           static_cast<float>(0.5 + 0.2 * std::sin(2 * kPi * (u + 2 * v)))};
 }
 
-// The inside of a textured UV sphere of radius r around c: every ray from
-// near c hits it, and the colour is a continuous function of the direction.
+// The inside of a textured UV sphere of radius r around c (scene_util.h),
+// with the smooth texture: the colour is a continuous function of the direction.
 Scene inside_sphere(const Eigen::Vector3d& c, double r) {
-  const int nlon = 48, nlat = 24;
-  std::vector<double> pos;
-  std::vector<float> uv;
-  std::vector<std::uint32_t> tri;
-  for (int j = 0; j <= nlat; ++j)
-    for (int i = 0; i <= nlon; ++i) {
-      const double lon = 2 * kPi * i / nlon, lat = -kPi / 2 + kPi * j / nlat;
-      pos.insert(pos.end(), {c.x() + r * std::cos(lat) * std::sin(lon), c.y() + r * std::sin(lat),
-                             c.z() + r * std::cos(lat) * std::cos(lon)});
-      uv.insert(uv.end(), {static_cast<float>(static_cast<double>(i) / nlon), static_cast<float>(static_cast<double>(j) / nlat)});
-    }
-  for (int j = 0; j < nlat; ++j)
-    for (int i = 0; i < nlon; ++i) {
-      const std::uint32_t a = j * (nlon + 1) + i, b = a + 1, cc = a + nlon + 1, d = cc + 1;
-      tri.insert(tri.end(), {a, b, d, a, d, cc});
-    }
-  SceneBuilder sb;
-  const int t = sb.add_texture(test::texture_from(256, 256, smooth));
-  const int m = sb.add_material({"sphere", {1, 0, 1}, t, TextureWrap::Repeat});
-  std::vector<std::int32_t> uvt(tri.begin(), tri.end());
-  sb.add_mesh(pos, uv, tri, uvt, m);
-  return std::move(sb).build(TextureFilter::Bilinear);
+  return test::inside_sphere(c, r, test::texture_from(256, 256, smooth), TextureFilter::Bilinear);
 }
 
 // The plane z = z0, x, y in [-h, h]: black for x < 0, white for x > 0 (untextured).

@@ -1,0 +1,45 @@
+// Small test scenes built in memory.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "beeview/render/scene.h"
+#include "beeview/render/texture.h"
+
+namespace beeview::test {
+
+// The inside of a textured UV sphere of radius r around c (48 x 24 quads):
+// every ray from near c hits it. uv = (longitude / 2 pi, (latitude + pi/2) / pi).
+inline render::Scene inside_sphere(const Eigen::Vector3d& c, double r, render::Texture texture,
+                                   render::TextureFilter filter) {
+  constexpr double kPi = 3.14159265358979323846;
+  const int nlon = 48, nlat = 24;
+  std::vector<double> pos;
+  std::vector<float> uv;
+  std::vector<std::uint32_t> tri;
+  for (int j = 0; j <= nlat; ++j)
+    for (int i = 0; i <= nlon; ++i) {
+      const double lon = 2 * kPi * i / nlon, lat = -kPi / 2 + kPi * j / nlat;
+      pos.insert(pos.end(), {c.x() + r * std::cos(lat) * std::sin(lon), c.y() + r * std::sin(lat),
+                             c.z() + r * std::cos(lat) * std::cos(lon)});
+      uv.insert(uv.end(), {static_cast<float>(static_cast<double>(i) / nlon), static_cast<float>(static_cast<double>(j) / nlat)});
+    }
+  for (int j = 0; j < nlat; ++j)
+    for (int i = 0; i < nlon; ++i) {
+      const std::uint32_t a = j * (nlon + 1) + i, b = a + 1, cc = a + nlon + 1, d = cc + 1;
+      tri.insert(tri.end(), {a, b, d, a, d, cc});
+    }
+  render::SceneBuilder sb;
+  const int t = sb.add_texture(std::move(texture));
+  const int m = sb.add_material({"sphere", {1, 0, 1}, t, render::TextureWrap::Repeat});
+  std::vector<std::int32_t> uvt(tri.begin(), tri.end());
+  sb.add_mesh(pos, uv, tri, uvt, m);
+  return std::move(sb).build(filter);
+}
+
+}  // namespace beeview::test
