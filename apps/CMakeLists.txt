@@ -32,6 +32,7 @@ add_executable(beeview
   cmd_demo_scene.cpp
   cmd_render.cpp
   cmd_bench.cpp
+  cmd_bench_accuracy.cpp
   cmd_flight.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp
   view_setup.cpp

@@ -44,6 +44,7 @@ void add_eye_fit_species(CLI::App& eye);
 void add_demo_scene(CLI::App& app);
 void add_render(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_bench_accuracy(CLI::App& bench);  // registered by add_bench
 void add_flight(CLI::App& app);
 
 // Parses "x,y,z" option values (three finite numbers); throws CLI::ValidationError.

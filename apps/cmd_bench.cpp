@@ -11,6 +11,7 @@
 
 #include "beeview/atomic_file.h"
 #include "beeview/render/renderer.h"
+#include "cli_common.h"
 #include "view_setup.h"
 
 namespace beeview::app {
@@ -46,6 +47,7 @@ Stats stats(std::vector<double> v) {
 void add_bench(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
   bench->require_subcommand(1);
+  add_bench_accuracy(*bench);
   struct Opts {
     ViewOptions view;
     int views = 5;

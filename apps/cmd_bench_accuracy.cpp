@@ -1,0 +1,190 @@
+// beeview bench accuracy: what each level of accuracy costs in time. For a few
+// viewpoints, every sampling method and a sweep of sample counts against a
+// converged reference: error (RMSE, 99th percentile, max per ommatidium,
+// 0-255) and median view time.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "beeview/atomic_file.h"
+#include "beeview/render/accuracy.h"
+#include "beeview/render/renderer.h"
+#include "cli_common.h"
+#include "view_setup.h"
+
+namespace beeview::app {
+
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Viewpoint {
+  std::string name;
+  render::Pose pose;
+};
+
+struct Row {
+  std::string method;
+  int requested = 0, samples = 0;
+  std::size_t rays_per_view = 0;
+  render::ViewError pooled;                 // over the ommatidia of every viewpoint
+  std::vector<render::ViewError> per_view;  // per viewpoint
+  double view_s_median = 0;                 // over runs x viewpoints
+};
+
+}  // namespace
+
+void add_bench_accuracy(CLI::App& bench) {
+  struct Opts {
+    ViewOptions view;
+    std::string out = "accuracy";
+    int runs = 5;
+    int reference_samples = 9900;
+    std::vector<int> counts = {1, 4, 16, 56, 132, 240, 462, 1000, 2000};
+    std::vector<std::string> methods = {"disk", "square", "vogel"};
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = bench.add_subcommand(
+      "accuracy",
+      "Error vs time of the acceptance-function integration: every method and sample count against a "
+      "converged reference (Vogel, --reference-samples); writes accuracy.csv, .json and .md into --out");
+  add_view_options(cmd, o->view);
+  cmd->add_option("--out", o->out, "output folder")->capture_default_str();
+  cmd->add_option("--runs", o->runs, "timed renders per viewpoint and configuration (median), >= 1")->capture_default_str();
+  cmd->add_option("--reference-samples", o->reference_samples, "samples of the Vogel reference, >= 100")
+      ->capture_default_str();
+  cmd->add_option("--counts", o->counts, "sample counts to sweep (each >= 1)")->delimiter(',');
+  cmd->add_option("--methods", o->methods, "sampling methods")->delimiter(',')->check(CLI::IsMember({"disk", "square", "vogel"}));
+  cmd->callback([o]() {
+    if (o->runs < 1) throw CLI::ValidationError("--runs", "must be at least 1");
+    if (o->reference_samples < 100) throw CLI::ValidationError("--reference-samples", "must be at least 100");
+    if (o->counts.empty()) throw CLI::ValidationError("--counts", "needs at least one count");
+    for (int c : o->counts)
+      if (c < 1 || c > o->reference_samples)
+        throw CLI::ValidationError("--counts", "each count must be in [1, --reference-samples]");
+    const std::string out_dir = o->out;
+    std::filesystem::create_directories(out_dir);
+
+    const LoadedScene scene = load_scene(o->view);
+    const render::CompoundEye eye = make_eye(o->view);
+    render::Renderer renderer(*scene.scene);
+    renderer.set_skydome(scene.skydome.get());
+
+    // Viewpoints: the one the options give; on a scene without an explicit
+    // position also a low one looking down at the ground close below and one
+    // turned by 120 degrees (other trees on the horizon).
+    std::vector<Viewpoint> views;
+    const render::Pose base = make_pose(o->view, *scene.scene, scene.georef.get());
+    views.push_back({"given view", base});
+    if (o->view.position.empty() && o->view.at_lla.empty() && o->view.at_radar.empty() && o->view.at_utm.empty()) {
+      ViewOptions low = o->view;
+      low.height_above_ground_m = 0.5;
+      low.pitch_deg = o->view.pitch_deg - 40;
+      views.push_back({"0.5 m above ground, 40 deg down", make_pose(low, *scene.scene, scene.georef.get())});
+      render::Pose turned = base;
+      turned.yaw(120);
+      views.push_back({"given view turned by 120 deg", turned});
+    }
+
+    std::fprintf(stderr, "beeview bench accuracy: %zu viewpoints, %zu ommatidia; references (Vogel, %d samples)...\n",
+                 views.size(), eye.size(), o->reference_samples);
+    const render::Sampler ref_sampler(render::SamplerKind::Vogel, o->reference_samples);
+    std::vector<std::vector<render::Rgb>> refs;
+    for (const Viewpoint& v : views) refs.push_back(renderer.render(eye, ref_sampler, v.pose));
+
+    std::vector<Row> rows;
+    for (const std::string& m : o->methods) {
+      for (int n : o->counts) {
+        const render::Sampler sampler(render::parse_sampler_kind(m), n);
+        Row row;
+        row.method = m;
+        row.requested = n;
+        row.samples = sampler.sample_count();
+        row.rays_per_view = eye.size() * static_cast<std::size_t>(row.samples);
+        std::vector<double> times;
+        std::vector<render::Rgb> pooled_view, pooled_ref;
+        for (std::size_t v = 0; v < views.size(); ++v) {
+          std::vector<render::Rgb> colours = renderer.render(eye, sampler, views[v].pose);  // also the warm-up
+          for (int r = 0; r < o->runs; ++r) {
+            const double t0 = now_s();
+            colours = renderer.render(eye, sampler, views[v].pose);
+            times.push_back(now_s() - t0);
+          }
+          row.per_view.push_back(render::view_error(colours, refs[v]));
+          pooled_view.insert(pooled_view.end(), colours.begin(), colours.end());
+          pooled_ref.insert(pooled_ref.end(), refs[v].begin(), refs[v].end());
+        }
+        row.pooled = render::view_error(pooled_view, pooled_ref);
+        row.view_s_median = median(times);
+        std::fprintf(stderr, "  %-6s %5d samples: RMSE %7.3f, p99 %7.3f, max %7.3f (0-255); view %.4f s\n", m.c_str(),
+                     row.samples, row.pooled.rmse_255, row.pooled.p99_255, row.pooled.max_255, row.view_s_median);
+        rows.push_back(std::move(row));
+      }
+    }
+
+    // Outputs: CSV (one line per method, count and viewpoint + pooled), JSON, Markdown.
+    std::ostringstream csv;
+    csv << "method,requested_samples,samples,rays_per_view,viewpoint,rmse_255,p99_255,max_255,view_s_median\n";
+    char buf[256];
+    nlohmann::json jrows = nlohmann::json::array();
+    for (const Row& r : rows) {
+      for (std::size_t v = 0; v <= views.size(); ++v) {
+        const render::ViewError& e = v < views.size() ? r.per_view[v] : r.pooled;
+        const std::string vp = v < views.size() ? views[v].name : "all";
+        std::snprintf(buf, sizeof buf, "%s,%d,%d,%zu,\"%s\",%.6f,%.6f,%.6f,%.6f\n", r.method.c_str(), r.requested,
+                      r.samples, r.rays_per_view, vp.c_str(), e.rmse_255, e.p99_255, e.max_255, r.view_s_median);
+        csv << buf;
+      }
+      jrows.push_back({{"method", r.method},
+                       {"requested_samples", r.requested},
+                       {"samples", r.samples},
+                       {"rays_per_view", r.rays_per_view},
+                       {"rmse_255", r.pooled.rmse_255},
+                       {"p99_255", r.pooled.p99_255},
+                       {"max_255", r.pooled.max_255},
+                       {"view_s_median", r.view_s_median}});
+    }
+    nlohmann::json vnames = nlohmann::json::array();
+    for (const Viewpoint& v : views) vnames.push_back(v.name);
+    const nlohmann::json j = {{"scene", scene.path},
+                              {"ommatidia", eye.size()},
+                              {"viewpoints", vnames},
+                              {"reference", {{"method", "vogel"}, {"samples", o->reference_samples}}},
+                              {"runs", o->runs},
+                              {"rows", jrows}};
+    std::ostringstream md;
+    md << "# Accuracy vs time\n\nScene `" << std::filesystem::path(scene.path).filename().string() << "`, "
+       << eye.size() << " ommatidia, " << views.size()
+       << " viewpoints; reference: Vogel spiral with " << o->reference_samples
+       << " samples. Error per ommatidium: RMS over the three channels, 0-255; pooled over the viewpoints. "
+          "Time: median of "
+       << o->runs << " renders per viewpoint.\n\n";
+    md << "| method | samples | rays per view | RMSE | p99 | max | view time (s) |\n|---|---:|---:|---:|---:|---:|---:|\n";
+    for (const Row& r : rows) {
+      std::snprintf(buf, sizeof buf, "| %s | %d | %zu | %.3f | %.3f | %.3f | %.4f |\n", r.method.c_str(), r.samples,
+                    r.rays_per_view, r.pooled.rmse_255, r.pooled.p99_255, r.pooled.max_255, r.view_s_median);
+      md << buf;
+    }
+    const std::filesystem::path dir(out_dir);
+    write_files_atomic({{(dir / "accuracy.csv").string(), csv.str(), ""},
+                        {(dir / "accuracy.json").string(), j.dump(2) + "\n", ""},
+                        {(dir / "accuracy.md").string(), md.str(), ""}});
+    std::fprintf(stderr, "beeview: wrote %s/accuracy.csv, accuracy.json, accuracy.md\n", out_dir.c_str());
+  });
+}
+
+}  // namespace beeview::app

@@ -1,0 +1,45 @@
+// beeview bench accuracy from the command line: outputs, convergence, determinism.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.h"
+#include "test_util.h"
+
+using beeview::test::read_text;
+using beeview::test::run_cli;
+using beeview::test::TempDir;
+
+TEST(CliBench, AccuracyWritesTablesErrorsFallAndRunsAreDeterministic) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-scene --out demo --triangles 10000 --texture-px 128", dir.path()).exit_code, 0);
+  const std::string args =
+      "bench accuracy --scene demo/scene.obj --runs 1 --counts 4,64 --reference-samples 400 --methods disk,vogel";
+  const auto r = run_cli(args + " --out a", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("a/accuracy.json")));
+  ASSERT_EQ(j["rows"].size(), 4u);
+  EXPECT_EQ(j["viewpoints"].size(), 3u);
+  EXPECT_EQ(j["reference"]["samples"], 400);
+  for (int m = 0; m < 2; ++m) {
+    const auto& few = j["rows"][2 * m];
+    const auto& many = j["rows"][2 * m + 1];
+    EXPECT_GT(few["rmse_255"].get<double>(), many["rmse_255"].get<double>()) << few["method"];
+    EXPECT_GT(many["rmse_255"].get<double>(), 0.0);
+    EXPECT_GE(few["max_255"].get<double>(), few["p99_255"].get<double>());
+    EXPECT_EQ(many["rays_per_view"].get<std::size_t>(), 10928u * many["samples"].get<std::size_t>());
+  }
+  EXPECT_EQ(j["rows"][0]["samples"], 4);  // disk: 2 x 2
+  EXPECT_EQ(j["rows"][3]["samples"], 64);
+  const std::string csv = read_text(dir.file("a/accuracy.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 * 4);  // header + 4 configurations x (3 views + all)
+  EXPECT_NE(read_text(dir.file("a/accuracy.md")).find("| vogel | 64 |"), std::string::npos);
+  // The same command gives the same errors.
+  ASSERT_EQ(run_cli(args + " --out b", dir.path()).exit_code, 0);
+  const auto k = nlohmann::json::parse(read_text(dir.file("b/accuracy.json")));
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(k["rows"][i]["rmse_255"], j["rows"][i]["rmse_255"]) << i;
+  // Bad options: exit 2, nothing written.
+  EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --counts 0 --out c", dir.path()).exit_code, 2);
+  EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --runs 0 --out c", dir.path()).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
+}
