@@ -14,6 +14,11 @@ file(READ ${BEEVIEW_PLOT_BORDER_SCRIPT} BEEVIEW_PLOT_BORDER_TEXT)
 configure_file(plot_border.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_border.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_BORDER_SCRIPT})
 
+set(BEEVIEW_PLOT_ACCURACY_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy.py)
+file(READ ${BEEVIEW_PLOT_ACCURACY_SCRIPT} BEEVIEW_PLOT_ACCURACY_TEXT)
+configure_file(plot_accuracy.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_accuracy.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_ACCURACY_SCRIPT})
+
 set(BEEVIEW_DEMO_TRACK ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
 file(READ ${BEEVIEW_DEMO_TRACK} BEEVIEW_DEMO_TRACK_TEXT)
 configure_file(demo_track.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp @ONLY)
@@ -40,7 +45,8 @@ add_executable(beeview
   subprocess.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/plot_validate.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/plot_border.cpp)
+  ${CMAKE_CURRENT_BINARY_DIR}/plot_border.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/plot_accuracy.cpp)
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")

@@ -16,9 +16,12 @@
 #include "beeview/render/accuracy.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
+#include "subprocess.h"
 #include "view_setup.h"
 
 namespace beeview::app {
+
+extern const char* const kPlotAccuracyScript;
 
 namespace {
 
@@ -61,7 +64,7 @@ void add_bench_accuracy(CLI::App& bench) {
   CLI::App* cmd = bench.add_subcommand(
       "accuracy",
       "Error vs time of the acceptance-function integration: every method and sample count against a "
-      "converged reference (Vogel, --reference-samples); writes accuracy.csv, .json and .md into --out");
+      "converged reference (Vogel, --reference-samples); writes accuracy.csv, .json, .md and a PNG plot into --out");
   add_view_options(cmd, o->view);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--runs", o->runs, "timed renders per viewpoint and configuration (median), >= 1")->capture_default_str();
@@ -160,14 +163,16 @@ void add_bench_accuracy(CLI::App& bench) {
     }
     nlohmann::json vnames = nlohmann::json::array();
     for (const Viewpoint& v : views) vnames.push_back(v.name);
-    const nlohmann::json j = {{"scene", scene.path},
+    // The scene as the user named it (no machine paths in committed reports).
+    const std::string scene_name = o->view.scene.empty() ? "demo world (built in)" : o->view.scene;
+    const nlohmann::json j = {{"scene", scene_name},
                               {"ommatidia", eye.size()},
                               {"viewpoints", vnames},
                               {"reference", {{"method", "vogel"}, {"samples", o->reference_samples}}},
                               {"runs", o->runs},
                               {"rows", jrows}};
     std::ostringstream md;
-    md << "# Accuracy vs time\n\nScene `" << std::filesystem::path(scene.path).filename().string() << "`, "
+    md << "# Accuracy vs time\n\nScene: " << scene_name << ", "
        << eye.size() << " ommatidia, " << views.size()
        << " viewpoints; reference: Vogel spiral with " << o->reference_samples
        << " samples. Error per ommatidium: RMS over the three channels, 0-255; pooled over the viewpoints. "
@@ -180,10 +185,16 @@ void add_bench_accuracy(CLI::App& bench) {
       md << buf;
     }
     const std::filesystem::path dir(out_dir);
+    // The plot is drawn from the JSON in a temporary folder first: all outputs or none.
+    TemporaryDirectory tmp;
+    write_file_atomic(tmp.path() + "/accuracy.json", j.dump(2) + "\n");
+    run_python_script(kPlotAccuracyScript, tmp.path(), {tmp.path() + "/accuracy.json", tmp.path() + "/accuracy.png"});
+    md << "\n![Error vs time](accuracy.png)\n";
     write_files_atomic({{(dir / "accuracy.csv").string(), csv.str(), ""},
                         {(dir / "accuracy.json").string(), j.dump(2) + "\n", ""},
-                        {(dir / "accuracy.md").string(), md.str(), ""}});
-    std::fprintf(stderr, "beeview: wrote %s/accuracy.csv, accuracy.json, accuracy.md\n", out_dir.c_str());
+                        {(dir / "accuracy.md").string(), md.str(), ""},
+                        {(dir / "accuracy.png").string(), "", tmp.path() + "/accuracy.png"}});
+    std::fprintf(stderr, "beeview: wrote %s/accuracy.csv, accuracy.json, accuracy.md, accuracy.png\n", out_dir.c_str());
   });
 }
 

@@ -31,3 +31,7 @@ V=$(mktemp -d)
 $B eye validate --border all --against data/eyes/AM_60185-real.eye -o "$V"
 for p in outline overlap density against alignment; do cp "$V/$p.png" "docs/validation-$p.png"; done
 rm -rf "$V"
+
+# --- Accuracy vs time (docs/accuracy/): every sampling method and sample count
+# against a 9900-sample Vogel reference on the demo world (about a minute).
+$B bench accuracy --out docs/accuracy

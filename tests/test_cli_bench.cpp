@@ -34,6 +34,7 @@ TEST(CliBench, AccuracyWritesTablesErrorsFallAndRunsAreDeterministic) {
   const std::string csv = read_text(dir.file("a/accuracy.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 * 4);  // header + 4 configurations x (3 views + all)
   EXPECT_NE(read_text(dir.file("a/accuracy.md")).find("| vogel | 64 |"), std::string::npos);
+  EXPECT_EQ(beeview::test::png_size(read_text(dir.file("a/accuracy.png"))), std::make_pair(1100, 650));
   // The same command gives the same errors.
   ASSERT_EQ(run_cli(args + " --out b", dir.path()).exit_code, 0);
   const auto k = nlohmann::json::parse(read_text(dir.file("b/accuracy.json")));
