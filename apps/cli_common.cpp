@@ -1,6 +1,9 @@
 #include "cli_common.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "beeview/input_error.h"
 
@@ -51,6 +54,17 @@ eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
       : o.profile == "thesis" ? eye::Zone3Factor::Thesis
                               : eye::Zone3Factor::Continuous;
   return eye::profile_by_name(o.profile, factor);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) throw std::invalid_argument("median of an empty list");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {

@@ -47,6 +47,11 @@ void add_bench(CLI::App& app);
 void add_bench_accuracy(CLI::App& bench);  // registered by add_bench
 void add_flight(CLI::App& app);
 
+// Median of a non-empty list (mean of the two middle values for an even count).
+double median(std::vector<double> values);
+// Monotonic wall-clock time in seconds, for timing work.
+double now_s();
+
 // Parses "x,y,z" option values (three finite numbers); throws CLI::ValidationError.
 Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option);
 

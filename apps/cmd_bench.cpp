@@ -17,9 +17,6 @@
 namespace beeview::app {
 namespace {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // Peak and current resident memory (MiB) from /proc/self/status.
 std::pair<double, double> memory_mib() {
@@ -36,10 +33,8 @@ std::pair<double, double> memory_mib() {
 struct Stats {
   double median, min, max;
 };
-Stats stats(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return {n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2, v.front(), v.back()};
+Stats stats(const std::vector<double>& v) {
+  return {median(v), *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())};
 }
 
 }  // namespace

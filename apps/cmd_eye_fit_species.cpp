@@ -28,12 +28,6 @@ std::string fmt(double v, int digits = 3) {
 // A fitted constant on the bounds [0.2, 30] deg of the fit: not determined by the eye.
 bool at_bound_k(double v) { return v <= 0.2 + 1e-6 || v >= 30.0 - 1e-6; }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 
