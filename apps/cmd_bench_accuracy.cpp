@@ -51,6 +51,7 @@ void add_bench_accuracy(CLI::App& bench) {
     int reference_samples = 9900;
     std::vector<int> counts = {1, 4, 16, 56, 132, 240, 462, 1000, 2000};
     std::vector<std::string> methods = {"disk", "square", "vogel"};
+    std::vector<double> distances_m;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = bench.add_subcommand(
@@ -64,6 +65,10 @@ void add_bench_accuracy(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_option("--counts", o->counts, "sample counts to sweep (each >= 1)")->delimiter(',');
   cmd->add_option("--methods", o->methods, "sampling methods")->delimiter(',')->check(CLI::IsMember({"disk", "square", "vogel"}));
+  cmd->add_option("--distances", o->distances_m,
+                  "viewpoints at these distances (m, > 0) from --look-at along the line from --position "
+                  "(e.g. the test canvas at 2,1,0.5,0.25,0.1), instead of the default three")
+      ->delimiter(',');
   cmd->callback([o]() {
     if (o->runs < 1) throw CLI::ValidationError("--runs", "must be at least 1");
     if (o->reference_samples < 100) throw CLI::ValidationError("--reference-samples", "must be at least 100");
@@ -72,7 +77,6 @@ void add_bench_accuracy(CLI::App& bench) {
       if (c < 1 || c > o->reference_samples)
         throw CLI::ValidationError("--counts", "each count must be in [1, --reference-samples]");
     const std::string out_dir = o->out;
-    std::filesystem::create_directories(out_dir);
 
     const LoadedScene scene = load_scene(o->view);
     const render::CompoundEye eye = make_eye(o->view);
@@ -84,8 +88,26 @@ void add_bench_accuracy(CLI::App& bench) {
     // turned by 120 degrees (other trees on the horizon).
     std::vector<Viewpoint> views;
     const render::Pose base = make_pose(o->view, *scene.scene, scene.georef.get());
-    views.push_back({"given view", base});
-    if (o->view.position.empty() && o->view.at_lla.empty() && o->view.at_radar.empty() && o->view.at_utm.empty()) {
+    if (!o->distances_m.empty()) {
+      if (o->view.look_at.empty() || o->view.position.empty())
+        throw CLI::ValidationError("--distances", "needs --position and --look-at (the line the viewpoints lie on)");
+      const Eigen::Vector3d target = vec3(o->view.look_at, "--look-at"), from = vec3(o->view.position, "--position");
+      const double len = (from - target).norm();
+      if (!(len > 0)) throw CLI::ValidationError("--look-at", "must differ from --position");
+      for (double d : o->distances_m) {
+        if (!(d > 0) || !std::isfinite(d)) throw CLI::ValidationError("--distances", "each distance must be > 0 m");
+        ViewOptions at = o->view;
+        const Eigen::Vector3d p = target + (from - target) * (d / len);
+        at.position = {p.x(), p.y(), p.z()};
+        char name[64];
+        std::snprintf(name, sizeof name, "%g m", d);
+        views.push_back({name, make_pose(at, *scene.scene, scene.georef.get())});
+      }
+    } else {
+      views.push_back({"given view", base});
+    }
+    if (o->distances_m.empty() && o->view.position.empty() && o->view.at_lla.empty() && o->view.at_radar.empty() &&
+        o->view.at_utm.empty()) {
       ViewOptions low = o->view;
       low.height_above_ground_m = 0.5;
       low.pitch_deg = o->view.pitch_deg - 40;
@@ -177,6 +199,7 @@ void add_bench_accuracy(CLI::App& bench) {
       md << buf;
     }
     const std::filesystem::path dir(out_dir);
+    std::filesystem::create_directories(dir);  // only now: a refused run leaves nothing behind
     // The plot is drawn from the JSON in a temporary folder first: all outputs or none.
     TemporaryDirectory tmp;
     write_file_atomic(tmp.path() + "/accuracy.json", j.dump(2) + "\n");

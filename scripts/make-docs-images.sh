@@ -35,3 +35,5 @@ rm -rf "$V"
 # --- Accuracy vs time (docs/accuracy/): every sampling method and sample count
 # against a 9900-sample Vogel reference on the demo world (about a minute).
 $B bench accuracy --out docs/accuracy
+# ... and on the thesis test canvas seen from 2, 1, 0.5, 0.25 and 0.1 m.
+$B bench accuracy --scene $C --position 0,0,2 --look-at 0,0,0 --distances 2,1,0.5,0.25,0.1 --out docs/accuracy/canvas

@@ -42,5 +42,6 @@ TEST(CliBench, AccuracyWritesTablesErrorsFallAndRunsAreDeterministic) {
   // Bad options: exit 2, nothing written.
   EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --counts 0 --out c", dir.path()).exit_code, 2);
   EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --runs 0 --out c", dir.path()).exit_code, 2);
+  EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --distances 1,2 --out c", dir.path()).exit_code, 2);  // no --look-at
   EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
 }
