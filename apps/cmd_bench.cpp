@@ -91,7 +91,7 @@ void add_bench(CLI::App& app) {
     const auto mem_end = memory_mib();
     const Stats vs = stats(view_s), ls = stats(limit_s), rs = stats(ratio);
     std::printf("rays per view        %zu (%zu ommatidia x %d %s samples)\n", rays_per_view, eye.size(),
-                sampler.sample_count(), o->view.sampler.c_str());
+                sampler.sample_count(), render::to_string(sampler.kind()).c_str());
     std::printf("view time            median %.4f s (min %.4f, max %.4f) over %d views\n", vs.median, vs.min, vs.max, o->views);
     std::printf("renderer throughput  %.1f Mrays/s\n", rays_per_view / vs.median / 1e6);
     std::printf("limit (Embree only)  median %.4f s (min %.4f, max %.4f), %.1f Mrays/s\n", ls.median, ls.min, ls.max,
@@ -108,7 +108,7 @@ void add_bench(CLI::App& app) {
           {"scene_load_s", scene.load_s},
           {"ommatidia", eye.size()},
           {"samples_per_ommatidium", sampler.sample_count()},
-          {"sampler", o->view.sampler},
+          {"sampler", render::to_string(sampler.kind())},
           {"rays_per_view", rays_per_view},
           {"threads", tbb::info::default_concurrency()},
           {"view_s", view_s},

@@ -196,7 +196,7 @@ void add_flight(CLI::App& app) {
         {"frame_count", points.size()},
         {"height_above_ground_m", flight_height_m},
         {"samples", sampler.sample_count()},
-        {"sampler", o->view.sampler},
+        {"sampler", render::to_string(sampler.kind())},
         {"ommatidia", eye.size()},
         {"eye_fnv1a64", eye_checksum},
         {"eye_file", o->view.eye_file},

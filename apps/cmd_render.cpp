@@ -107,7 +107,7 @@ void add_render(CLI::App& app) {
     std::cerr << "beeview: wrote " << out << " (" << image.width() << "x" << image.height() << ", " << o->camera
               << " camera at " << p.x() << "," << p.y() << "," << p.z();
     if (o->camera == "bee")
-      std::cerr << ", " << eye.size() << " ommatidia x " << sampler.sample_count() << " " << o->view.sampler << " samples";
+      std::cerr << ", " << eye.size() << " ommatidia x " << sampler.sample_count() << " " << render::to_string(sampler.kind()) << " samples";
     std::cerr << ")\n";
   });
 }

@@ -77,11 +77,16 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
       ->delimiter(',')
       ->expected(3)
       ->excludes(eye_file);
-  cmd->add_option("--samples", o.samples, "rays per ommatidium requested (disk/square: n² with n = round(sqrt N))")
+  cmd->add_option("--quality", o.quality,
+                  "acceptance sampling preset: fast = disk 49 rays (RMSE ~1.1/255), balanced = disk 441 (~0.22/255, "
+                  "the thesis' 462), accurate = disk 1024 (~0.12/255); measured in docs/accuracy")
+      ->check(CLI::IsMember({"fast", "balanced", "accurate"}))
       ->capture_default_str();
-  cmd->add_option("--sampler", o.sampler, "acceptance-function sampling pattern")
-      ->check(CLI::IsMember({"disk", "square", "vogel"}))
-      ->capture_default_str();
+  cmd->add_option("--samples", o.samples,
+                  "rays per ommatidium requested, overrides --quality (disk/square: n² with n = round(sqrt N))")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--sampler", o.sampler, "acceptance-function sampling pattern, overrides --quality")
+      ->check(CLI::IsMember({"disk", "square", "vogel"}));
   cmd->add_option("--acceptance-deg", o.acceptance_deg, "acceptance angle, degrees (default: the species', 2.6 for the bee; with --eye-file: the file's; "
                   "with --acceptance-rule local: the frontal ommatidium's)");
   cmd->add_option("--skydome", o.skydome, "skydome JSON (default: <scene>.skydome.json next to the scene, if any)")
@@ -167,7 +172,19 @@ render::CompoundEye make_eye(const ViewOptions& o) {
 }
 
 render::Sampler make_sampler(const ViewOptions& o) {
-  return render::Sampler(render::parse_sampler_kind(o.sampler), o.samples);
+  struct Preset {
+    const char* name;
+    const char* sampler;
+    int samples;
+  };
+  static const Preset presets[] = {{"fast", "disk", 49}, {"balanced", "disk", 462}, {"accurate", "disk", 1024}};
+  const Preset* p = nullptr;
+  for (const Preset& q : presets)
+    if (o.quality == q.name) p = &q;
+  if (!p) throw CLI::ValidationError("--quality", "must be fast, balanced or accurate");
+  if (o.samples < 0) throw CLI::ValidationError("--samples", "must be at least 1");
+  const std::string kind = o.sampler.empty() ? p->sampler : o.sampler;
+  return render::Sampler(render::parse_sampler_kind(kind), o.samples > 0 ? o.samples : p->samples);
 }
 
 double highest_along(const render::Scene& scene, const Eigen::Vector3d& up) {

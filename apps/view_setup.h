@@ -32,8 +32,11 @@ struct ViewOptions {
   std::vector<double> position, direction, up{0, 1, 0}, look_at, eye_offset;
   double height_above_ground_m = -1;  // < 0: not given
   double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;  // applied after the direction, about the camera's axes
-  int samples = 462;
-  std::string sampler = "disk";
+  // Acceptance sampling: --quality picks a measured preset (docs/accuracy);
+  // --samples / --sampler override its count / pattern.
+  std::string quality = "balanced";
+  int samples = 0;      // 0: the preset's
+  std::string sampler;  // empty: the preset's
   double acceptance_deg = 0;  // 0: the species' value (the .eye file's with --eye-file); with the local rule: its reference
   std::vector<double> at_lla, at_radar;  // georeferenced positions (need <scene>.georef.json)
   std::string at_utm;                     // "ZONE,EASTING,NORTHING[,H]"
@@ -57,6 +60,10 @@ LoadedScene load_scene(const ViewOptions& o);
 // zone model; acceptance angles by --acceptance-rule / --acceptance-deg;
 // layout by --eye-layout. Reports the local rule's calibration on stderr.
 render::CompoundEye make_eye(const ViewOptions& o);
+// The sampler of --quality, --samples and --sampler. Presets (measured on the
+// demo world, bench accuracy, 2026-12-13): fast = disk 49 (RMSE 1.1/255,
+// 0.018 s per honeybee view), balanced = disk 462 -> 441 traced (0.22/255,
+// 0.097 s; the thesis' setting), accurate = disk 1024 (0.12/255, 0.18 s).
 render::Sampler make_sampler(const ViewOptions& o);
 // Position: --position, else the scene's centre (x, z); height: with
 // --height-above-ground (default 5 m when no --position is given) measured

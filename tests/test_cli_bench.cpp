@@ -45,3 +45,25 @@ TEST(CliBench, AccuracyWritesTablesErrorsFallAndRunsAreDeterministic) {
   EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --distances 1,2 --out c", dir.path()).exit_code, 2);  // no --look-at
   EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
 }
+
+TEST(CliBench, QualityPresetsAreDeterministicAndMatchTheirSampleCounts) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-scene --out demo --triangles 10000 --texture-px 128", dir.path()).exit_code, 0);
+  const std::string base = "render --scene demo/scene.obj --height-above-ground 3 ";
+  // fast = disk 49: the same colours as asking for them; the same twice.
+  ASSERT_EQ(run_cli(base + "--quality fast -o a.png --agent a.csv", dir.path()).exit_code, 0);
+  ASSERT_EQ(run_cli(base + "--quality fast -o b.png --agent b.csv", dir.path()).exit_code, 0);
+  ASSERT_EQ(run_cli(base + "--samples 49 --sampler disk -o c.png --agent c.csv", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_text(dir.file("a.csv")), read_text(dir.file("b.csv")));
+  EXPECT_EQ(read_text(dir.file("a.csv")), read_text(dir.file("c.csv")));
+  // The default is balanced = the thesis' 462 (441 traced) disk samples.
+  const auto d = run_cli(base + "-o d.png", dir.path());
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_NE(d.err.find("x 441 disk samples"), std::string::npos) << d.err;
+  const auto acc = run_cli(base + "--quality accurate --sampler vogel -o e.png", dir.path());
+  ASSERT_EQ(acc.exit_code, 0) << acc.err;
+  EXPECT_NE(acc.err.find("x 1024 vogel samples"), std::string::npos) << acc.err;
+  EXPECT_EQ(run_cli(base + "--quality best -o f.png", dir.path()).exit_code, 2);
+  EXPECT_EQ(run_cli(base + "--samples 0 -o f.png", dir.path()).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("f.png")));
+}
