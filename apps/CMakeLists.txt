@@ -1,28 +1,21 @@
 # The beeview command line: one executable, one file per subcommand.
-set(BEEVIEW_PLOT_EYE_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_eye.py)
-file(READ ${BEEVIEW_PLOT_EYE_SCRIPT} BEEVIEW_PLOT_EYE_TEXT)
-configure_file(plot_eye.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_EYE_SCRIPT})
-
-set(BEEVIEW_PLOT_VALIDATE_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_validate.py)
-file(READ ${BEEVIEW_PLOT_VALIDATE_SCRIPT} BEEVIEW_PLOT_VALIDATE_TEXT)
-configure_file(plot_validate.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_validate.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_VALIDATE_SCRIPT})
-
-set(BEEVIEW_PLOT_BORDER_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_border.py)
-file(READ ${BEEVIEW_PLOT_BORDER_SCRIPT} BEEVIEW_PLOT_BORDER_TEXT)
-configure_file(plot_border.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_border.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_BORDER_SCRIPT})
-
-set(BEEVIEW_PLOT_ACCURACY_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy.py)
-file(READ ${BEEVIEW_PLOT_ACCURACY_SCRIPT} BEEVIEW_PLOT_ACCURACY_TEXT)
-configure_file(plot_accuracy.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/plot_accuracy.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_PLOT_ACCURACY_SCRIPT})
-
-set(BEEVIEW_DEMO_TRACK ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
-file(READ ${BEEVIEW_DEMO_TRACK} BEEVIEW_DEMO_TRACK_TEXT)
-configure_file(demo_track.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_DEMO_TRACK})
+# Text files compiled into the executable (plot scripts, the demo track):
+# beeview_embed_text(SYMBOL FILE) defines `const char* const beeview::app::SYMBOL`
+# holding FILE's text and appends the generated source to BEEVIEW_EMBEDDED.
+set(BEEVIEW_EMBEDDED)
+function(beeview_embed_text symbol source)
+  file(READ ${source} EMBED_TEXT)
+  set(EMBED_SYMBOL ${symbol})
+  file(RELATIVE_PATH EMBED_SOURCE ${PROJECT_SOURCE_DIR} ${source})
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/embedded_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})
+  set(BEEVIEW_EMBEDDED ${BEEVIEW_EMBEDDED} ${CMAKE_CURRENT_BINARY_DIR}/${symbol}.cpp PARENT_SCOPE)
+endfunction()
+beeview_embed_text(kPlotEyeScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_eye.py)
+beeview_embed_text(kPlotValidateScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_validate.py)
+beeview_embed_text(kPlotBorderScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_border.py)
+beeview_embed_text(kPlotAccuracyScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy.py)
+beeview_embed_text(kDemoTrackCsv ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
 
 add_executable(beeview
   main.cpp
@@ -39,14 +32,10 @@ add_executable(beeview
   cmd_bench.cpp
   cmd_bench_accuracy.cpp
   cmd_flight.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/demo_track.cpp
   view_setup.cpp
   demo_cache.cpp
   subprocess.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/plot_eye.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/plot_validate.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/plot_border.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/plot_accuracy.cpp)
+  ${BEEVIEW_EMBEDDED})
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")

@@ -46,6 +46,11 @@ eye::Species load_species(const EyeOptions& o) {
   return s;
 }
 
+std::string eye_source_label(const EyeOptions& o, bool border_data) {
+  if (border_data && !o.border_table.empty()) return o.border_table;
+  return o.species_file.empty() ? "<built-in honeybee>" : o.species_file;
+}
+
 eye::BorderMethod border_method(const EyeOptions& o) { return eye::parse_border_method(o.border); }
 
 eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
@@ -81,10 +86,7 @@ eye::Eye generate(const EyeOptions& o, const eye::Species& species) {
     if (!e.file().empty()) throw;
     // Errors of the border come from --border-table when one is given.
     const bool border_error = e.field().rfind("border", 0) == 0;
-    const std::string label = border_error && !o.border_table.empty() ? o.border_table
-                              : o.species_file.empty()                ? "<built-in honeybee>"
-                                                                      : o.species_file;
-    throw InputError(label, e.line(), e.field(), e.reason());
+    throw InputError(eye_source_label(o, border_error), e.line(), e.field(), e.reason());
   }
 }
 

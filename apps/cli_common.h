@@ -26,6 +26,10 @@ void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile, bool with_
 // The species the options name (validated; throws InputError).
 eye::Species load_species(const EyeOptions& o);
 eye::BorderMethod border_method(const EyeOptions& o);
+// How messages name where the eye's data come from: the species file or
+// "<built-in honeybee>"; for the border (border_data) the --border-table file
+// when one is given.
+std::string eye_source_label(const EyeOptions& o, bool border_data);
 eye::ZoneRoutineOptions routine_options(const EyeOptions& o);
 // Runs the zone routine for the options; errors name the species file.
 eye::Eye generate(const EyeOptions& o, const eye::Species& species);

@@ -144,9 +144,7 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
             throw CLI::ValidationError("-o/--report/--table/--plot", "two outputs name the same file: " + paths[a]);
     }
     const eye::Species s = load_species(o->eye);
-    const std::string label = !o->eye.border_table.empty() ? o->eye.border_table
-                              : !o->eye.species_file.empty() ? o->eye.species_file
-                                                             : "<built-in honeybee>";
+    const std::string label = eye_source_label(o->eye, true);
     eye::BorderFitOptions fo;
     fo.loss_scale_deg = o->loss_scale_deg;
     std::cerr << "beeview: fitting the lateral and frontal borders (" << fo.penalty_grid.size()

@@ -338,9 +338,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
     for (const auto& name : methods) {
       std::cerr << "beeview: validating the " << name << " border ... (" << fmt("%.1f", elapsed()) << " s)\n";
       // Errors of the border fit concern the table: name its file.
-      const std::string species_label = !o->eye.border_table.empty() ? o->eye.border_table
-                                        : o->eye.species_file.empty() ? "<built-in honeybee>"
-                                                                      : o->eye.species_file;
+      const std::string species_label = eye_source_label(o->eye, true);
       const auto method = eye::parse_border_method(name);
       // The borders are built once (the fitted one runs a Ceres fit) and drive
       // both the zone routine and the plotted curve.

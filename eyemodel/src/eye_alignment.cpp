@@ -89,14 +89,15 @@ SplitEye split_eye(const std::vector<EyeFileOmmatidium>& eye, const std::string&
   return s;
 }
 
-std::vector<Vec3> reference_vectors(const std::vector<Direction>& reference) {
-  if (reference.empty()) throw InputError("", 0, "reference", "the reference eye has no ommatidia");
+// The reference directions as unit vectors; errors name `label` (the eye being aligned).
+std::vector<Vec3> reference_vectors(const std::vector<Direction>& reference, const std::string& label) {
+  if (reference.empty()) throw InputError(label, 0, "reference", "the reference eye has no ommatidia");
   std::vector<Vec3> out;
   out.reserve(reference.size());
   for (std::size_t j = 0; j < reference.size(); ++j) {
     const auto& d = reference[j];
     if (!std::isfinite(d.azimuth_deg) || !std::isfinite(d.elevation_deg))
-      throw InputError("", 0, "reference", "direction " + std::to_string(j + 1) + " is not finite");
+      throw InputError(label, 0, "reference", "direction " + std::to_string(j + 1) + " is not finite");
     out.push_back(direction_to_vector(d));
   }
   return out;
@@ -434,12 +435,7 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye, const std::
                           const std::string& label, const AlignmentOptions& options) {
   check_options(options, label);
   const SplitEye split = split_eye(eye, label);
-  std::vector<Vec3> ref;
-  try {
-    ref = reference_vectors(reference_right_eye);
-  } catch (const InputError& e) {
-    throw InputError(label, 0, e.field(), e.reason());
-  }
+  const std::vector<Vec3> ref = reference_vectors(reference_right_eye, label);
   const DirectionIndex index(ref);
   const RealSet real = real_set(split);
 
@@ -542,12 +538,7 @@ AlignmentProfile alignment_profile(const std::vector<EyeFileOmmatidium>& eye,
   if (!std::isfinite(cauchy_scale_deg) || !(cauchy_scale_deg > 0))
     throw InputError(label, 0, "options", "cauchy_scale_deg must be positive");
   const SplitEye split = split_eye(eye, label);
-  std::vector<Vec3> ref;
-  try {
-    ref = reference_vectors(reference_right_eye);
-  } catch (const InputError& e) {
-    throw InputError(label, 0, e.field(), e.reason());
-  }
+  const std::vector<Vec3> ref = reference_vectors(reference_right_eye, label);
   const DirectionIndex index(ref);
   RealSet real = real_set(split);
   if (is_mirror_symmetric(split)) {  // the mirrored left eye repeats the right eye's terms
