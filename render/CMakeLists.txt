@@ -21,7 +21,7 @@ target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embre
 target_compile_definitions(beeview_render PRIVATE TINYOBJLOADER_USE_DOUBLE)
 # Only the shading kernels are built for AVX2 / AVX-512; each runs only where the CPU has it.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(src/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(src/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-math-errno")
   # (GCC 12 headers trip -Wuninitialized on _mm512_undefined_*: a known false positive.)
-  set_source_files_properties(src/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-Wno-uninitialized;-Wno-maybe-uninitialized")
+  set_source_files_properties(src/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-fno-math-errno;-Wno-uninitialized;-Wno-maybe-uninitialized")
 endif()

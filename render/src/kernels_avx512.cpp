@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "sky_packet.h"
+
 namespace beeview::render {
 namespace {
 
@@ -119,6 +121,64 @@ void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tile
   if (bilinear) return accumulate_avx512<true, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
   if (repeat) return accumulate_avx512<false, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
   return accumulate_avx512<false, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+}
+
+// The skydome's packet step (detail::sky_packet16, in AVX-512 registers) and
+// the bilinear panorama lookup of its wall lanes.
+void sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
+                        const float* dz, const float* w, const std::uint32_t* tiles, int width, int height,
+                        int tiles_x, float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
+  auto bc = [](float x) { return _mm512_set1_ps(x); };
+  const __m512 zero = _mm512_setzero_ps(), one = bc(1.0f);
+  const __m512 x = _mm512_loadu_ps(dx), y = _mm512_loadu_ps(dy), z = _mm512_loadu_ps(dz), ww = _mm512_loadu_ps(w);
+  auto dot = [&](const float* a) { return _mm512_fmadd_ps(bc(a[2]), z, _mm512_fmadd_ps(bc(a[1]), y, _mm512_mul_ps(bc(a[0]), x))); };
+  const __m512 du = dot(p.up), dn = dot(p.north), de = dot(p.east);
+  const __m512 a = _mm512_fmadd_ps(de, de, _mm512_mul_ps(dn, dn));
+  const __m512 b = _mm512_fmadd_ps(bc(p.oe), de, _mm512_mul_ps(bc(p.on), dn));
+  const __m512 disc = _mm512_fmsub_ps(b, b, _mm512_mul_ps(a, bc(p.c)));
+  const __m512 t_raw = _mm512_div_ps(_mm512_add_ps(_mm512_sub_ps(zero, b), _mm512_sqrt_ps(_mm512_max_ps(disc, zero))),
+                                     _mm512_max_ps(a, bc(1e-30f)));
+  const __mmask16 meets = _mm512_cmp_ps_mask(disc, zero, _CMP_GE_OQ) &
+                          _mm512_cmp_ps_mask(a, _mm512_mul_ps(bc(1e-12f), _mm512_fmadd_ps(du, du, a)), _CMP_GT_OQ);
+  const __m512 t = _mm512_mask_mov_ps(bc(-1.0f), meets, t_raw);
+  const __m512 h = _mm512_fmadd_ps(t, du, bc(p.ou));
+  const __mmask16 live = _mm512_cmp_ps_mask(ww, zero, _CMP_GT_OQ);
+  const __mmask16 ahead = _mm512_cmp_ps_mask(t, zero, _CMP_GT_OQ);
+  const __mmask16 wall = live & ahead & _mm512_cmp_ps_mask(h, bc(p.top), _CMP_LE_OQ) &
+                         _mm512_cmp_ps_mask(h, bc(p.bottom), _CMP_GE_OQ);
+  const __mmask16 above = static_cast<__mmask16>(~ahead) | _mm512_cmp_ps_mask(h, bc(p.top), _CMP_GT_OQ);
+  const __mmask16 sky = live & static_cast<__mmask16>(~wall) & above & _mm512_cmp_ps_mask(du, zero, _CMP_GT_OQ);
+  const __mmask16 ground = live & static_cast<__mmask16>(~wall) & static_cast<__mmask16>(~sky);
+  // Gradient sky (linear in sin(elevation)) and ground colours.
+  const __m512 len2 = _mm512_fmadd_ps(du, du, a);
+  const __m512 s = _mm512_max_ps(zero, _mm512_div_ps(du, _mm512_sqrt_ps(_mm512_max_ps(len2, bc(1e-30f)))));
+  const __mmask16 gradient = sky_image ? 0 : sky;
+  _mm512_storeu_ps(w_sky, _mm512_maskz_mov_ps(sky_image ? sky : 0, ww));
+  float* acc[3] = {acc_r, acc_g, acc_b};
+  for (int k = 0; k < 3; ++k) {
+    const __m512 grad = _mm512_fmadd_ps(bc(p.zenith[k] - p.horizon[k]), s, bc(p.horizon[k]));
+    __m512 c = _mm512_mask_mov_ps(zero, gradient, grad);
+    c = _mm512_mask_mov_ps(c, ground, bc(p.ground[k]));
+    _mm512_storeu_ps(acc[k], _mm512_fmadd_ps(ww, c, _mm512_loadu_ps(acc[k])));
+  }
+  if (!wall) return;
+  // Heading of the wall point: atan2(east, north) without libm (~1e-5 rad).
+  const __m512 pe = _mm512_fmadd_ps(t, de, bc(p.oe)), pn = _mm512_fmadd_ps(t, dn, bc(p.on));
+  const __m512 ae = _mm512_abs_ps(pe), an = _mm512_abs_ps(pn);
+  const __m512 mx = _mm512_max_ps(ae, an), mn = _mm512_min_ps(ae, an);
+  const __m512 q = _mm512_div_ps(mn, _mm512_max_ps(mx, bc(1e-30f))), q2 = _mm512_mul_ps(q, q);
+  __m512 r = _mm512_fmadd_ps(bc(-0.0464964749f), q2, bc(0.15931422f));
+  r = _mm512_fmsub_ps(r, q2, bc(0.327622764f));
+  r = _mm512_fmadd_ps(_mm512_mul_ps(r, q2), q, q);
+  r = _mm512_mask_sub_ps(r, _mm512_cmp_ps_mask(ae, an, _CMP_GT_OQ), bc(1.57079632679f), r);
+  r = _mm512_mask_sub_ps(r, _mm512_cmp_ps_mask(pn, zero, _CMP_LT_OQ), bc(3.14159265359f), r);
+  r = _mm512_mask_sub_ps(r, _mm512_cmp_ps_mask(pe, zero, _CMP_LT_OQ), zero, r);
+  const __m512 u = _mm512_sub_ps(_mm512_mul_ps(r, bc(1.0f / 6.28318530717958647692f)), bc(p.heading0_turns));
+  const __m512 v = _mm512_min_ps(_mm512_max_ps(_mm512_mul_ps(_mm512_sub_ps(h, bc(p.bottom)), bc(p.inv_height)),
+                                               bc(p.v_min)), bc(p.v_max));
+  (void)one;
+  accumulate_regs<true, true>(tiles, width, height, tiles_x, _mm512_maskz_mov_ps(wall, u), _mm512_maskz_mov_ps(wall, v),
+                              _mm512_maskz_mov_ps(wall, ww), acc_r, acc_g, acc_b);
 }
 
 }  // namespace beeview::render

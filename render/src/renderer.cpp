@@ -73,9 +73,11 @@ struct Miss {
   Rgb background;
   const Skydome* skydome;
   float o_rel[3];
+  Skydome::PacketParams params{};
   Miss(const Rgb& bg, const Skydome* sky, const Eigen::Vector3d& origin_world) : background(bg), skydome(sky) {
     const Eigen::Vector3d o = sky ? Eigen::Vector3d(origin_world - sky->centre()) : Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k) o_rel[k] = static_cast<float>(o[k]);
+    if (sky) params = sky->packet_params(o_rel);
   }
   Rgb colour(float dx, float dy, float dz) const { return skydome ? skydome->colour_from(o_rel, dx, dy, dz) : background; }
 };
@@ -134,20 +136,13 @@ struct EyeAccumulator {
   // Misses see the skydome: its colour is added here, weighted; their weights
   // still land in `miss`, which colour() then multiplies by black.
   void add_skydome(const Packet& p, const float* w, const Miss& sky) {
-    alignas(64) float mw[16], su[16], sv[16], sw[16];
+    alignas(64) float mw[16];
     bool any = false;
     for (int l = 0; l < 16; ++l) {
       mw[l] = p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID ? w[l] : 0.0f;
       any |= mw[l] > 0;
     }
-    if (!any) return;
-    double cr = 0, cg = 0, cb = 0;
-    sky.skydome->prepare16(sky.o_rel, p.rh.ray.dir_x, p.rh.ray.dir_y, p.rh.ray.dir_z, mw, su, sv, sw, cr, cg, cb);
-    other_r += cr, other_g += cg, other_b += cb;
-    bool wall = false;
-    for (int l = 0; l < 16; ++l) wall |= sw[l] > 0;
-    if (wall)
-      sky.skydome->panorama().accumulate16(su, sv, sw, TextureFilter::Bilinear, TextureWrap::Repeat, r, g, b);
+    if (any) sky.skydome->shade16(sky.params, p.rh.ray.dir_x, p.rh.ray.dir_y, p.rh.ray.dir_z, mw, r, g, b);
   }
 
   Rgb colour(const Rgb& background) const {

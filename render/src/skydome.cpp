@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 
 #include <filesystem>
 #include <fstream>
@@ -9,8 +10,19 @@
 #include <sstream>
 
 #include "beeview/input_error.h"
+#include "sky_packet.h"
 
 namespace beeview::render {
+
+#if defined(__x86_64__)
+void sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
+                        const float* dz, const float* w, const std::uint32_t* tiles, int width, int height,
+                        int tiles_x, float* w_sky, float* acc_r, float* acc_g, float* acc_b);
+void sky_shade16_avx2(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
+                      const float* dz, const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
+                      float* w_sky, float* acc_r, float* acc_g, float* acc_b);
+#endif
+
 namespace {
 constexpr float kTwoPi = 6.28318530717958647692f;
 inline float dot3(const float* a, float x, float y, float z) { return a[0] * x + a[1] * y + a[2] * z; }
@@ -128,6 +140,64 @@ void Skydome::prepare16(const float o[3], const float* dx, const float* dy, cons
     const Rgb col = (t > 0 ? (h > top && du > 0) : du > 0) ? sky(du, dn, de) : sky_.ground;
     r += w[l] * col.r, g += w[l] * col.g, b += w[l] * col.b;
   }
+}
+
+static_assert(sizeof(detail::SkyPacketParams) <= sizeof(Skydome::PacketParams), "PacketParams too small");
+
+Skydome::PacketParams Skydome::packet_params(const float o[3]) const {
+  PacketParams out{};
+  detail::SkyPacketParams p{};
+  for (int k = 0; k < 3; ++k) {
+    p.up[k] = up_[k], p.north[k] = north_[k], p.east[k] = east_[k];
+  }
+  p.ou = dot3(up_, o[0], o[1], o[2]);
+  p.on = dot3(north_, o[0], o[1], o[2]);
+  p.oe = dot3(east_, o[0], o[1], o[2]);
+  p.c = p.on * p.on + p.oe * p.oe - static_cast<float>(radius_ * radius_);
+  p.top = static_cast<float>(top_);
+  p.bottom = static_cast<float>(bottom_);
+  p.inv_height = 1.0f / (p.top - p.bottom);
+  const float H = static_cast<float>(panorama_.height());
+  p.v_min = 0.5f / H;
+  p.v_max = 1.0f - 0.5f / H;
+  p.heading0_turns = static_cast<float>(heading0_ / 360.0);
+  const Rgb* c[3] = {&sky_.horizon, &sky_.zenith, &sky_.ground};
+  float* d[3] = {p.horizon, p.zenith, p.ground};
+  for (int k = 0; k < 3; ++k) d[k][0] = c[k]->r, d[k][1] = c[k]->g, d[k][2] = c[k]->b;
+  std::memcpy(out.data, &p, sizeof p);
+  return out;
+}
+
+void Skydome::shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
+                      float* acc_r, float* acc_g, float* acc_b) const {
+  detail::SkyPacketParams p;
+  std::memcpy(&p, params.data, sizeof p);
+  const bool image = sky_image_.has_value();
+  alignas(64) float w_sky[16];
+  const std::uint32_t* tiles = panorama_.tiles();
+  const int W = panorama_.width(), H = panorama_.height(), tx = panorama_.tiles_x();
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx512)
+    sky_shade16_avx512(p, image, dx, dy, dz, w, tiles, W, H, tx, w_sky, acc_r, acc_g, acc_b);
+  else if (avx2)
+    sky_shade16_avx2(p, image, dx, dy, dz, w, tiles, W, H, tx, w_sky, acc_r, acc_g, acc_b);
+  else
+#endif
+  {
+    alignas(64) float u[16], v[16], ww[16];
+    detail::sky_packet16(p, image, dx, dy, dz, w, u, v, ww, w_sky, acc_r, acc_g, acc_b);
+    panorama_.accumulate16(u, v, ww, TextureFilter::Bilinear, TextureWrap::Repeat, acc_r, acc_g, acc_b);
+  }
+  if (!image) return;
+  for (int l = 0; l < 16; ++l)
+    if (w_sky[l] > 0) {
+      const float du = dot3(up_, dx[l], dy[l], dz[l]), dn = dot3(north_, dx[l], dy[l], dz[l]),
+                  de = dot3(east_, dx[l], dy[l], dz[l]);
+      const Rgb col = sky(du, dn, de);
+      acc_r[l] += w_sky[l] * col.r, acc_g[l] += w_sky[l] * col.g, acc_b[l] += w_sky[l] * col.b;
+    }
 }
 
 Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) const {

@@ -50,6 +50,18 @@ class Skydome {
   void prepare16(const float o_rel[3], const float* dx, const float* dy, const float* dz, const float* w, float* u,
                  float* v, float* w_wall, double& r, double& g, double& b) const;
 
+  // The fast packet form: the parameters for one ray origin (relative to the
+  // centre, scene axes) are made once (packet_params), then shade16 adds, for
+  // the 16 lanes with w > 0, w x the colour seen (wall, sky or ground) to
+  // acc_r/g/b. Vectorised (AVX-512 / AVX2 where the CPU has them); same
+  // colours as colour_from() to float rounding.
+  struct PacketParams {
+    alignas(16) float data[32];
+  };
+  PacketParams packet_params(const float o_rel[3]) const;
+  void shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
+               float* acc_r, float* acc_g, float* acc_b) const;
+
   const Eigen::Vector3d& centre() const { return centre_; }
   double radius_m() const { return radius_; }
   double bottom_m() const { return bottom_; }
