@@ -14,6 +14,7 @@ add_library(beeview_render STATIC
   src/renderer.cpp
   src/demo_scene.cpp
   src/skydome.cpp
+  src/effects.cpp
   src/accuracy.cpp)
 target_include_directories(beeview_render PUBLIC include)
 target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embree

@@ -4,7 +4,6 @@
 
 #include <cstdint>
 
-#include "sky_packet.h"
 
 namespace beeview::render {
 namespace {
@@ -105,16 +104,6 @@ void accumulate16_avx2(const std::uint32_t* t, int width, int height, int tiles_
   if (bilinear) return accumulate_avx2<true, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
   if (repeat) return accumulate_avx2<false, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
   return accumulate_avx2<false, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-}
-
-void sky_shade16_avx2(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
-                      const float* dz, const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
-                      float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
-  alignas(64) float u[16], v[16], ww[16];
-  detail::sky_packet16(p, sky_image, dx, dy, dz, w, u, v, ww, w_sky, acc_r, acc_g, acc_b);
-  bool any = false;
-  for (int l = 0; l < 16; ++l) any |= ww[l] > 0;
-  if (any) accumulate_avx2<true, true>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
 }
 
 }  // namespace beeview::render

@@ -125,9 +125,10 @@ void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tile
 
 // The skydome's packet step (detail::sky_packet16, in AVX-512 registers) and
 // the bilinear panorama lookup of its wall lanes.
-void sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
-                        const float* dz, const float* w, const std::uint32_t* tiles, int width, int height,
-                        int tiles_x, float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
+// Trilinear when f > 0: level l0 weighted 1 - f, level l1 weighted f. Returns the wall lanes.
+unsigned sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
+                            const float* dz, const float* w, const detail::SkyLevel& l0, const detail::SkyLevel& l1,
+                            float f, float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
   auto bc = [](float x) { return _mm512_set1_ps(x); };
   const __m512 zero = _mm512_setzero_ps(), one = bc(1.0f);
   const __m512 x = _mm512_loadu_ps(dx), y = _mm512_loadu_ps(dy), z = _mm512_loadu_ps(dz), ww = _mm512_loadu_ps(w);
@@ -161,7 +162,7 @@ void sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const 
     c = _mm512_mask_mov_ps(c, ground, bc(p.ground[k]));
     _mm512_storeu_ps(acc[k], _mm512_fmadd_ps(ww, c, _mm512_loadu_ps(acc[k])));
   }
-  if (!wall) return;
+  if (!wall) return 0;
   // Heading of the wall point: atan2(east, north) without libm (~1e-5 rad).
   const __m512 pe = _mm512_fmadd_ps(t, de, bc(p.oe)), pn = _mm512_fmadd_ps(t, dn, bc(p.on));
   const __m512 ae = _mm512_abs_ps(pe), an = _mm512_abs_ps(pn);
@@ -176,9 +177,14 @@ void sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const 
   const __m512 u = _mm512_sub_ps(_mm512_mul_ps(r, bc(1.0f / 6.28318530717958647692f)), bc(p.heading0_turns));
   const __m512 v = _mm512_min_ps(_mm512_max_ps(_mm512_mul_ps(_mm512_sub_ps(h, bc(p.bottom)), bc(p.inv_height)),
                                                bc(p.v_min)), bc(p.v_max));
-  (void)one;
-  accumulate_regs<true, true>(tiles, width, height, tiles_x, _mm512_maskz_mov_ps(wall, u), _mm512_maskz_mov_ps(wall, v),
-                              _mm512_maskz_mov_ps(wall, ww), acc_r, acc_g, acc_b);
+  const __m512 uw = _mm512_maskz_mov_ps(wall, u), vw = _mm512_maskz_mov_ps(wall, v);
+  const __m512 w_wall = _mm512_maskz_mov_ps(wall, ww);
+  accumulate_regs<true, true>(l0.tiles, l0.width, l0.height, l0.tiles_x, uw, vw,
+                              _mm512_mul_ps(w_wall, _mm512_sub_ps(one, bc(f))), acc_r, acc_g, acc_b);
+  if (f > 0)
+    accumulate_regs<true, true>(l1.tiles, l1.width, l1.height, l1.tiles_x, uw, vw, _mm512_mul_ps(w_wall, bc(f)),
+                                acc_r, acc_g, acc_b);
+  return wall;
 }
 
 }  // namespace beeview::render

@@ -1,11 +1,15 @@
 #include "beeview/render/renderer.h"
 
+#include "beeview/input_error.h"
+
 #include <pmmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
 
 #include <algorithm>
+#include <cstring>
+#include <functional>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -82,76 +86,6 @@ struct Miss {
   Rgb colour(float dx, float dy, float dz) const { return skydome ? skydome->colour_from(o_rel, dx, dy, dz) : background; }
 };
 
-inline Rgb shade_lane(const Scene& scene, const Packet& p, int l, const Miss& miss) {
-  if (p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID)
-    return miss.colour(p.rh.ray.dir_x[l], p.rh.ray.dir_y[l], p.rh.ray.dir_z[l]);
-  return scene.shade(p.rh.hit.geomID[l], p.rh.hit.primID[l], p.rh.hit.u[l], p.rh.hit.v[l]);
-}
-
-// Weighted sum of the shaded rays of one ommatidium. Per-lane float
-// accumulators (no loop-carried scalar sums); the common packet, all hits on
-// one fully textured mesh, is shaded by one vectorised kernel call.
-struct EyeAccumulator {
-  alignas(64) float r[16] = {}, g[16] = {}, b[16] = {}, miss[16] = {};
-  double other_r = 0, other_g = 0, other_b = 0;  // lane-by-lane fallback (and skydome)
-
-  // w: the 16 weights of this packet (0 for padding lanes, whose geomID is invalid).
-  void add(const Scene& scene, const Packet& p, const float* w, const Miss& sky) {
-    const unsigned* gid = p.rh.hit.geomID;
-    if (sky.skydome) add_skydome(p, w, sky);
-    unsigned g0 = RTC_INVALID_GEOMETRY_ID;
-    for (int l = 0; l < 16; ++l)
-      if (gid[l] != RTC_INVALID_GEOMETRY_ID) {
-        g0 = gid[l];
-        break;
-      }
-    if (g0 == RTC_INVALID_GEOMETRY_ID) {  // the whole packet sees the background
-      for (int l = 0; l < 16; ++l) miss[l] += w[l];
-      return;
-    }
-    unsigned mixed = 0;  // branch-free so that it vectorises
-    for (int l = 0; l < 16; ++l)
-      mixed |= static_cast<unsigned>(gid[l] != RTC_INVALID_GEOMETRY_ID) & static_cast<unsigned>(gid[l] != g0);
-    TextureWrap wrap;
-    if (!mixed && scene.packet_texture(g0, wrap)) {
-      alignas(64) float sw[16];
-      for (int l = 0; l < 16; ++l) {
-        const float hit = gid[l] != RTC_INVALID_GEOMETRY_ID ? 1.0f : 0.0f;
-        sw[l] = hit * w[l];
-        miss[l] += (1.0f - hit) * w[l];
-      }
-      scene.accumulate16(g0, p.rh.hit.primID, p.rh.hit.u, p.rh.hit.v, sw, r, g, b);
-      return;
-    }
-    for (int l = 0; l < 16; ++l) {
-      if (gid[l] == RTC_INVALID_GEOMETRY_ID) {
-        miss[l] += w[l];
-        continue;
-      }
-      const Rgb c = scene.shade(gid[l], p.rh.hit.primID[l], p.rh.hit.u[l], p.rh.hit.v[l]);
-      other_r += w[l] * c.r, other_g += w[l] * c.g, other_b += w[l] * c.b;
-    }
-  }
-
-  // Misses see the skydome: its colour is added here, weighted; their weights
-  // still land in `miss`, which colour() then multiplies by black.
-  void add_skydome(const Packet& p, const float* w, const Miss& sky) {
-    alignas(64) float mw[16];
-    bool any = false;
-    for (int l = 0; l < 16; ++l) {
-      mw[l] = p.rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID ? w[l] : 0.0f;
-      any |= mw[l] > 0;
-    }
-    if (any) sky.skydome->shade16(sky.params, p.rh.ray.dir_x, p.rh.ray.dir_y, p.rh.ray.dir_z, mw, r, g, b);
-  }
-
-  Rgb colour(const Rgb& background) const {
-    double cr = other_r, cg = other_g, cb = other_b, m = 0;
-    for (int l = 0; l < 16; ++l) cr += r[l], cg += g[l], cb += b[l], m += miss[l];
-    return {static_cast<float>(cr + m * background.r), static_cast<float>(cg + m * background.g),
-            static_cast<float>(cb + m * background.b)};
-  }
-};
 
 // Per-sampler table of (cos rho, sin rho x̂, sin rho ŷ) for one acceptance angle.
 struct OffsetTable {
@@ -259,152 +193,496 @@ inline OmmatidiumFrame world_frame(const EyeOmmatidium& o, const Eigen::Matrix3d
   return f;
 }
 
-template <class Cam>
-Image render_camera(const Scene& scene, const Cam& cam, int width, int height, const Pose& pose,
-                    const Rgb& background, const Skydome* skydome) {
-  const Miss background_or_sky(background, skydome, pose.position());
-  Image img(width, height);
-  const Eigen::Vector3d o = pose.position() - scene.origin();
-  const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
-  const Eigen::Matrix3d r = pose.rotation();
-  const int tiles_x = (width + 3) / 4, tiles_y = (height + 3) / 4;
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
-    set_ftz_daz();
-    RTCIntersectContext ctx = coherent_context();
-    Packet p;
-    p.set_origin(ox, oy, oz);
-    int px[16], py[16];
-    for (int t = range.begin(); t < range.end(); ++t) {
-      const int tx = (t % tiles_x) * 4, ty = (t / tiles_x) * 4;
-      int n = 0;
-      for (int y = ty; y < std::min(ty + 4, height); ++y)
-        for (int x = tx; x < std::min(tx + 4, width); ++x) {
-          const Eigen::Vector3d d = r * cam.direction(x, y);
-          p.set_dir(n, static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()));
-          px[n] = x;
-          py[n] = y;
-          ++n;
+
+// ---- Shading of one 16-ray packet, specialised at compile time ----------
+//
+// kSky: misses see the skydome; kFiltered: ray-cone filtered texture lookups;
+// kSun: Lambert shading with shadow rays; kHaze: distance haze. An effect
+// whose flag is false is not in the instantiated code at all.
+
+// log2(x) for x > 0 to ~0.01 (exponent bits plus a quadratic on the
+// mantissa): enough to choose a mip level, without a libm call.
+inline float fast_log2(float x) {
+  std::uint32_t b;
+  std::memcpy(&b, &x, 4);
+  const float e = static_cast<float>(static_cast<int>(b >> 23) - 127);
+  b = (b & 0x7FFFFFu) | 0x3F800000u;
+  float m;
+  std::memcpy(&m, &b, 4);
+  const float t = m - 1.0f;
+  return e + t * (1.3465557f - 0.3465557f * t);
+}
+
+// Ray-cone footprint: a filtered lookup covers the ray's share of the
+// acceptance cone (spread_rad wide) where it meets the surface.
+constexpr float kFootprintScale = 1.0f;
+
+// Per-packet shading inputs that do not change between the packets of an
+// ommatidium (or a camera tile).
+struct ShadeContext {
+  const Scene* scene;
+  const Miss* miss;
+  const Effects* effects;
+  float sun[3];          // unit, towards the sun (BVH frame = scene axes)
+  float ambient;         // sun: light in shadow
+  float haze_inv_m;      // 1 / haze distance
+  Rgb haze_colour;
+  float spread_rad;      // filtered lookups: width of one ray's share of the cone
+  float sky_lod;         // filtered lookups: panorama mip level of the wall
+};
+
+struct PacketResult {
+  unsigned wall_mask = 0;  // lanes that saw the skydome wall
+};
+
+// The lanes of one packet shaded into per-lane accumulators acc_*[l] +=
+// w[l] * colour(l); misses without skydome add their weight to miss[l].
+template <bool kSky, bool kFiltered, bool kSun, bool kHaze>
+inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const float* w, int used, float* acc_r,
+                                 float* acc_g, float* acc_b, float* miss, RTCIntersectContext* ctx) {
+  PacketResult res;
+  const unsigned* gid = rh.hit.geomID;
+  const Scene& scene = *c.scene;
+  constexpr bool kPerLane = kSun || kHaze;  // effects that need each hit's own colour
+  // Misses.
+  alignas(64) float mw[16];
+  bool any_miss = false;
+  for (int l = 0; l < 16; ++l) {
+    mw[l] = gid[l] == RTC_INVALID_GEOMETRY_ID ? w[l] : 0.0f;
+    any_miss |= mw[l] > 0;
+  }
+  if (any_miss) {
+    if constexpr (kSky) {
+      res.wall_mask = c.miss->skydome->shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r,
+                                               acc_g, acc_b, kFiltered ? c.sky_lod : 0.0f);
+    } else {
+      for (int l = 0; l < 16; ++l) miss[l] += mw[l];
+    }
+  }
+  // Hits, one mesh at a time (usually one per packet).
+  unsigned todo = 0;
+  for (int l = 0; l < used; ++l) todo |= static_cast<unsigned>(gid[l] != RTC_INVALID_GEOMETRY_ID) << l;
+  if (!todo) return res;
+  alignas(64) float log2_fp[16];
+  if constexpr (kFiltered) {
+    // Footprint (m) = spread x t / sqrt(|cos incidence|), cos from the geometric normal.
+    for (int l = 0; l < 16; ++l) {
+      const float nx = rh.hit.Ng_x[l], ny = rh.hit.Ng_y[l], nz = rh.hit.Ng_z[l];
+      const float dn = nx * rh.ray.dir_x[l] + ny * rh.ray.dir_y[l] + nz * rh.ray.dir_z[l];
+      const float n2 = nx * nx + ny * ny + nz * nz;
+      const float cos2 = std::fmax(dn * dn / std::fmax(n2, 1e-30f), 1e-4f);  // |d| = 1
+      const float t = std::fmax(rh.ray.tfar[l], 1e-6f);
+      log2_fp[l] = fast_log2(kFootprintScale * c.spread_rad * t) - 0.25f * fast_log2(cos2);
+    }
+  }
+  // Per-lane colours (effects) or weighted sums (no effects).
+  alignas(64) float cr[16] = {}, cg[16] = {}, cb[16] = {};
+  float* out_r = kPerLane ? cr : acc_r;
+  float* out_g = kPerLane ? cg : acc_g;
+  float* out_b = kPerLane ? cb : acc_b;
+  alignas(64) float gw[16];
+  while (todo) {
+    const unsigned g = gid[__builtin_ctz(todo)];
+    unsigned mask = 0;
+    for (int l = 0; l < 16; ++l) mask |= static_cast<unsigned>(((todo >> l) & 1u) && gid[l] == g) << l;
+    todo &= ~mask;
+    for (int l = 0; l < 16; ++l) gw[l] = (mask >> l) & 1u ? (kPerLane ? 1.0f : w[l]) : 0.0f;
+    TextureWrap wrap;
+    if (scene.packet_texture(g, wrap)) {
+      if constexpr (kFiltered)
+        scene.accumulate16_filtered(g, rh.hit.primID, rh.hit.u, rh.hit.v, log2_fp, gw, out_r, out_g, out_b);
+      else
+        scene.accumulate16(g, rh.hit.primID, rh.hit.u, rh.hit.v, gw, out_r, out_g, out_b);
+    } else {
+      for (int l = 0; l < 16; ++l)
+        if ((mask >> l) & 1u) {
+          const Rgb col = scene.shade(g, rh.hit.primID[l], rh.hit.u[l], rh.hit.v[l]);
+          out_r[l] += gw[l] * col.r, out_g[l] += gw[l] * col.g, out_b[l] += gw[l] * col.b;
         }
-      for (int l = n; l < 16; ++l) p.set_dir(l, 0, 0, -1);
-      p.reset(n);
-      rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
-      for (int l = 0; l < n; ++l) {
-        const Rgb c = shade_lane(scene, p, l, background_or_sky);
-        img.at(px[l], py[l], 0) = c.r;
-        img.at(px[l], py[l], 1) = c.g;
-        img.at(px[l], py[l], 2) = c.b;
+    }
+  }
+  if constexpr (kPerLane) {
+    alignas(64) float light[16];
+    for (int l = 0; l < 16; ++l) light[l] = 1.0f;
+    if constexpr (kSun) {
+      // Lambert: two-sided, the normal turned towards the viewer.
+      alignas(64) RTCRay16 shadow;
+      alignas(64) int valid[16];
+      bool any_lit = false;
+      for (int l = 0; l < 16; ++l) {
+        const bool hit = l < used && gid[l] != RTC_INVALID_GEOMETRY_ID;
+        float nx = rh.hit.Ng_x[l], ny = rh.hit.Ng_y[l], nz = rh.hit.Ng_z[l];
+        const float inv = 1.0f / std::sqrt(std::fmax(nx * nx + ny * ny + nz * nz, 1e-30f));
+        nx *= inv, ny *= inv, nz *= inv;
+        if (nx * rh.ray.dir_x[l] + ny * rh.ray.dir_y[l] + nz * rh.ray.dir_z[l] > 0) nx = -nx, ny = -ny, nz = -nz;
+        const float lambert = std::fmax(0.0f, nx * c.sun[0] + ny * c.sun[1] + nz * c.sun[2]);
+        light[l] = c.ambient + (1 - c.ambient) * lambert;
+        const bool lit = hit && lambert > 0;
+        valid[l] = lit && c.effects->sun->shadows ? -1 : 0;
+        any_lit |= valid[l] != 0;
+        // Shadow ray from just above the surface towards the sun.
+        const float t = rh.ray.tfar[l];
+        const float eps = 1e-4f * std::fmax(1.0f, t);
+        shadow.org_x[l] = rh.ray.org_x[l] + t * rh.ray.dir_x[l] + eps * nx;
+        shadow.org_y[l] = rh.ray.org_y[l] + t * rh.ray.dir_y[l] + eps * ny;
+        shadow.org_z[l] = rh.ray.org_z[l] + t * rh.ray.dir_z[l] + eps * nz;
+        shadow.dir_x[l] = c.sun[0], shadow.dir_y[l] = c.sun[1], shadow.dir_z[l] = c.sun[2];
+        shadow.tnear[l] = 0.0f;
+        shadow.tfar[l] = std::numeric_limits<float>::infinity();
+        shadow.time[l] = 0.0f;
+        shadow.mask[l] = 0xFFFFFFFFu;
+        shadow.id[l] = static_cast<unsigned>(l);
+        shadow.flags[l] = 0;
+      }
+      if (any_lit) {
+        rtcOccluded16(valid, scene.embree(), ctx, &shadow);
+        for (int l = 0; l < 16; ++l)
+          if (valid[l] && shadow.tfar[l] < 0) light[l] = c.ambient;  // occluded: tfar set to -inf
       }
     }
-  });
-  return img;
+    for (int l = 0; l < 16; ++l) {
+      if (l >= used || gid[l] == RTC_INVALID_GEOMETRY_ID) continue;
+      float r = cr[l] * light[l], g = cg[l] * light[l], b = cb[l] * light[l];
+      if constexpr (kHaze) {
+        const float tr = std::exp(-rh.ray.tfar[l] * c.haze_inv_m);
+        r = r * tr + c.haze_colour.r * (1 - tr);
+        g = g * tr + c.haze_colour.g * (1 - tr);
+        b = b * tr + c.haze_colour.b * (1 - tr);
+      }
+      acc_r[l] += w[l] * r, acc_g[l] += w[l] * g, acc_b[l] += w[l] * b;
+    }
+  }
+  return res;
 }
 
-}  // namespace
-
-Image Renderer::render(const PinholeCamera& camera, const Pose& pose) const {
-  camera.validate();
-  return render_camera(scene_, camera, camera.width, camera.height, pose, background_, skydome_);
+ShadeContext make_context(const Scene& scene, const Miss& miss, const Effects& fx) {
+  ShadeContext c{};
+  c.scene = &scene;
+  c.miss = &miss;
+  c.effects = &fx;
+  if (fx.sun) {
+    const Eigen::Vector3d s = fx.sun->direction.normalized();
+    for (int k = 0; k < 3; ++k) c.sun[k] = static_cast<float>(s[k]);
+    c.ambient = static_cast<float>(fx.sun->ambient);
+  }
+  if (fx.haze) {
+    c.haze_inv_m = static_cast<float>(1.0 / fx.haze->distance_m);
+    c.haze_colour = fx.haze->colour;
+  }
+  return c;
 }
 
-Image Renderer::render(const PanoramicCamera& camera, const Pose& pose) const {
-  camera.validate();
-  return render_camera(scene_, camera, camera.width, camera.height(), pose, background_, skydome_);
+// Calls f.template run<kSky, kFiltered, kSun, kHaze>() for the
+// resolved effect set: the one place where the runtime set becomes a kernel.
+template <class F>
+void dispatch_kernel(bool sky, bool filtered, bool sun, bool haze, F&& f) {
+  const int key = (sky ? 1 : 0) | (filtered ? 2 : 0) | (sun ? 4 : 0) | (haze ? 8 : 0);
+  switch (key) {
+#define BEEVIEW_KERNEL(k) \
+  case k: return f.template run<((k)&1) != 0, ((k)&2) != 0, ((k)&4) != 0, ((k)&8) != 0>();
+    BEEVIEW_KERNEL(0) BEEVIEW_KERNEL(1) BEEVIEW_KERNEL(2) BEEVIEW_KERNEL(3)
+    BEEVIEW_KERNEL(4) BEEVIEW_KERNEL(5) BEEVIEW_KERNEL(6) BEEVIEW_KERNEL(7)
+    BEEVIEW_KERNEL(8) BEEVIEW_KERNEL(9) BEEVIEW_KERNEL(10) BEEVIEW_KERNEL(11)
+    BEEVIEW_KERNEL(12) BEEVIEW_KERNEL(13) BEEVIEW_KERNEL(14) BEEVIEW_KERNEL(15)
+#undef BEEVIEW_KERNEL
+  }
 }
 
-std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const {
-  std::vector<Rgb> out(eye.size());
-  const Eigen::Matrix3d r = pose.rotation();
-  const bool own_origins = eye.has_ommatidium_origins();
-  for (int e = 0; e < 2; ++e) {
-    const auto& omm = eye.ommatidia(e);
-    if (omm.empty()) continue;
-    const std::size_t base = e == 0 ? 0 : eye.ommatidia(0).size();
-    const Eigen::Vector3d eye_world = pose.position() + r * eye.offset_m(e);
-    const Eigen::Vector3d o = eye_world - scene_.origin();
+// Per-lane sums of one ommatidium (or pixel) and the colour they make.
+struct Sums {
+  alignas(64) float r[16] = {}, g[16] = {}, b[16] = {}, miss[16] = {};
+  void clear() {
+    for (int l = 0; l < 16; ++l) r[l] = g[l] = b[l] = miss[l] = 0;
+  }
+  Rgb colour(const Rgb& background) const {
+    double cr = 0, cg = 0, cb = 0, m = 0;
+    for (int l = 0; l < 16; ++l) cr += r[l], cg += g[l], cb += b[l], m += miss[l];
+    return {static_cast<float>(cr + m * background.r), static_cast<float>(cg + m * background.g),
+            static_cast<float>(cb + m * background.b)};
+  }
+};
+
+// What an ommatidium's probe rays saw, for adaptive refinement.
+struct Probe {
+  unsigned geom = RTC_INVALID_GEOMETRY_ID;
+  bool multi = false, hit = false, miss = false, wall = false, sky = false;
+  float tmin = std::numeric_limits<float>::infinity(), tmax = 0;
+  void add(const RTCRayHit16& rh, int used, unsigned wall_mask) {
+    for (int l = 0; l < used; ++l) {
+      const unsigned g = rh.hit.geomID[l];
+      if (g == RTC_INVALID_GEOMETRY_ID) {
+        miss = true;
+        ((wall_mask >> l) & 1u ? wall : sky) = true;
+        continue;
+      }
+      if (hit && g != geom) multi = true;
+      hit = true;
+      geom = g;
+      tmin = std::fmin(tmin, rh.ray.tfar[l]);
+      tmax = std::fmax(tmax, rh.ray.tfar[l]);
+    }
+  }
+  bool agree(float depth_ratio, bool sky_known) const {
+    if (multi || (hit && miss)) return false;
+    if (sky_known && wall && sky) return false;
+    return !hit || tmax <= depth_ratio * tmin;
+  }
+};
+
+// Rotation of an ommatidium's pattern: angle 2π frac((i + 1) φ), φ the golden ratio.
+inline void rotate_frame(OmmatidiumFrame& f, std::size_t index) {
+  const double turns = std::fmod(static_cast<double>(index + 1) * 0.6180339887498949, 1.0);
+  const double a = 2 * 3.14159265358979323846 * turns;
+  const float c = static_cast<float>(std::cos(a)), s = static_cast<float>(std::sin(a));
+  for (int k = 0; k < 3; ++k) {
+    const float ea = f.ea[k], ee = f.ee[k];
+    f.ea[k] = c * ea + s * ee;
+    f.ee[k] = -s * ea + c * ee;
+  }
+}
+
+// Everything one bee-view render needs; run<...>() is the specialised kernel.
+struct EyeJob {
+  const Scene& scene;
+  const Renderer& renderer;
+  const Skydome* skydome;  // null when not declared
+  const CompoundEye& eye;
+  const Sampler& sampler;
+  const Renderer::Integration& integration;
+  const Pose& pose;
+  std::vector<Rgb>& out;
+  Renderer::EyeStats& stats;
+  Renderer::Rays* record;  // non-null: record the traced rays (sequential)
+
+  template <bool kSky, bool kFiltered, bool kSun, bool kHaze>
+  void run() const {
+    const Eigen::Matrix3d r = pose.rotation();
+    const bool own_origins = eye.has_ommatidium_origins();
+    const Sampler* refine = integration.refine ? &*integration.refine : nullptr;
+    const float depth_ratio = static_cast<float>(integration.depth_ratio);
+    std::atomic<std::size_t> rays{0}, shadow_rays{0}, refined{0};
+    const Rgb background = renderer.background();
+    for (int e = 0; e < 2; ++e) {
+      const auto& omm = eye.ommatidia(e);
+      if (omm.empty()) continue;
+      const std::size_t base = e == 0 ? 0 : eye.ommatidia(0).size();
+      const Eigen::Vector3d eye_world = pose.position() + r * eye.offset_m(e);
+      const Eigen::Vector3d o = eye_world - scene.origin();
+      const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
+      const Miss eye_sky(background, skydome, eye_world);
+      // Tables for the eye's first acceptance angle; ommatidia with another
+      // angle fill their own (per-task scratch tables, no allocation per ommatidium).
+      const double acceptance = omm[0].acceptance_deg;
+      const OffsetTable table(sampler, acceptance, e == 0);
+      const SamplePattern pattern(sampler, e == 0);
+      std::optional<OffsetTable> refine_table;
+      std::optional<SamplePattern> refine_pattern;
+      if (refine) refine_table.emplace(*refine, acceptance, e == 0), refine_pattern.emplace(*refine, e == 0);
+      bool varying = false;
+      for (const auto& om : omm) varying = varying || om.acceptance_deg != acceptance;
+      auto body = [&](std::size_t begin, std::size_t end) {
+        set_ftz_daz();
+        RTCIntersectContext ctx = coherent_context();
+        Packet p;
+        p.set_origin(ox, oy, oz);
+        OffsetTable scratch, refine_scratch;
+        if (varying) {
+          scratch = pattern.make_table();
+          if (refine) refine_scratch = refine_pattern->make_table();
+        }
+        std::size_t local_rays = 0, local_shadow = 0, local_refined = 0;
+        Sums acc;
+        for (std::size_t i = begin; i < end; ++i) {
+          const OffsetTable* t = &table;
+          const OffsetTable* rt = refine ? &*refine_table : nullptr;
+          const double acc_deg = omm[i].acceptance_deg;
+          if (acc_deg != acceptance) {
+            pattern.fill(scratch, acc_deg);
+            t = &scratch;
+            if (refine) {
+              refine_pattern->fill(refine_scratch, acc_deg);
+              rt = &refine_scratch;
+            }
+          }
+          // .eye eyes: every ommatidium's rays start at its own focal point.
+          std::optional<Miss> own_sky;
+          if (own_origins) {
+            const Eigen::Vector3d oi = local_origin(eye, e, i, pose, scene.origin());
+            p.set_origin(static_cast<float>(oi.x()), static_cast<float>(oi.y()), static_cast<float>(oi.z()));
+            if (kSky) own_sky.emplace(background, skydome, Eigen::Vector3d(oi + scene.origin()));
+          }
+          const Miss& sky = own_sky ? *own_sky : eye_sky;
+          ShadeContext c = make_context(scene, sky, renderer.effects());
+          OmmatidiumFrame f = world_frame(omm[i], r);
+          if (integration.rotate) rotate_frame(f, base + i);
+          const double acc_rad = acc_deg * kDegToRad;
+          auto integrate = [&](const OffsetTable& tab, int n, double cell_width, Probe* probe) {
+            c.spread_rad = static_cast<float>(acc_rad * cell_width);
+            if constexpr (kSky && kFiltered)
+              c.sky_lod = fast_log2(std::fmax(kFootprintScale * c.spread_rad * skydome->panorama().width() /
+                                                  6.28318530717958647692f, 1e-30f));
+            for (int k0 = 0; k0 < n; k0 += 16) {
+              // Sample directions: cos(rho) axis + sin(rho) (x e_az + y e_el), 16 at a time.
+              const float* cc = &tab.c[k0];
+              const float* sx = &tab.sx[k0];
+              const float* sy = &tab.sy[k0];
+              for (int l = 0; l < 16; ++l) {
+                p.rh.ray.dir_x[l] = cc[l] * f.d[0] + sx[l] * f.ea[0] + sy[l] * f.ee[0];
+                p.rh.ray.dir_y[l] = cc[l] * f.d[1] + sx[l] * f.ea[1] + sy[l] * f.ee[1];
+                p.rh.ray.dir_z[l] = cc[l] * f.d[2] + sx[l] * f.ea[2] + sy[l] * f.ee[2];
+              }
+              const int used = std::min(16, n - k0);
+              p.reset(used);
+              if (record)
+                for (int l = 0; l < used; ++l) {
+                  record->ox.push_back(p.rh.ray.org_x[l]), record->oy.push_back(p.rh.ray.org_y[l]);
+                  record->oz.push_back(p.rh.ray.org_z[l]), record->dx.push_back(p.rh.ray.dir_x[l]);
+                  record->dy.push_back(p.rh.ray.dir_y[l]), record->dz.push_back(p.rh.ray.dir_z[l]);
+                }
+              rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
+              local_rays += static_cast<std::size_t>(used);
+              if constexpr (kSun)
+                for (int l = 0; l < used; ++l) local_shadow += p.rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+              const PacketResult res = shade_packet<kSky, kFiltered, kSun, kHaze>(c, p.rh, &tab.w[k0], used, acc.r,
+                                                                                 acc.g, acc.b, acc.miss, &ctx);
+              if (probe) probe->add(p.rh, used, res.wall_mask);
+            }
+          };
+          acc.clear();
+          Probe probe;
+          integrate(*t, sampler.sample_count(), sampler.cell_width(), refine ? &probe : nullptr);
+          if (refine && !probe.agree(depth_ratio, kSky)) {
+            acc.clear();
+            integrate(*rt, refine->sample_count(), refine->cell_width(), nullptr);
+            ++local_refined;
+          }
+          out[base + i] = acc.colour(kSky ? Rgb{0, 0, 0} : background);
+        }
+        rays += local_rays, shadow_rays += local_shadow, refined += local_refined;
+      };
+      if (record) {
+        body(0, omm.size());
+      } else {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, omm.size(), 8),
+                          [&](const tbb::blocked_range<std::size_t>& range) { body(range.begin(), range.end()); });
+      }
+    }
+    stats.rays = rays.load(), stats.shadow_rays = shadow_rays.load(), stats.refined = refined.load();
+  }
+};
+
+// Cameras: one ray per pixel, 4 x 4 pixel tiles as 16-wide packets, shaded
+// by the same specialised packet kernel as the bee view (texture lookups
+// bilinear: a camera pixel has no acceptance cone).
+struct CameraJob {
+  const Scene& scene;
+  const Renderer& renderer;
+  const Skydome* skydome;
+  const Pose& pose;
+  int width, height;
+  std::function<Eigen::Vector3d(int, int)> direction;
+  Image& img;
+
+  template <bool kSky, bool kFiltered, bool kSun, bool kHaze>
+  void run() const {
+    const Miss background_or_sky(renderer.background(), skydome, pose.position());
+    const Eigen::Vector3d o = pose.position() - scene.origin();
     const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
-    const Miss eye_sky(background_, skydome_, eye_world);
-    // One table for the eye's first acceptance angle; ommatidia with another
-    // angle fill their own (per-task scratch table, no allocation per ommatidium).
-    const double acceptance = omm[0].acceptance_deg;
-    const OffsetTable table(sampler, acceptance, e == 0);
-    bool varying = false;
-    for (const auto& om : omm) varying = varying || om.acceptance_deg != acceptance;
-    const SamplePattern pattern(sampler, e == 0);
-    const int n = sampler.sample_count();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, omm.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
+    const Eigen::Matrix3d r = pose.rotation();
+    const int tiles_x = (width + 3) / 4, tiles_y = (height + 3) / 4;
+    const ShadeContext c = make_context(scene, background_or_sky, renderer.effects());
+    const Rgb miss_colour = kSky ? Rgb{0, 0, 0} : renderer.background();
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
       set_ftz_daz();
       RTCIntersectContext ctx = coherent_context();
       Packet p;
       p.set_origin(ox, oy, oz);
-      OffsetTable scratch;
-      if (varying) scratch = pattern.make_table();
-      for (std::size_t i = range.begin(); i < range.end(); ++i) {
-        const OffsetTable* t = &table;
-        if (omm[i].acceptance_deg != acceptance) {
-          pattern.fill(scratch, omm[i].acceptance_deg);
-          t = &scratch;
-        }
-        // .eye eyes: every ommatidium's rays start at its own focal point.
-        std::optional<Miss> own_sky;
-        if (own_origins) {
-          const Eigen::Vector3d oi = local_origin(eye, e, i, pose, scene_.origin());
-          p.set_origin(static_cast<float>(oi.x()), static_cast<float>(oi.y()), static_cast<float>(oi.z()));
-          if (skydome_) own_sky.emplace(background_, skydome_, Eigen::Vector3d(oi + scene_.origin()));
-        }
-        const Miss& sky = own_sky ? *own_sky : eye_sky;
-        const OmmatidiumFrame f = world_frame(omm[i], r);
-        EyeAccumulator acc;
-        for (int k0 = 0; k0 < n; k0 += 16) {
-          // Sample directions: cos(rho) axis + sin(rho) (x e_az + y e_el), 16 at a time.
-          const float* c = &t->c[k0];
-          const float* sx = &t->sx[k0];
-          const float* sy = &t->sy[k0];
-          for (int l = 0; l < 16; ++l) {
-            p.rh.ray.dir_x[l] = c[l] * f.d[0] + sx[l] * f.ea[0] + sy[l] * f.ee[0];
-            p.rh.ray.dir_y[l] = c[l] * f.d[1] + sx[l] * f.ea[1] + sy[l] * f.ee[1];
-            p.rh.ray.dir_z[l] = c[l] * f.d[2] + sx[l] * f.ea[2] + sy[l] * f.ee[2];
+      int px[16], py[16];
+      alignas(64) float ones[16];
+      for (int l = 0; l < 16; ++l) ones[l] = 1.0f;
+      for (int t = range.begin(); t < range.end(); ++t) {
+        const int tx = (t % tiles_x) * 4, ty = (t / tiles_x) * 4;
+        int n = 0;
+        for (int y = ty; y < std::min(ty + 4, height); ++y)
+          for (int x = tx; x < std::min(tx + 4, width); ++x) {
+            const Eigen::Vector3d d = r * direction(x, y);
+            p.set_dir(n, static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()));
+            px[n] = x;
+            py[n] = y;
+            ++n;
           }
-          p.reset(std::min(16, n - k0));
-          rtcIntersect16(p.valid, scene_.embree(), &ctx, &p.rh);
-          acc.add(scene_, p, &t->w[k0], sky);
+        for (int l = n; l < 16; ++l) p.set_dir(l, 0, 0, -1);
+        p.reset(n);
+        rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
+        alignas(64) float w[16];
+        for (int l = 0; l < 16; ++l) w[l] = l < n ? ones[l] : 0.0f;
+        Sums s;
+        shade_packet<kSky, false, kSun, kHaze>(c, p.rh, w, n, s.r, s.g, s.b, s.miss, &ctx);
+        for (int l = 0; l < n; ++l) {
+          img.at(px[l], py[l], 0) = s.r[l] + s.miss[l] * miss_colour.r;
+          img.at(px[l], py[l], 1) = s.g[l] + s.miss[l] * miss_colour.g;
+          img.at(px[l], py[l], 2) = s.b[l] + s.miss[l] * miss_colour.b;
         }
-        out[base + i] = acc.colour(skydome_ ? Rgb{0, 0, 0} : background_);
       }
     });
   }
+};
+
+}  // namespace
+
+void Renderer::set_effects(const Effects& effects) {
+  validate(effects);
+  effects_ = effects;
+}
+
+void Renderer::set_integration(Integration integration) {
+  if (!(integration.depth_ratio > 1) || !std::isfinite(integration.depth_ratio))
+    throw InputError("", 0, "integration.depth_ratio", "must be a finite number > 1");
+  integration_ = std::move(integration);
+}
+
+Image Renderer::render(const PinholeCamera& camera, const Pose& pose) const {
+  camera.validate();
+  Image img(camera.width, camera.height);
+  const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
+  const CameraJob job{scene_, *this, sky, pose, camera.width, camera.height,
+                      [&](int x, int y) { return camera.direction(x, y); }, img};
+  dispatch_kernel(sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value(), job);
+  return img;
+}
+
+Image Renderer::render(const PanoramicCamera& camera, const Pose& pose) const {
+  camera.validate();
+  Image img(camera.width, camera.height());
+  const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
+  const CameraJob job{scene_, *this, sky, pose, camera.width, camera.height(),
+                      [&](int x, int y) { return camera.direction(x, y); }, img};
+  dispatch_kernel(sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value(), job);
+  return img;
+}
+
+std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose,
+                                  EyeStats* stats) const {
+  std::vector<Rgb> out(eye.size());
+  EyeStats local;
+  const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
+  const EyeJob job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, nullptr};
+  dispatch_kernel(sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
+                  effects_.haze.has_value(), job);
+  if (stats) *stats = local;
   return out;
 }
 
 Renderer::Rays Renderer::bee_rays(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const {
+  // The rays exactly as render() traces them (probes and refinements included),
+  // recorded by running the same kernel once, sequentially.
   Rays rays;
-  const std::size_t n = eye.size() * static_cast<std::size_t>(sampler.sample_count());
-  for (auto* v : {&rays.ox, &rays.oy, &rays.oz, &rays.dx, &rays.dy, &rays.dz}) v->reserve(n);
-  const Eigen::Matrix3d r = pose.rotation();
-  for (int e = 0; e < 2; ++e) {
-    const auto& omm = eye.ommatidia(e);
-    if (omm.empty()) continue;
-    // Tables exactly as render() uses them.
-    const OffsetTable shared(sampler, omm[0].acceptance_deg, e == 0);
-    const SamplePattern pattern(sampler, e == 0);
-    OffsetTable scratch = pattern.make_table();
-    for (std::size_t i = 0; i < omm.size(); ++i) {
-      const OffsetTable* t = &shared;
-      if (omm[i].acceptance_deg != omm[0].acceptance_deg) {
-        pattern.fill(scratch, omm[i].acceptance_deg);
-        t = &scratch;
-      }
-      const Eigen::Vector3d o = local_origin(eye, e, i, pose, scene_.origin());
-      const OmmatidiumFrame f = world_frame(omm[i], r);
-      for (int k = 0; k < sampler.sample_count(); ++k) {
-        rays.ox.push_back(static_cast<float>(o.x()));
-        rays.oy.push_back(static_cast<float>(o.y()));
-        rays.oz.push_back(static_cast<float>(o.z()));
-        rays.dx.push_back(t->c[k] * f.d[0] + t->sx[k] * f.ea[0] + t->sy[k] * f.ee[0]);
-        rays.dy.push_back(t->c[k] * f.d[1] + t->sx[k] * f.ea[1] + t->sy[k] * f.ee[1]);
-        rays.dz.push_back(t->c[k] * f.d[2] + t->sx[k] * f.ea[2] + t->sy[k] * f.ee[2]);
-      }
-    }
-  }
+  std::vector<Rgb> out(eye.size());
+  EyeStats local;
+  const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
+  const EyeJob job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, &rays};
+  dispatch_kernel(sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
+                  effects_.haze.has_value(), job);
   return rays;
 }
 

@@ -1,5 +1,6 @@
 #include "beeview/render/scene.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -132,7 +133,27 @@ Scene SceneBuilder::build(TextureFilter filter) && {
         o[0] = a[0], o[1] = a[1], o[2] = b[0] - a[0], o[3] = b[1] - a[1], o[4] = c[0] - a[0], o[5] = c[1] - a[1];
       }
     }
-    shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv)});
+    // log2 of texels (level 0) per metre of each triangle, for Filtered lookups:
+    // sqrt(uv area x texture size / world area), isotropic.
+    std::vector<float> log2_density;
+    const int tex_index = materials_[m.material].texture;
+    if (full_uv && tex_index >= 0) {
+      const double texels = static_cast<double>(textures_[tex_index].width()) * textures_[tex_index].height();
+      log2_density.resize(nt);
+      for (std::size_t t = 0; t < nt; ++t) {
+        const std::uint32_t* v = &impl->triangles.back()[3 * t];
+        const Eigen::Vector3d p0(m.positions[3 * v[0]], m.positions[3 * v[0] + 1], m.positions[3 * v[0] + 2]);
+        const Eigen::Vector3d p1(m.positions[3 * v[1]], m.positions[3 * v[1] + 1], m.positions[3 * v[1] + 2]);
+        const Eigen::Vector3d p2(m.positions[3 * v[2]], m.positions[3 * v[2] + 1], m.positions[3 * v[2] + 2]);
+        const double world = (p1 - p0).cross(p2 - p0).norm();
+        const float* o = &triangle_uv[6 * t];
+        const double uv = std::fabs(static_cast<double>(o[2]) * o[5] - static_cast<double>(o[3]) * o[4]);
+        // Degenerate triangles read level 0.
+        log2_density[t] = (world > 0 && uv > 0) ? static_cast<float>(0.5 * std::log2(uv * texels / world)) : -100.0f;
+      }
+    }
+    shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv),
+                       std::move(log2_density)});
     std::vector<double>().swap(m.positions);
   }
   rtcCommitScene(impl->scene);
@@ -146,7 +167,27 @@ Scene::Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<M
       meshes_(std::move(meshes)),
       materials_(std::move(materials)),
       textures_(std::move(textures)),
-      filter_(filter) {}
+      filter_(filter) {
+  set_filter(filter);
+}
+
+void Scene::set_filter(TextureFilter filter) {
+  filter_ = filter;
+  if (filter == TextureFilter::Filtered)
+    for (auto& t : textures_) t.build_mipmaps();
+}
+
+void Scene::accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
+                                  const float* log2_footprint_m, const float* w, float* acc_r, float* acc_g,
+                                  float* acc_b) const {
+  TextureWrap wrap;
+  const Texture* tex = packet_texture(geom_id, wrap);
+  const Mesh& m = meshes_[geom_id];
+  alignas(64) float su[16], sv[16], lod[16];
+  interpolate_uv16(geom_id, prim_id, bu, bv, w, su, sv);
+  for (int l = 0; l < 16; ++l) lod[l] = w[l] > 0 ? log2_footprint_m[l] + m.log2_density[prim_id[l]] : 0.0f;
+  tex->accumulate16_lod(su, sv, lod, w, wrap, acc_r, acc_g, acc_b);
+}
 Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 Scene::~Scene() = default;
@@ -169,7 +210,7 @@ void Scene::accumulate16(unsigned geom_id, const unsigned* prim_id, const float*
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512)
     return shade_packet16_avx512(meshes_[geom_id].triangle_uv.data(), prim_id, bu, bv, w, tex->tiles(), tex->width(),
-                                 tex->height(), tex->tiles_x(), filter_ == TextureFilter::Bilinear,
+                                 tex->height(), tex->tiles_x(), filter_ != TextureFilter::Nearest,
                                  wrap == TextureWrap::Repeat, acc_r, acc_g, acc_b);
 #endif
   alignas(64) float su[16], sv[16];

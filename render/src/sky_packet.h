@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 namespace beeview::render::detail {
 
@@ -17,6 +18,12 @@ struct SkyPacketParams {
   float v_min, v_max;  // v kept half a texel inside the panorama
   float heading0_turns;  // heading of column 0 / 360
   float horizon[3], zenith[3], ground[3];
+};
+
+// One mip level of the panorama for the vector kernels.
+struct SkyLevel {
+  const std::uint32_t* tiles;
+  int width, height, tiles_x;
 };
 
 // atan2 to ~1e-5 rad without a libm call and without branches.

@@ -15,12 +15,9 @@
 namespace beeview::render {
 
 #if defined(__x86_64__)
-void sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
-                        const float* dz, const float* w, const std::uint32_t* tiles, int width, int height,
-                        int tiles_x, float* w_sky, float* acc_r, float* acc_g, float* acc_b);
-void sky_shade16_avx2(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
-                      const float* dz, const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
-                      float* w_sky, float* acc_r, float* acc_g, float* acc_b);
+unsigned sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
+                            const float* dz, const float* w, const detail::SkyLevel& l0, const detail::SkyLevel& l1,
+                            float f, float* w_sky, float* acc_r, float* acc_g, float* acc_b);
 #endif
 
 namespace {
@@ -59,6 +56,7 @@ Skydome::Skydome(Texture panorama, const Eigen::Vector3d& centre, double radius,
   if (!std::isfinite(heading0)) throw InputError("", 0, "skydome.heading_deg", "must be finite");
   if (panorama_.width() < 2 || panorama_.height() < 2)
     throw InputError("", 0, "skydome.panorama", "must be at least 2 x 2 pixels");
+  panorama_.build_mipmaps();  // for filtered lookups (+1/3 of the panorama's memory)
   if (!up.allFinite() || !north.allFinite() || !(up.norm() > 0))
     throw InputError("", 0, "skydome", "up and north must be finite, non-zero vectors");
   const Eigen::Vector3d u = up.normalized();
@@ -117,31 +115,6 @@ Rgb Skydome::colour_from(const float o[3], float dx, float dy, float dz) const {
   return panorama_.sample(u, v, TextureFilter::Bilinear, TextureWrap::Repeat);
 }
 
-void Skydome::prepare16(const float o[3], const float* dx, const float* dy, const float* dz, const float* w, float* u,
-                        float* v, float* w_wall, double& r, double& g, double& b) const {
-  const float ou = dot3(up_, o[0], o[1], o[2]), on = dot3(north_, o[0], o[1], o[2]), oe = dot3(east_, o[0], o[1], o[2]);
-  const float c = on * on + oe * oe - static_cast<float>(radius_ * radius_);
-  const float H = static_cast<float>(panorama_.height());
-  const float top = static_cast<float>(top_), bottom = static_cast<float>(bottom_);
-  for (int l = 0; l < 16; ++l) {
-    u[l] = v[l] = w_wall[l] = 0.0f;
-    if (!(w[l] > 0)) continue;
-    const float du = dot3(up_, dx[l], dy[l], dz[l]), dn = dot3(north_, dx[l], dy[l], dz[l]),
-                de = dot3(east_, dx[l], dy[l], dz[l]);
-    const float a = dn * dn + de * de, bb = on * dn + oe * de, disc = bb * bb - a * c;
-    const float t = (a > 1e-12f * (a + du * du) && disc >= 0) ? (-bb + std::sqrt(disc)) / a : -1.0f;
-    const float h = ou + t * du;
-    if (t > 0 && h <= top && h >= bottom) {  // the wall: shaded by the packet kernel
-      u[l] = (fast_atan2(oe + t * de, on + t * dn) * (360.0f / kTwoPi) - static_cast<float>(heading0_)) * (1.0f / 360.0f);
-      v[l] = std::fmin(std::fmax((h - bottom) / (top - bottom), 0.5f / H), 1.0f - 0.5f / H);
-      w_wall[l] = w[l];
-      continue;
-    }
-    const Rgb col = (t > 0 ? (h > top && du > 0) : du > 0) ? sky(du, dn, de) : sky_.ground;
-    r += w[l] * col.r, g += w[l] * col.g, b += w[l] * col.b;
-  }
-}
-
 static_assert(sizeof(detail::SkyPacketParams) <= sizeof(Skydome::PacketParams), "PacketParams too small");
 
 Skydome::PacketParams Skydome::packet_params(const float o[3]) const {
@@ -168,36 +141,46 @@ Skydome::PacketParams Skydome::packet_params(const float o[3]) const {
   return out;
 }
 
-void Skydome::shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
-                      float* acc_r, float* acc_g, float* acc_b) const {
+unsigned Skydome::shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz,
+                          const float* w, float* acc_r, float* acc_g, float* acc_b, float lod) const {
   detail::SkyPacketParams p;
   std::memcpy(&p, params.data, sizeof p);
   const bool image = sky_image_.has_value();
   alignas(64) float w_sky[16];
-  const std::uint32_t* tiles = panorama_.tiles();
-  const int W = panorama_.width(), H = panorama_.height(), tx = panorama_.tiles_x();
+  unsigned wall = 0;
+  // The two mip levels of a filtered lookup (lod <= 0: level 0 alone).
+  const int top = panorama_.levels() - 1;
+  const int k0 = lod > 0 ? std::min(static_cast<int>(lod), top) : 0;
+  const float f = (lod > 0 && k0 < top) ? lod - static_cast<float>(k0) : 0.0f;
+  auto level = [&](int k) {
+    const Texture& t = panorama_.level(k);
+    return detail::SkyLevel{t.tiles(), t.width(), t.height(), t.tiles_x()};
+  };
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (avx512)
-    sky_shade16_avx512(p, image, dx, dy, dz, w, tiles, W, H, tx, w_sky, acc_r, acc_g, acc_b);
-  else if (avx2)
-    sky_shade16_avx2(p, image, dx, dy, dz, w, tiles, W, H, tx, w_sky, acc_r, acc_g, acc_b);
-  else
+  if (avx512) {
+    wall = sky_shade16_avx512(p, image, dx, dy, dz, w, level(k0), level(std::min(k0 + 1, top)), f, w_sky, acc_r,
+                              acc_g, acc_b);
+  } else
 #endif
   {
-    alignas(64) float u[16], v[16], ww[16];
+    alignas(64) float u[16], v[16], ww[16], lods[16];
     detail::sky_packet16(p, image, dx, dy, dz, w, u, v, ww, w_sky, acc_r, acc_g, acc_b);
-    panorama_.accumulate16(u, v, ww, TextureFilter::Bilinear, TextureWrap::Repeat, acc_r, acc_g, acc_b);
-  }
-  if (!image) return;
-  for (int l = 0; l < 16; ++l)
-    if (w_sky[l] > 0) {
-      const float du = dot3(up_, dx[l], dy[l], dz[l]), dn = dot3(north_, dx[l], dy[l], dz[l]),
-                  de = dot3(east_, dx[l], dy[l], dz[l]);
-      const Rgb col = sky(du, dn, de);
-      acc_r[l] += w_sky[l] * col.r, acc_g[l] += w_sky[l] * col.g, acc_b[l] += w_sky[l] * col.b;
+    for (int l = 0; l < 16; ++l) {
+      wall |= static_cast<unsigned>(ww[l] > 0) << l;
+      lods[l] = lod;
     }
+    if (wall) panorama_.accumulate16_lod(u, v, lods, ww, TextureWrap::Repeat, acc_r, acc_g, acc_b);
+  }
+  if (image)
+    for (int l = 0; l < 16; ++l)
+      if (w_sky[l] > 0) {
+        const float du = dot3(up_, dx[l], dy[l], dz[l]), dn = dot3(north_, dx[l], dy[l], dz[l]),
+                    de = dot3(east_, dx[l], dy[l], dz[l]);
+        const Rgb col = sky(du, dn, de);
+        acc_r[l] += w_sky[l] * col.r, acc_g[l] += w_sky[l] * col.g, acc_b[l] += w_sky[l] * col.b;
+      }
+  return wall;
 }
 
 Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) const {

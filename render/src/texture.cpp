@@ -112,7 +112,7 @@ void Texture::accumulate16(const float* u, const float* v, const float* w, Textu
                            float* acc_r, float* acc_g, float* acc_b) const {
   const std::uint32_t* t = tiles_.data();
   const int tx = static_cast<int>(tiles_x_);
-  const bool bilinear = filter == TextureFilter::Bilinear, repeat = wrap == TextureWrap::Repeat;
+  const bool bilinear = filter != TextureFilter::Nearest, repeat = wrap == TextureWrap::Repeat;
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -123,6 +123,98 @@ void Texture::accumulate16(const float* u, const float* v, const float* w, Textu
   if (bilinear) return accumulate_lanes<true, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
   if (repeat) return accumulate_lanes<false, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
   return accumulate_lanes<false, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+}
+
+std::string to_string(TextureFilter filter) {
+  switch (filter) {
+    case TextureFilter::Nearest: return "nearest";
+    case TextureFilter::Bilinear: return "bilinear";
+    case TextureFilter::Filtered: return "filtered";
+  }
+  return "?";
+}
+
+TextureFilter parse_texture_filter(const std::string& name) {
+  if (name == "nearest") return TextureFilter::Nearest;
+  if (name == "bilinear") return TextureFilter::Bilinear;
+  if (name == "filtered") return TextureFilter::Filtered;
+  throw std::invalid_argument("unknown texture filter '" + name + "' (nearest, bilinear or filtered)");
+}
+
+void Texture::build_mipmaps() {
+  if (!mips_.empty() || (width_ == 1 && height_ == 1)) return;
+  const Texture* src = this;
+  while (src->width_ > 1 || src->height_ > 1) {
+    const int w = std::max(1, src->width_ / 2), h = std::max(1, src->height_ / 2);
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        // 2 x 2 box (the last row / column of an odd level is folded into its neighbour).
+        const int i0 = std::min(2 * i, src->width_ - 1), i1 = std::min(2 * i + 1, src->width_ - 1);
+        const int j0 = std::min(2 * j, src->height_ - 1), j1 = std::min(2 * j + 1, src->height_ - 1);
+        const std::uint32_t t[4] = {src->tiles_[src->tile_index(i0, j0)], src->tiles_[src->tile_index(i1, j0)],
+                                    src->tiles_[src->tile_index(i0, j1)], src->tiles_[src->tile_index(i1, j1)]};
+        for (int c = 0; c < 3; ++c) {
+          unsigned sum = 2;  // rounding
+          for (std::uint32_t x : t) sum += (x >> (8 * c)) & 0xFFu;
+          rgb[(static_cast<std::size_t>(j) * w + i) * 3 + c] = static_cast<std::uint8_t>(sum / 4);
+        }
+      }
+    mips_.emplace_back(w, h, std::move(rgb));
+    src = &mips_.back();
+  }
+}
+
+namespace {
+// Level weights of a trilinear lookup: level l0 gets 1 - f, level l0 + 1 gets f.
+inline void lod_levels(float lod, int levels, int& l0, float& f) {
+  if (!(lod > 0)) {
+    l0 = 0, f = 0;
+    return;
+  }
+  const float top = static_cast<float>(levels - 1);
+  if (lod >= top) {
+    l0 = levels - 1, f = 0;
+    return;
+  }
+  l0 = static_cast<int>(lod);
+  f = lod - static_cast<float>(l0);
+}
+}  // namespace
+
+Rgb Texture::sample_lod(float u, float v, float lod, TextureWrap wrap) const {
+  int l0;
+  float f;
+  lod_levels(lod, levels(), l0, f);
+  const Rgb a = level(l0).sample(u, v, TextureFilter::Bilinear, wrap);
+  if (f == 0) return a;
+  const Rgb b = level(l0 + 1).sample(u, v, TextureFilter::Bilinear, wrap);
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
+}
+
+void Texture::accumulate16_lod(const float* u, const float* v, const float* lod, const float* w, TextureWrap wrap,
+                               float* acc_r, float* acc_g, float* acc_b) const {
+  const int n = levels();
+  int l0[16];
+  float f[16];
+  int lo = n, hi = -1;
+  for (int l = 0; l < 16; ++l) {
+    lod_levels(lod[l], n, l0[l], f[l]);
+    if (w[l] > 0) {
+      lo = std::min(lo, l0[l]);
+      hi = std::max(hi, f[l] > 0 ? l0[l] + 1 : l0[l]);
+    }
+  }
+  // One bilinear packet lookup per level that some lane reads (usually 2 or 3).
+  alignas(64) float wl[16];
+  for (int k = lo; k <= hi; ++k) {
+    bool any = false;
+    for (int l = 0; l < 16; ++l) {
+      wl[l] = (l0[l] == k ? w[l] * (1 - f[l]) : 0.0f) + (l0[l] + 1 == k ? w[l] * f[l] : 0.0f);
+      any |= wl[l] > 0;
+    }
+    if (any) level(k).accumulate16(u, v, wl, TextureFilter::Bilinear, wrap, acc_r, acc_g, acc_b);
+  }
 }
 
 }  // namespace beeview::render

@@ -10,6 +10,7 @@
 
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
+#include "beeview/render/effects.h"
 #include "beeview/render/image.h"
 #include "beeview/render/sampler.h"
 #include "beeview/render/scene.h"
@@ -29,6 +30,35 @@ class Renderer {
   // colour (evaluated only for those rays). The skydome must outlive the renderer.
   void set_skydome(const Skydome* skydome) { skydome_ = skydome; }
 
+  // The effects to simulate (effects.h); validated (throws InputError).
+  // Resolved once per render into a specialised kernel.
+  void set_effects(const Effects& effects);
+  const Effects& effects() const { return effects_; }
+
+  // How the bee view integrates each ommatidium's acceptance function
+  // beyond its Sampler (default: the sampler's pattern as is).
+  struct Integration {
+    // Rotate the sampler's pattern about each ommatidium's axis by its own
+    // angle (golden-ratio sequence over the ommatidium index: deterministic),
+    // so neighbouring ommatidia do not share the pattern's structured aliasing.
+    bool rotate = false;
+    // Adaptive refinement: the sampler's rays are probes; an ommatidium whose
+    // probes disagree (rays hit different meshes, hits and misses mix, hit
+    // distances differ by more than depth_ratio, or misses see both the
+    // skydome wall and the sky) is integrated again with `refine` instead.
+    std::optional<Sampler> refine;
+    double depth_ratio = 1.25;  // > 1
+  };
+  void set_integration(Integration integration);
+  const Integration& integration() const { return integration_; }
+
+  // What render(eye, ...) traced (for the benchmarks).
+  struct EyeStats {
+    std::size_t rays = 0;       // primary rays, probes and refinements
+    std::size_t shadow_rays = 0;
+    std::size_t refined = 0;    // ommatidia integrated again with Integration::refine
+  };
+
   Image render(const PinholeCamera& camera, const Pose& pose) const;
   Image render(const PanoramicCamera& camera, const Pose& pose) const;
   // One colour per ommatidium: left eye, then right eye (CompoundEye order).
@@ -36,7 +66,8 @@ class Renderer {
   // and its rays start at CompoundEye::ray_origin_m (one origin per
   // ommatidium for .eye eyes, one per eye otherwise); an ommatidium's rays
   // form coherent 16-wide packets with one origin.
-  std::vector<Rgb> render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose) const;
+  std::vector<Rgb> render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose,
+                          EyeStats* stats = nullptr) const;
 
   // Rays of a bee view exactly as render() traces them (origin and unit
   // direction in the BVH's local float frame), for the benchmark's limit.
@@ -56,6 +87,8 @@ class Renderer {
   const Scene& scene_;
   Rgb background_{0.5f, 0.5f, 0.5f};
   const Skydome* skydome_ = nullptr;
+  Effects effects_;
+  Integration integration_;
 };
 
 }  // namespace beeview::render

@@ -8,6 +8,7 @@
 // `vogel` gives exactly N. sample_count() is what is traced.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,12 @@ class Sampler {
   // Largest angular distance of a sample from the axis that the pattern is
   // designed for, in units of Δρ: 1 for disk and vogel, sqrt(2) for square.
   double design_radius() const { return kind_ == SamplerKind::Square ? 1.4142135623730951 : 1.0; }
+  // Width of the patch of the pattern each sample stands for, in units of Δρ:
+  // sqrt(pattern area / sample_count()) (area π for disk and vogel, 4 for
+  // square). Filtered texture lookups use it as their footprint.
+  double cell_width() const {
+    return std::sqrt((kind_ == SamplerKind::Square ? 4.0 : 3.14159265358979323846) / sample_count());
+  }
 
  private:
   SamplerKind kind_;

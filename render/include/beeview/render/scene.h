@@ -112,6 +112,9 @@ class Scene {
             mat.diffuse};
   }
   TextureFilter filter() const { return filter_; }
+  // Changes the texture lookup of every textured material; Filtered builds
+  // the textures' mip-maps (once; +1/3 texture memory).
+  void set_filter(TextureFilter filter);
 
   // For the packet kernel: the texture of mesh geom_id if every one of its
   // triangles has texture coordinates (wrap set too), else nullptr.
@@ -129,6 +132,13 @@ class Scene {
   // must have a packet_texture); lanes with w == 0 are ignored.
   void accumulate16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
                     float* acc_r, float* acc_g, float* acc_b) const;
+
+  // Filtered form of accumulate16 (needs set_filter(Filtered)): each hit's
+  // lookup covers 2^log2_footprint_m[l] metres on the surface (trilinear,
+  // mip level from the triangle's texel density).
+  void accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
+                             const float* log2_footprint_m, const float* w, float* acc_r, float* acc_g,
+                             float* acc_b) const;
 
   // Colour of a hit: the texture at the interpolated uv, else the material's
   // diffuse colour. (Kd does not tint textures: photogrammetry textures carry
@@ -157,6 +167,8 @@ class Scene {
     // With full_uv: per triangle u0, v0, u1 - u0, v1 - v0, u2 - u0, v2 - v0, so
     // that the packet kernel interpolates with one independent load per value.
     std::vector<float> triangle_uv;
+    // With full_uv and a texture: per triangle log2(texels per metre) of level 0.
+    std::vector<float> log2_density;
   };
   Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
         std::vector<Texture> textures, TextureFilter filter);

@@ -43,13 +43,6 @@ class Skydome {
   // axes) and a direction; same result as colour().
   Rgb colour_from(const float o_rel[3], float dx, float dy, float dz) const;
 
-  // Packet form for the eye renderer: for the 16 lanes with w > 0 (rays that
-  // missed the scene), sky and ground colours are added to r, g, b (weighted);
-  // lanes that see the panorama wall get their texture coordinates (u, v) and
-  // weight in w_wall, for panorama().accumulate16 (others get w_wall = 0).
-  void prepare16(const float o_rel[3], const float* dx, const float* dy, const float* dz, const float* w, float* u,
-                 float* v, float* w_wall, double& r, double& g, double& b) const;
-
   // The fast packet form: the parameters for one ray origin (relative to the
   // centre, scene axes) are made once (packet_params), then shade16 adds, for
   // the 16 lanes with w > 0, w x the colour seen (wall, sky or ground) to
@@ -58,9 +51,11 @@ class Skydome {
   struct PacketParams {
     alignas(16) float data[32];
   };
+  // lod > 0: the wall is read with a filtered (trilinear, mip-mapped) lookup
+  // 2^lod panorama texels wide. Returns the mask of lanes that saw the wall.
   PacketParams packet_params(const float o_rel[3]) const;
-  void shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
-               float* acc_r, float* acc_g, float* acc_b) const;
+  unsigned shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
+                   float* acc_r, float* acc_g, float* acc_b, float lod = 0) const;
 
   const Eigen::Vector3d& centre() const { return centre_; }
   double radius_m() const { return radius_; }

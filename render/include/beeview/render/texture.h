@@ -14,7 +14,13 @@
 
 namespace beeview::render {
 
-enum class TextureFilter { Nearest, Bilinear };
+// Nearest and Bilinear read level 0. Filtered (ray-cone filtering): the eye
+// renderer reads a mip-mapped, trilinear lookup whose footprint matches each
+// ray's share of the acceptance cone (other lookups are bilinear).
+enum class TextureFilter { Nearest, Bilinear, Filtered };
+std::string to_string(TextureFilter filter);
+// "nearest" / "bilinear" / "filtered"; throws std::invalid_argument otherwise.
+TextureFilter parse_texture_filter(const std::string& name);
 // Wrap: coordinates repeat (u = 1.25 reads like 0.25). Clamp: coordinates
 // outside [0, 1] read the edge texels (MTL "-clamp on").
 enum class TextureWrap { Repeat, Clamp };
@@ -73,6 +79,20 @@ class Texture {
   // are shaded with vector gathers where the CPU has them.
   void accumulate16(const float* u, const float* v, const float* w, TextureFilter filter, TextureWrap wrap,
                     float* acc_r, float* acc_g, float* acc_b) const;
+  // Mip-map chain for Filtered lookups: levels 1, 2, ... of 2 x 2 box
+  // averages down to 1 x 1 (memory +1/3). Idempotent.
+  void build_mipmaps();
+  // Number of levels (1 without mip-maps).
+  int levels() const { return 1 + static_cast<int>(mips_.size()); }
+  // Level k (0 = this texture); 0 <= k < levels().
+  const Texture& level(int k) const { return k == 0 ? *this : mips_[static_cast<std::size_t>(k - 1)]; }
+  // Trilinear colour at (u, v) for a footprint of 2^lod level-0 texels
+  // (lod <= 0: bilinear on level 0; above the last level: its bilinear colour).
+  Rgb sample_lod(float u, float v, float lod, TextureWrap wrap) const;
+  // Packet form: acc[c][l] += w[l] * sample_lod(u[l], v[l], lod[l]) (lanes with
+  // w = 0 skipped; their u, v, lod must be finite).
+  void accumulate16_lod(const float* u, const float* v, const float* lod, const float* w, TextureWrap wrap,
+                        float* acc_r, float* acc_g, float* acc_b) const;
   // Raw tiled texels for the fused packet kernel of Scene.
   const std::uint32_t* tiles() const { return tiles_.data(); }
   int tiles_x() const { return static_cast<int>(tiles_x_); }
@@ -99,6 +119,7 @@ class Texture {
   int width_, height_;
   std::size_t tiles_x_;
   std::vector<std::uint32_t> tiles_;
+  std::vector<Texture> mips_;  // levels 1 ... (empty until build_mipmaps)
 };
 
 }  // namespace beeview::render

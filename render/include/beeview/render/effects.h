@@ -1,0 +1,56 @@
+// Effects on demand: what a scene asks the renderer to simulate beyond
+// "texture colour where the ray hits". The renderer resolves the declared set
+// once per render into one of a small set of compiled kernels (template
+// instantiations), so an effect that is not declared costs nothing: no
+// branch, no shadow ray, no extra memory.
+//
+// The effects and where they are declared:
+// * texture lookup nearest / bilinear / filtered: Scene::set_filter
+//   (SceneOptions::filter); filtered = ray-cone filtering with mip-maps;
+// * skydome (panorama wall + sky model: gradient or sky image): Effects::skydome
+//   with Renderer::set_skydome;
+// * per-ommatidium acceptance: the eye (its ommatidia's acceptance_deg differ);
+// * sun: Lambert shading with shadow rays (Effects::sun; off by default,
+//   because photogrammetry textures already contain their lighting);
+// * distance haze (Effects::haze).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "beeview/render/texture.h"
+
+namespace beeview::render {
+
+struct SunLight {
+  // Unit vector towards the sun, scene frame (any length > 0, normalised on use).
+  Eigen::Vector3d direction{0, 1, 0};
+  // Light on surfaces in shadow or facing away, as a fraction of direct sun, [0, 1].
+  double ambient = 0.35;
+  // Trace a shadow ray from every lit hit (false: Lambert shading only).
+  bool shadows = true;
+};
+
+struct Haze {
+  // Extinction distance (m, > 0): a surface at distance t keeps exp(-t / distance_m) of its colour.
+  double distance_m = 2000;
+  // Colour the haze tends to (linear RGB in [0, 1]).
+  Rgb colour{0.80f, 0.86f, 0.95f};
+};
+
+struct Effects {
+  // With a skydome set on the renderer, rays that miss the scene see it
+  // (false: they see the background colour even if a skydome is set).
+  bool skydome = true;
+  std::optional<SunLight> sun;
+  std::optional<Haze> haze;
+};
+
+// Throws InputError (field "effects.<name>") for non-finite or out-of-range values.
+void validate(const Effects& effects);
+
+// "skydome, sun (shadows), haze 2000 m" style summary (for logs and reports).
+std::string describe(const Effects& effects);
+
+}  // namespace beeview::render
