@@ -50,7 +50,9 @@ void add_bench_accuracy(CLI::App& bench) {
     int runs = 5;
     int reference_samples = 9900;
     std::vector<int> counts = {1, 4, 16, 56, 132, 240, 462, 1000, 2000};
-    std::vector<std::string> methods = {"disk", "square", "vogel"};
+    std::vector<std::string> methods = {"disk", "square", "vogel", "vogel-rotated", "filtered", "adaptive"};
+    int refine_factor = 6;
+    double depth_ratio = 1.25;
     std::vector<double> distances_m;
   };
   auto o = std::make_shared<Opts>();
@@ -64,7 +66,16 @@ void add_bench_accuracy(CLI::App& bench) {
   cmd->add_option("--reference-samples", o->reference_samples, "samples of the Vogel reference, >= 100")
       ->capture_default_str();
   cmd->add_option("--counts", o->counts, "sample counts to sweep (each >= 1)")->delimiter(',');
-  cmd->add_option("--methods", o->methods, "sampling methods")->delimiter(',')->check(CLI::IsMember({"disk", "square", "vogel"}));
+  cmd->add_option("--methods", o->methods,
+                  "sampling methods: disk, square, vogel (the pattern as is, bilinear lookups); vogel-rotated "
+                  "(Vogel rotated per ommatidium); filtered (rotated Vogel, ray-cone filtered lookups); adaptive "
+                  "(filtered probes, refined with --refine-factor x as many rays where they disagree)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"disk", "square", "vogel", "vogel-rotated", "filtered", "adaptive"}));
+  cmd->add_option("--refine-factor", o->refine_factor, "adaptive: refinement rays per probe ray, >= 2")
+      ->capture_default_str();
+  cmd->add_option("--depth-ratio", o->depth_ratio, "adaptive: probes disagree when hit distances differ by more, > 1")
+      ->capture_default_str();
   cmd->add_option("--distances", o->distances_m,
                   "viewpoints at these distances (m, > 0) from --look-at along the line from --position "
                   "(e.g. the test canvas at 2,1,0.5,0.25,0.1), instead of the default three")
@@ -78,6 +89,7 @@ void add_bench_accuracy(CLI::App& bench) {
         throw CLI::ValidationError("--counts", "each count must be in [1, --reference-samples]");
     const std::string out_dir = o->out;
 
+    if (o->refine_factor < 2) throw CLI::ValidationError("--refine-factor", "must be at least 2");
     const LoadedScene scene = load_scene(o->view);
     const render::CompoundEye eye = make_eye(o->view);
     render::Renderer renderer(*scene.scene);
@@ -120,22 +132,33 @@ void add_bench_accuracy(CLI::App& bench) {
     std::fprintf(stderr, "beeview bench accuracy: %zu viewpoints, %zu ommatidia; references (Vogel, %d samples)...\n",
                  views.size(), eye.size(), o->reference_samples);
     const render::Sampler ref_sampler(render::SamplerKind::Vogel, o->reference_samples);
+    scene.scene->set_filter(render::TextureFilter::Bilinear);  // the reference: point samples, bilinear
     std::vector<std::vector<render::Rgb>> refs;
     for (const Viewpoint& v : views) refs.push_back(renderer.render(eye, ref_sampler, v.pose));
 
     std::vector<Row> rows;
     for (const std::string& m : o->methods) {
       for (int n : o->counts) {
-        const render::Sampler sampler(render::parse_sampler_kind(m), n);
+        const bool own = m == "vogel-rotated" || m == "filtered" || m == "adaptive";
+        const render::Sampler sampler(own ? render::SamplerKind::Vogel : render::parse_sampler_kind(m), n);
+        render::Renderer::Integration integration;
+        integration.rotate = own;
+        integration.depth_ratio = o->depth_ratio;
+        if (m == "adaptive") integration.refine.emplace(render::SamplerKind::Vogel, o->refine_factor * n);
+        renderer.set_integration(integration);
+        scene.scene->set_filter(m == "filtered" || m == "adaptive" ? render::TextureFilter::Filtered
+                                                                   : render::TextureFilter::Bilinear);
         Row row;
         row.method = m;
         row.requested = n;
         row.samples = sampler.sample_count();
-        row.rays_per_view = eye.size() * static_cast<std::size_t>(row.samples);
         std::vector<double> times;
         std::vector<render::Rgb> pooled_view, pooled_ref;
+        std::size_t traced = 0;
         for (std::size_t v = 0; v < views.size(); ++v) {
-          std::vector<render::Rgb> colours = renderer.render(eye, sampler, views[v].pose);  // also the warm-up
+          render::Renderer::EyeStats stats;
+          std::vector<render::Rgb> colours = renderer.render(eye, sampler, views[v].pose, &stats);  // also the warm-up
+          traced += stats.rays;
           for (int r = 0; r < o->runs; ++r) {
             const double t0 = now_s();
             colours = renderer.render(eye, sampler, views[v].pose);
@@ -145,10 +168,11 @@ void add_bench_accuracy(CLI::App& bench) {
           pooled_view.insert(pooled_view.end(), colours.begin(), colours.end());
           pooled_ref.insert(pooled_ref.end(), refs[v].begin(), refs[v].end());
         }
+        row.rays_per_view = traced / views.size();  // mean over the viewpoints (adaptive: varies)
         row.pooled = render::view_error(pooled_view, pooled_ref);
         row.view_s_median = median(times);
-        std::fprintf(stderr, "  %-6s %5d samples: RMSE %7.3f, p99 %7.3f, max %7.3f (0-255); view %.4f s\n", m.c_str(),
-                     row.samples, row.pooled.rmse_255, row.pooled.p99_255, row.pooled.max_255, row.view_s_median);
+        std::fprintf(stderr, "  %-13s %5d samples, %9zu rays: RMSE %7.3f, p99 %7.3f, max %7.3f (0-255); view %.4f s\n", m.c_str(),
+                     row.samples, row.rays_per_view, row.pooled.rmse_255, row.pooled.p99_255, row.pooled.max_255, row.view_s_median);
         rows.push_back(std::move(row));
       }
     }

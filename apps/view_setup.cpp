@@ -23,8 +23,10 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--axes", o.axes, "axis convention of the scene file")
       ->check(CLI::IsMember({"y-up", "z-up", "left-handed"}))
       ->capture_default_str();
-  cmd->add_option("--texture-filter", o.texture_filter, "texture lookup")
-      ->check(CLI::IsMember({"bilinear", "nearest"}))
+  cmd->add_option("--texture-filter", o.texture_filter,
+                  "texture lookup: bilinear, nearest, or filtered (bee view: ray-cone filtered, mip-mapped "
+                  "trilinear lookups matching each ray's share of the acceptance cone)")
+      ->check(CLI::IsMember({"bilinear", "nearest", "filtered"}))
       ->capture_default_str();
   CLI::Option* eye_csv = cmd->add_option("--eye", o.eye_csv, "ommatidia CSV of the right eye (from 'beeview eye generate')")
                              ->check(CLI::ExistingFile);
@@ -102,7 +104,7 @@ LoadedScene load_scene(const ViewOptions& o) {
   so.axes = o.axes == "z-up"          ? render::AxisConvention::ZUpRightHanded
             : o.axes == "left-handed" ? render::AxisConvention::YUpLeftHanded
                                       : render::AxisConvention::YUpRightHanded;
-  so.filter = o.texture_filter == "nearest" ? render::TextureFilter::Nearest : render::TextureFilter::Bilinear;
+  so.filter = render::parse_texture_filter(o.texture_filter);
   const auto t0 = std::chrono::steady_clock::now();
   out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
   // Sidecars next to the scene: <stem>.georef.json and <stem>.skydome.json.

@@ -56,6 +56,7 @@ struct CompoundEye::Cache {
   std::mutex mutex;
   std::array<std::vector<double>, 2> spacing_deg;  // mean angle to the 6 nearest neighbours
   std::array<std::vector<double>, 2> reach_deg;    // angle to the farthest of them
+  std::array<std::vector<std::array<std::uint32_t, 6>>, 2> neighbours;  // their indices (self-padded)
   std::array<bool, 2> have_spacing{false, false};
   std::vector<std::unique_ptr<Panels>> panels;  // one per s used (stable addresses)
 };
@@ -205,18 +206,28 @@ const std::vector<double>& CompoundEye::interommatidial_angles_deg(int eye) cons
                            " eye: interommatidial angles need at least 2 ommatidia in an eye");
     const eye::DirectionIndex index(unit_vectors_of(*this, eye));
     std::vector<double> mean(n), reach(n);
+    std::vector<std::array<std::uint32_t, 6>> near(n);
     for (std::size_t i = 0; i < n; ++i) {
       const auto nn = index.k_nearest(index.vector(i), 6, i);  // never empty: n >= 2
       double sum = 0, far = 0;
+      near[i].fill(static_cast<std::uint32_t>(i));
+      for (std::size_t k = 0; k < nn.size(); ++k) near[i][k] = static_cast<std::uint32_t>(nn[k].first);
       for (const auto& [j, angle_deg] : nn) sum += angle_deg, far = std::max(far, angle_deg);
       mean[i] = sum / static_cast<double>(nn.size());
       reach[i] = far;
     }
     cache_->spacing_deg[eye] = std::move(mean);
     cache_->reach_deg[eye] = std::move(reach);
+    cache_->neighbours[eye] = std::move(near);
     cache_->have_spacing[eye] = true;
   }
   return cache_->spacing_deg[eye];
+}
+
+const std::vector<std::array<std::uint32_t, 6>>& CompoundEye::neighbours(int eye) const {
+  interommatidial_angles_deg(eye);
+  std::lock_guard<std::mutex> lock(cache_->mutex);
+  return cache_->neighbours[eye];
 }
 
 void CompoundEye::set_layout(EyeLayout layout) {

@@ -54,8 +54,26 @@ inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, i
     const __m512 sx = _mm512_sub_ps(one, tx), sy = _mm512_sub_ps(one, ty);
     const __m512i i0 = wrap(x0, iw, iw1), i1 = wrap(_mm512_add_epi32(x0, _mm512_set1_epi32(1)), iw, iw1);
     const __m512i j0 = wrap(y0, ih, ih1), j1 = wrap(_mm512_add_epi32(y0, _mm512_set1_epi32(1)), ih, ih1);
-    const __m512i ta = gather(index(i0, j0)), tb = gather(index(i1, j0));
-    const __m512i tc = gather(index(i0, j1)), td = gather(index(i1, j1));
+    const __m512i ia = index(i0, j0), ib = index(i1, j0), ic = index(i0, j1), id = index(i1, j1);
+    __m512i ta, tb, tc, td;
+    // When every lane's 2 x 2 texels lie in one 4 x 4 tile (one cache line;
+    // common for near surfaces), one load and four in-register permutes
+    // replace the four gathers.
+    const __m512i tile = _mm512_srli_epi32(ia, 4);
+    const __m512i tile0 = _mm512_set1_epi32(_mm_cvtsi128_si32(_mm512_castsi512_si128(tile)));
+    const __mmask16 same = _mm512_cmpeq_epi32_mask(tile, tile0) & _mm512_cmpeq_epi32_mask(_mm512_srli_epi32(id, 4), tile0) &
+                           _mm512_cmpeq_epi32_mask(_mm512_srli_epi32(ib, 4), tile0) &
+                           _mm512_cmpeq_epi32_mask(_mm512_srli_epi32(ic, 4), tile0);
+    if (same == 0xFFFF) {
+      const __m512i line = _mm512_loadu_si512(tiles + (static_cast<std::size_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(tile))) << 4));
+      const __m512i m15 = _mm512_set1_epi32(15);
+      ta = _mm512_permutexvar_epi32(_mm512_and_si512(ia, m15), line);
+      tb = _mm512_permutexvar_epi32(_mm512_and_si512(ib, m15), line);
+      tc = _mm512_permutexvar_epi32(_mm512_and_si512(ic, m15), line);
+      td = _mm512_permutexvar_epi32(_mm512_and_si512(id, m15), line);
+    } else {
+      ta = gather(ia), tb = gather(ib), tc = gather(ic), td = gather(id);
+    }
     const __m512 w00 = _mm512_mul_ps(_mm512_mul_ps(sx, sy), k), w10 = _mm512_mul_ps(_mm512_mul_ps(tx, sy), k);
     const __m512 w01 = _mm512_mul_ps(_mm512_mul_ps(sx, ty), k), w11 = _mm512_mul_ps(_mm512_mul_ps(tx, ty), k);
     auto blend = [&](int shift) {
@@ -85,9 +103,19 @@ void accumulate_avx512(const std::uint32_t* tiles, int width, int height, int ti
 inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv, __m512 ww,
                     __m512& u, __m512& v) {
   const __mmask16 on = _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ);
-  const __m512i base = _mm512_mullo_epi32(_mm512_loadu_si512(prim_id), _mm512_set1_epi32(6));
-  auto get = [&](int k) { return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, base, triangle_uv + k, 4); };
+  const __m512i prim = _mm512_loadu_si512(prim_id);
   const __m512 b1 = _mm512_loadu_ps(bu), b2 = _mm512_loadu_ps(bv);
+  // All live lanes on one triangle (common): broadcast its uv instead of six gathers.
+  const unsigned first = on ? prim_id[__builtin_ctz(on)] : 0u;
+  if ((_mm512_cmpeq_epi32_mask(prim, _mm512_set1_epi32(static_cast<int>(first))) & on) == on) {
+    const float* t = triangle_uv + 6 * static_cast<std::size_t>(first);
+    auto bc = [](float x) { return _mm512_set1_ps(x); };
+    u = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, bc(t[4]), _mm512_fmadd_ps(b1, bc(t[2]), bc(t[0]))));
+    v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, bc(t[5]), _mm512_fmadd_ps(b1, bc(t[3]), bc(t[1]))));
+    return;
+  }
+  const __m512i base = _mm512_mullo_epi32(prim, _mm512_set1_epi32(6));
+  auto get = [&](int k) { return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, base, triangle_uv + k, 4); };
   u = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, get(4), _mm512_fmadd_ps(b1, get(2), get(0))));
   v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, get(5), _mm512_fmadd_ps(b1, get(3), get(1))));
 }

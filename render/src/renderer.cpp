@@ -422,6 +422,12 @@ struct Probe {
       tmax = std::fmax(tmax, rh.ray.tfar[l]);
     }
   }
+  // Two ommatidia whose probes each agree see the same thing.
+  bool agrees_with(const Probe& o, float depth_ratio, bool sky_known) const {
+    if (hit != o.hit || miss != o.miss) return false;
+    if (hit) return geom == o.geom && std::fmax(tmax, o.tmax) <= depth_ratio * std::fmin(tmin, o.tmin);
+    return !sky_known || (wall == o.wall && sky == o.sky);
+  }
   bool agree(float depth_ratio, bool sky_known) const {
     if (multi || (hit && miss)) return false;
     if (sky_known && wall && sky) return false;
@@ -480,11 +486,14 @@ struct EyeJob {
       if (refine) refine_table.emplace(*refine, acceptance, e == 0), refine_pattern.emplace(*refine, e == 0);
       bool varying = false;
       for (const auto& om : omm) varying = varying || om.acceptance_deg != acceptance;
-      auto body = [&](std::size_t begin, std::size_t end) {
+      std::vector<Probe> probes(refine ? omm.size() : 0);
+      static const std::vector<std::array<std::uint32_t, 6>> kNone;
+      const auto& near = refine && omm.size() > 1 ? eye.neighbours(e) : kNone;
+      auto body = [&](std::size_t begin, std::size_t end, int pass) {
         set_ftz_daz();
         RTCIntersectContext ctx = coherent_context();
-        Packet p;
-        p.set_origin(ox, oy, oz);
+        Packet q;
+        q.set_origin(ox, oy, oz);
         OffsetTable scratch, refine_scratch;
         if (varying) {
           scratch = pattern.make_table();
@@ -508,7 +517,7 @@ struct EyeJob {
           std::optional<Miss> own_sky;
           if (own_origins) {
             const Eigen::Vector3d oi = local_origin(eye, e, i, pose, scene.origin());
-            p.set_origin(static_cast<float>(oi.x()), static_cast<float>(oi.y()), static_cast<float>(oi.z()));
+            q.set_origin(static_cast<float>(oi.x()), static_cast<float>(oi.y()), static_cast<float>(oi.z()));
             if (kSky) own_sky.emplace(background, skydome, Eigen::Vector3d(oi + scene.origin()));
           }
           const Miss& sky = own_sky ? *own_sky : eye_sky;
@@ -521,50 +530,64 @@ struct EyeJob {
             if constexpr (kSky && kFiltered)
               c.sky_lod = fast_log2(std::fmax(kFootprintScale * c.spread_rad * skydome->panorama().width() /
                                                   6.28318530717958647692f, 1e-30f));
+            auto shade = [&](int k0, int used) {
+              const PacketResult res = shade_packet<kSky, kFiltered, kSun, kHaze>(c, q.rh, &tab.w[k0], used, acc.r,
+                                                                                 acc.g, acc.b, acc.miss, &ctx);
+              if (probe) probe->add(q.rh, used, res.wall_mask);
+            };
             for (int k0 = 0; k0 < n; k0 += 16) {
               // Sample directions: cos(rho) axis + sin(rho) (x e_az + y e_el), 16 at a time.
               const float* cc = &tab.c[k0];
               const float* sx = &tab.sx[k0];
               const float* sy = &tab.sy[k0];
               for (int l = 0; l < 16; ++l) {
-                p.rh.ray.dir_x[l] = cc[l] * f.d[0] + sx[l] * f.ea[0] + sy[l] * f.ee[0];
-                p.rh.ray.dir_y[l] = cc[l] * f.d[1] + sx[l] * f.ea[1] + sy[l] * f.ee[1];
-                p.rh.ray.dir_z[l] = cc[l] * f.d[2] + sx[l] * f.ea[2] + sy[l] * f.ee[2];
+                q.rh.ray.dir_x[l] = cc[l] * f.d[0] + sx[l] * f.ea[0] + sy[l] * f.ee[0];
+                q.rh.ray.dir_y[l] = cc[l] * f.d[1] + sx[l] * f.ea[1] + sy[l] * f.ee[1];
+                q.rh.ray.dir_z[l] = cc[l] * f.d[2] + sx[l] * f.ea[2] + sy[l] * f.ee[2];
               }
               const int used = std::min(16, n - k0);
-              p.reset(used);
+              q.reset(used);
               if (record)
                 for (int l = 0; l < used; ++l) {
-                  record->ox.push_back(p.rh.ray.org_x[l]), record->oy.push_back(p.rh.ray.org_y[l]);
-                  record->oz.push_back(p.rh.ray.org_z[l]), record->dx.push_back(p.rh.ray.dir_x[l]);
-                  record->dy.push_back(p.rh.ray.dir_y[l]), record->dz.push_back(p.rh.ray.dir_z[l]);
+                  record->ox.push_back(q.rh.ray.org_x[l]), record->oy.push_back(q.rh.ray.org_y[l]);
+                  record->oz.push_back(q.rh.ray.org_z[l]), record->dx.push_back(q.rh.ray.dir_x[l]);
+                  record->dy.push_back(q.rh.ray.dir_y[l]), record->dz.push_back(q.rh.ray.dir_z[l]);
                 }
-              rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
+              rtcIntersect16(q.valid, scene.embree(), &ctx, &q.rh);
               local_rays += static_cast<std::size_t>(used);
               if constexpr (kSun)
-                for (int l = 0; l < used; ++l) local_shadow += p.rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
-              const PacketResult res = shade_packet<kSky, kFiltered, kSun, kHaze>(c, p.rh, &tab.w[k0], used, acc.r,
-                                                                                 acc.g, acc.b, acc.miss, &ctx);
-              if (probe) probe->add(p.rh, used, res.wall_mask);
+                for (int l = 0; l < used; ++l) local_shadow += q.rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
+              shade(k0, used);
             }
           };
-          acc.clear();
-          Probe probe;
-          integrate(*t, sampler.sample_count(), sampler.cell_width(), refine ? &probe : nullptr);
-          if (refine && !probe.agree(depth_ratio, kSky)) {
+          if (pass == 0) {
             acc.clear();
-            integrate(*rt, refine->sample_count(), refine->cell_width(), nullptr);
-            ++local_refined;
+            Probe* probe = refine ? &probes[i] : nullptr;
+            integrate(*t, sampler.sample_count(), sampler.cell_width(), probe);
+            out[base + i] = acc.colour(kSky ? Rgb{0, 0, 0} : background);
+            continue;
           }
+          // Pass 1 (refinement): the probes disagree among themselves or with a
+          // neighbour's (an edge near the rim of the cone that its own probes missed).
+          bool agree = probes[i].agree(depth_ratio, kSky);
+          for (int k = 0; agree && k < 6; ++k) agree = probes[i].agrees_with(probes[near[i][k]], depth_ratio, kSky);
+          if (agree) continue;
+          acc.clear();
+          integrate(*rt, refine->sample_count(), refine->cell_width(), nullptr);
           out[base + i] = acc.colour(kSky ? Rgb{0, 0, 0} : background);
+          ++local_refined;
         }
         rays += local_rays, shadow_rays += local_shadow, refined += local_refined;
       };
-      if (record) {
-        body(0, omm.size());
-      } else {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, omm.size(), 8),
-                          [&](const tbb::blocked_range<std::size_t>& range) { body(range.begin(), range.end()); });
+      // Pass 0: every ommatidium with the sampler (the probes, with refinement);
+      // pass 1: refinement where the probes disagree.
+      for (int pass = 0; pass < (refine ? 2 : 1); ++pass) {
+        if (record) {
+          body(0, omm.size(), pass);
+        } else {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, omm.size(), 8),
+                            [&](const tbb::blocked_range<std::size_t>& range) { body(range.begin(), range.end(), pass); });
+        }
       }
     }
     stats.rays = rays.load(), stats.shadow_rays = shadow_rays.load(), stats.refined = refined.load();

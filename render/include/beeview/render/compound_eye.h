@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -121,6 +122,10 @@ class CompoundEye {
   // Computed once (k-d tree, eye::DirectionIndex; no O(N²) pass) and cached. InputError for an
   // eye with fewer than 2 ommatidia.
   const std::vector<double>& interommatidial_angles_deg(int eye) const;
+  // Indices (in ommatidia(eye)) of those 6 nearest neighbours; an eye with
+  // fewer than 7 ommatidia pads with the ommatidium's own index. Cached with
+  // the angles; InputError for an eye with fewer than 2 ommatidia.
+  const std::vector<std::array<std::uint32_t, 6>>& neighbours(int eye) const;
 
   EyeLayout layout() const { return layout_; }
   // Rows needs a zone-model eye (InputError otherwise).

@@ -45,7 +45,9 @@ class Renderer {
     // Adaptive refinement: the sampler's rays are probes; an ommatidium whose
     // probes disagree (rays hit different meshes, hits and misses mix, hit
     // distances differ by more than depth_ratio, or misses see both the
-    // skydome wall and the sky) is integrated again with `refine` instead.
+    // skydome wall and the sky), or disagree with those of one of its 6
+    // nearest neighbours (an edge near the rim of its cone), is integrated
+    // again with `refine` instead (the probes are then discarded).
     std::optional<Sampler> refine;
     double depth_ratio = 1.25;  // > 1
   };
