@@ -63,7 +63,7 @@ void add_bench(CLI::App& app) {
     const render::CompoundEye eye = make_eye(o->view);
     render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get());
     render::Renderer renderer(*scene.scene);
-    renderer.set_skydome(scene.skydome.get());
+    configure_renderer(renderer, scene);
     const std::size_t rays_per_view = eye.size() * static_cast<std::size_t>(sampler.sample_count());
     std::fprintf(stderr, "beeview bench: %s, %zu triangles, loaded in %.2f s; %zu ommatidia x %d samples = %zu rays/view; %d threads\n",
                  scene.path.c_str(), scene.scene->triangle_count(), scene.load_s, eye.size(), sampler.sample_count(),

@@ -93,7 +93,7 @@ void add_bench_accuracy(CLI::App& bench) {
     const LoadedScene scene = load_scene(o->view);
     const render::CompoundEye eye = make_eye(o->view);
     render::Renderer renderer(*scene.scene);
-    renderer.set_skydome(scene.skydome.get());
+    configure_renderer(renderer, scene);
 
     // Viewpoints: the one the options give; on a scene without an explicit
     // position also a low one looking down at the ground close below and one

@@ -222,7 +222,7 @@ void add_flight(CLI::App& app) {
     write_file_atomic(sidecar_path, sidecar.dump(1) + "\n");
 
     render::Renderer renderer(*scene.scene);
-    renderer.set_skydome(scene.skydome.get());
+    configure_renderer(renderer, scene);
     const int w = eye.image_width(o->ommatidium_px), h = eye.image_height(o->ommatidium_px);
     std::vector<std::size_t> mine;
     for (std::size_t k = static_cast<std::size_t>(shard_i); k < points.size(); k += static_cast<std::size_t>(shard_n))

@@ -79,7 +79,7 @@ void add_render(CLI::App& app) {
     const render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get());
     render::Renderer renderer(*scene.scene);
     renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});
-    renderer.set_skydome(scene.skydome.get());
+    configure_renderer(renderer, scene);
 
     render::Image image;
     std::string agent;

@@ -24,10 +24,10 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
       ->check(CLI::IsMember({"y-up", "z-up", "left-handed"}))
       ->capture_default_str();
   cmd->add_option("--texture-filter", o.texture_filter,
-                  "texture lookup: bilinear, nearest, or filtered (bee view: ray-cone filtered, mip-mapped "
-                  "trilinear lookups matching each ray's share of the acceptance cone)")
-      ->check(CLI::IsMember({"bilinear", "nearest", "filtered"}))
-      ->capture_default_str();
+                  "texture lookup: bilinear (default unless the scene's effects file declares one), nearest, or "
+                  "filtered (bee view: ray-cone filtered, mip-mapped trilinear lookups matching each ray's share "
+                  "of the acceptance cone)")
+      ->check(CLI::IsMember({"bilinear", "nearest", "filtered"}));
   CLI::Option* eye_csv = cmd->add_option("--eye", o.eye_csv, "ommatidia CSV of the right eye (from 'beeview eye generate')")
                              ->check(CLI::ExistingFile);
   CLI::Option* eye_file =
@@ -94,6 +94,19 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--skydome", o.skydome, "skydome JSON (default: <scene>.skydome.json next to the scene, if any)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-skydome", o.no_skydome, "ignore the scene's skydome: misses get the background colour");
+  cmd->add_option("--effects", o.effects_file,
+                  "effects file (JSON; default: <scene>.effects.json next to the scene, if any): texture_filter, "
+                  "skydome, sun, haze")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-effects", o.no_effects, "ignore the scene's effects file");
+  cmd->add_option("--sun", o.sun,
+                  "declare a sun at HEADING,ELEVATION (degrees clockwise from north, degrees above the horizon): "
+                  "Lambert shading with shadow rays (off by default: photogrammetry textures contain their lighting)")
+      ->delimiter(',')
+      ->expected(2);
+  cmd->add_option("--sun-ambient", o.sun_ambient, "sun: light in shadow as a fraction of direct sun, [0, 1]");
+  cmd->add_flag("--no-shadows", o.no_shadows, "sun: Lambert shading only, no shadow rays");
+  cmd->add_option("--haze", o.haze_m, "declare distance haze with this extinction distance (m, > 0)");
 }
 
 LoadedScene load_scene(const ViewOptions& o) {
@@ -104,7 +117,7 @@ LoadedScene load_scene(const ViewOptions& o) {
   so.axes = o.axes == "z-up"          ? render::AxisConvention::ZUpRightHanded
             : o.axes == "left-handed" ? render::AxisConvention::YUpLeftHanded
                                       : render::AxisConvention::YUpRightHanded;
-  so.filter = render::parse_texture_filter(o.texture_filter);
+  so.filter = !o.texture_filter.empty() ? render::parse_texture_filter(o.texture_filter) : render::TextureFilter::Bilinear;
   const auto t0 = std::chrono::steady_clock::now();
   out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
   // Sidecars next to the scene: <stem>.georef.json and <stem>.skydome.json.
@@ -116,9 +129,46 @@ LoadedScene load_scene(const ViewOptions& o) {
   std::string sky = o.skydome.empty() ? stem.string() + ".skydome.json" : o.skydome;
   if (!o.no_skydome && std::filesystem::exists(sky))
     out.skydome = std::make_unique<render::Skydome>(render::load_skydome(sky, up, north));
+  // Effects: the scene's file, then the command-line overrides.
+  const std::string effects_file = !o.effects_file.empty() ? o.effects_file : stem.string() + ".effects.json";
+  std::optional<render::TextureFilter> declared_filter;
+  const Eigen::Vector3d& up0 = up;
+  const Eigen::Vector3d& north0 = north;
+  if (!o.no_effects && (!o.effects_file.empty() || std::filesystem::exists(effects_file))) {
+    const render::EffectsDeclaration d = render::load_effects(effects_file, up0, north0);
+    out.effects = d.effects;
+    declared_filter = d.texture_filter;
+    out.effects_source = effects_file;
+  }
+  if (!o.sun.empty()) {
+    if (!std::isfinite(o.sun[0]) || !std::isfinite(o.sun[1]) || o.sun[1] < -90 || o.sun[1] > 90)
+      throw CLI::ValidationError("--sun", "needs a finite heading and an elevation in [-90, 90] degrees");
+    render::SunLight sun = out.effects.sun.value_or(render::SunLight{});
+    sun.direction = render::direction_from_heading_elevation(o.sun[0], o.sun[1], up0, north0);
+    out.effects.sun = sun;
+  }
+  if (o.sun_ambient >= 0) {
+    if (!out.effects.sun) throw CLI::ValidationError("--sun-ambient", "needs a sun (--sun or the effects file)");
+    if (o.sun_ambient > 1) throw CLI::ValidationError("--sun-ambient", "must be in [0, 1]");
+    out.effects.sun->ambient = o.sun_ambient;
+  }
+  if (o.no_shadows && out.effects.sun) out.effects.sun->shadows = false;
+  if (o.haze_m != 0) {
+    if (!(o.haze_m > 0) || !std::isfinite(o.haze_m)) throw CLI::ValidationError("--haze", "must be a distance > 0 m");
+    render::Haze haze = out.effects.haze.value_or(render::Haze{});
+    haze.distance_m = o.haze_m;
+    out.effects.haze = haze;
+  }
+  if (o.no_skydome) out.effects.skydome = false;
+  if (declared_filter && o.texture_filter.empty()) out.scene->set_filter(*declared_filter);
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   malloc_trim(0);  // hand the loader's temporary memory back to the system
   return out;
+}
+
+void configure_renderer(render::Renderer& renderer, const LoadedScene& scene) {
+  renderer.set_skydome(scene.skydome.get());
+  renderer.set_effects(scene.effects);
 }
 
 render::CompoundEye make_eye(const ViewOptions& o) {

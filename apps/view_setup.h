@@ -11,6 +11,8 @@
 #include "beeview/geo/georeference.h"
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
+#include "beeview/render/effects.h"
+#include "beeview/render/renderer.h"
 #include "beeview/render/sampler.h"
 #include "beeview/render/scene.h"
 #include "beeview/render/skydome.h"
@@ -22,7 +24,7 @@ struct ViewOptions {
   std::string scene;  // empty: the cached demo scene
   long demo_triangles = 1'000'000;
   std::string axes = "y-up";
-  std::string texture_filter = "bilinear";
+  std::string texture_filter;  // empty: the scene's effects file, else bilinear
   std::string eye_csv;  // ommatidia CSV of the right eye; empty: generate from the species
   std::string eye_file;  // .eye file with both eyes (excludes eye_csv and eye_offset)
   double eye_scale_m_per_mm = 1e-3;  // metres per .eye length unit
@@ -43,6 +45,13 @@ struct ViewOptions {
   double heading_deg = std::nan("");      // view heading, degrees clockwise from north
   std::string skydome;        // skydome JSON; empty: <scene>.skydome.json if present
   bool no_skydome = false;
+  // Effects: <scene>.effects.json (or --effects), then these overrides.
+  std::string effects_file;
+  std::vector<double> sun;  // heading_deg, elevation_deg
+  double sun_ambient = -1;  // < 0: the file's or the default
+  bool no_shadows = false;
+  double haze_m = 0;        // > 0: haze with this extinction distance
+  bool no_effects = false;  // ignore the effects file
 };
 
 void add_view_options(CLI::App* cmd, ViewOptions& o);
@@ -54,7 +63,11 @@ struct LoadedScene {
   std::string path;
   double load_s = 0;
   bool demo = false;
+  render::Effects effects;     // declared by the scene's effects file and the options
+  std::string effects_source;  // the effects file used, or empty
 };
+// A renderer for the loaded scene: its skydome and declared effects.
+void configure_renderer(render::Renderer& renderer, const LoadedScene& scene);
 LoadedScene load_scene(const ViewOptions& o);
 // The eye: --eye-file (.eye, both eyes), else --eye (CSV) or the species'
 // zone model; acceptance angles by --acceptance-rule / --acceptance-deg;

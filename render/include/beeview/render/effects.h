@@ -47,6 +47,28 @@ struct Effects {
   std::optional<Haze> haze;
 };
 
+// A scene's declaration, as read from its effects file (see load_effects).
+struct EffectsDeclaration {
+  Effects effects;
+  std::optional<TextureFilter> texture_filter;  // empty: not declared (the scene's default)
+};
+
+// Reads an effects JSON file ("<scene>.effects.json" next to a scene):
+//   {"texture_filter": "nearest" | "bilinear" | "filtered",
+//    "skydome": true | false,
+//    "sun": {"heading_deg": H, "elevation_deg": E, "ambient": A, "shadows": true},
+//    "haze": {"distance_m": D, "colour": [r, g, b]}}
+// Every key is optional; keys starting with "_" are comments; other keys are
+// errors. The sun's heading (degrees clockwise from north, any value) and
+// elevation ([-90, 90]) become a scene direction with `up` and `north` (unit
+// scene vectors, e.g. from the georeference). Errors name the file and field.
+EffectsDeclaration load_effects(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north);
+
+// Unit scene vector towards heading_deg (clockwise from north) and
+// elevation_deg above the horizon.
+Eigen::Vector3d direction_from_heading_elevation(double heading_deg, double elevation_deg, const Eigen::Vector3d& up,
+                                                 const Eigen::Vector3d& north);
+
 // Throws InputError (field "effects.<name>") for non-finite or out-of-range values.
 void validate(const Effects& effects);
 
