@@ -120,3 +120,31 @@ TEST(Skydome, BadParametersAreRejected) {
   EXPECT_THROW(Skydome(panorama(4, 4, smooth), {0, 0, 0}, 10, 1, -1, 0, kUp, kNorth), beeview::InputError);
   EXPECT_THROW(Skydome(panorama(4, 4, smooth), {0, 0, 0}, 10, -1, 1, 0, kUp, kUp), beeview::InputError);
 }
+
+TEST(Skydome, PacketShadingMatchesThePerRayColour) {
+  // The vectorised packet step against colour_from(), for rays that see the
+  // wall, the sky and the ground, from the centre and from off-centre.
+  const Skydome sky(panorama(720, 135, smooth), {0, 5, 0}, 1000, -120, 150, 25, kUp, kNorth);
+  for (const Eigen::Vector3d& origin : {Eigen::Vector3d(0, 5, 0), Eigen::Vector3d(300, 40, -500)}) {
+    const Eigen::Vector3d rel = origin - sky.centre();
+    const float o[3] = {static_cast<float>(rel.x()), static_cast<float>(rel.y()), static_cast<float>(rel.z())};
+    const Skydome::PacketParams params = sky.packet_params(o);
+    for (int packet = 0; packet < 8; ++packet) {
+      alignas(64) float dx[16], dy[16], dz[16], w[16], r[16] = {}, g[16] = {}, b[16] = {};
+      for (int l = 0; l < 16; ++l) {
+        const double az = 0.41 * (16 * packet + l), el = -1.2 + 2.4 * ((7 * l + packet) % 16) / 15.0;  // -69 .. 69 degrees
+        const Eigen::Vector3d d(std::cos(el) * std::sin(az), std::sin(el), -std::cos(el) * std::cos(az));
+        dx[l] = static_cast<float>(d.x()), dy[l] = static_cast<float>(d.y()), dz[l] = static_cast<float>(d.z());
+        w[l] = l == 3 ? 0.0f : 0.5f;
+      }
+      const unsigned wall = sky.shade16(params, dx, dy, dz, w, r, g, b);
+      for (int l = 0; l < 16; ++l) {
+        const Rgb e = sky.colour_from(o, dx[l], dy[l], dz[l]);
+        EXPECT_NEAR(r[l], w[l] * e.r, 2e-4) << packet << "/" << l;
+        EXPECT_NEAR(g[l], w[l] * e.g, 2e-4) << packet << "/" << l;
+        EXPECT_NEAR(b[l], w[l] * e.b, 2e-4) << packet << "/" << l;
+        if (l == 3) EXPECT_EQ((wall >> l) & 1u, 0u);
+      }
+    }
+  }
+}
