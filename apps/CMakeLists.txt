@@ -31,6 +31,7 @@ add_executable(beeview
   cmd_render.cpp
   cmd_bench.cpp
   cmd_bench_accuracy.cpp
+  cmd_bench_effects.cpp
   cmd_flight.cpp
   view_setup.cpp
   demo_cache.cpp

@@ -49,6 +49,7 @@ void add_demo_scene(CLI::App& app);
 void add_render(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_bench_accuracy(CLI::App& bench);  // registered by add_bench
+void add_bench_effects(CLI::App& bench);   // registered by add_bench
 void add_flight(CLI::App& app);
 
 // Median of a non-empty list (mean of the two middle values for an even count).

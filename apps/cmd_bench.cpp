@@ -43,6 +43,7 @@ void add_bench(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
   bench->require_subcommand(1);
   add_bench_accuracy(*bench);
+  add_bench_effects(*bench);
   struct Opts {
     ViewOptions view;
     int views = 5;

@@ -22,6 +22,8 @@ target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embre
 target_compile_definitions(beeview_render PRIVATE TINYOBJLOADER_USE_DOUBLE)
 # Only the shading kernels are built for AVX2 / AVX-512; each runs only where the CPU has it.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # The renderer's lane loops use sqrt: without errno they vectorise.
+  set_source_files_properties(src/renderer.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
   set_source_files_properties(src/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-math-errno")
   # (GCC 12 headers trip -Wuninitialized on _mm512_undefined_*: a known false positive.)
   set_source_files_properties(src/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-fno-math-errno;-Wno-uninitialized;-Wno-maybe-uninitialized")

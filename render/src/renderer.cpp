@@ -225,6 +225,7 @@ struct ShadeContext {
   const Effects* effects;
   float sun[3];          // unit, towards the sun (BVH frame = scene axes)
   float ambient;         // sun: light in shadow
+  bool shadows;          // sun: trace shadow rays
   float haze_inv_m;      // 1 / haze distance
   Rgb haze_colour;
   float spread_rad;      // filtered lookups: width of one ray's share of the cone
@@ -302,54 +303,60 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
     }
   }
   if constexpr (kPerLane) {
-    alignas(64) float light[16];
-    for (int l = 0; l < 16; ++l) light[l] = 1.0f;
+    // Branch-free lane loops (they vectorise); hit = 1 for lanes that hit.
+    alignas(64) float hit[16], light[16];
+    for (int l = 0; l < 16; ++l) {
+      hit[l] = (l < used && gid[l] != RTC_INVALID_GEOMETRY_ID) ? 1.0f : 0.0f;
+      light[l] = 1.0f;
+    }
     if constexpr (kSun) {
-      // Lambert: two-sided, the normal turned towards the viewer.
-      alignas(64) RTCRay16 shadow;
-      alignas(64) int valid[16];
-      bool any_lit = false;
+      // Lambert, two-sided: the normal turned towards the viewer.
+      alignas(64) float nx[16], ny[16], nz[16];
       for (int l = 0; l < 16; ++l) {
-        const bool hit = l < used && gid[l] != RTC_INVALID_GEOMETRY_ID;
-        float nx = rh.hit.Ng_x[l], ny = rh.hit.Ng_y[l], nz = rh.hit.Ng_z[l];
-        const float inv = 1.0f / std::sqrt(std::fmax(nx * nx + ny * ny + nz * nz, 1e-30f));
-        nx *= inv, ny *= inv, nz *= inv;
-        if (nx * rh.ray.dir_x[l] + ny * rh.ray.dir_y[l] + nz * rh.ray.dir_z[l] > 0) nx = -nx, ny = -ny, nz = -nz;
-        const float lambert = std::fmax(0.0f, nx * c.sun[0] + ny * c.sun[1] + nz * c.sun[2]);
+        const float gx = rh.hit.Ng_x[l], gy = rh.hit.Ng_y[l], gz = rh.hit.Ng_z[l];
+        const float facing = gx * rh.ray.dir_x[l] + gy * rh.ray.dir_y[l] + gz * rh.ray.dir_z[l];
+        const float inv = (facing > 0 ? -1.0f : 1.0f) / std::sqrt(std::fmax(gx * gx + gy * gy + gz * gz, 1e-30f));
+        nx[l] = gx * inv, ny[l] = gy * inv, nz[l] = gz * inv;
+        const float lambert = std::fmax(0.0f, nx[l] * c.sun[0] + ny[l] * c.sun[1] + nz[l] * c.sun[2]);
         light[l] = c.ambient + (1 - c.ambient) * lambert;
-        const bool lit = hit && lambert > 0;
-        valid[l] = lit && c.effects->sun->shadows ? -1 : 0;
-        any_lit |= valid[l] != 0;
-        // Shadow ray from just above the surface towards the sun.
-        const float t = rh.ray.tfar[l];
-        const float eps = 1e-4f * std::fmax(1.0f, t);
-        shadow.org_x[l] = rh.ray.org_x[l] + t * rh.ray.dir_x[l] + eps * nx;
-        shadow.org_y[l] = rh.ray.org_y[l] + t * rh.ray.dir_y[l] + eps * ny;
-        shadow.org_z[l] = rh.ray.org_z[l] + t * rh.ray.dir_z[l] + eps * nz;
-        shadow.dir_x[l] = c.sun[0], shadow.dir_y[l] = c.sun[1], shadow.dir_z[l] = c.sun[2];
-        shadow.tnear[l] = 0.0f;
-        shadow.tfar[l] = std::numeric_limits<float>::infinity();
-        shadow.time[l] = 0.0f;
-        shadow.mask[l] = 0xFFFFFFFFu;
-        shadow.id[l] = static_cast<unsigned>(l);
-        shadow.flags[l] = 0;
       }
-      if (any_lit) {
-        rtcOccluded16(valid, scene.embree(), ctx, &shadow);
-        for (int l = 0; l < 16; ++l)
-          if (valid[l] && shadow.tfar[l] < 0) light[l] = c.ambient;  // occluded: tfar set to -inf
+      if (c.shadows) {
+        // One shadow ray per lit hit, from just above the surface towards the sun.
+        alignas(64) RTCRay16 shadow;
+        alignas(64) int valid[16];
+        int any_lit = 0;
+        for (int l = 0; l < 16; ++l) {
+          valid[l] = (hit[l] > 0 && light[l] > c.ambient) ? -1 : 0;
+          any_lit |= valid[l];
+          const float t = rh.ray.tfar[l];
+          const float eps = 1e-4f * std::fmax(1.0f, t);
+          shadow.org_x[l] = rh.ray.org_x[l] + t * rh.ray.dir_x[l] + eps * nx[l];
+          shadow.org_y[l] = rh.ray.org_y[l] + t * rh.ray.dir_y[l] + eps * ny[l];
+          shadow.org_z[l] = rh.ray.org_z[l] + t * rh.ray.dir_z[l] + eps * nz[l];
+          shadow.dir_x[l] = c.sun[0], shadow.dir_y[l] = c.sun[1], shadow.dir_z[l] = c.sun[2];
+          shadow.tnear[l] = 0.0f;
+          shadow.tfar[l] = std::numeric_limits<float>::infinity();
+          shadow.time[l] = 0.0f;
+          shadow.mask[l] = 0xFFFFFFFFu;
+          shadow.id[l] = static_cast<unsigned>(l);
+          shadow.flags[l] = 0;
+        }
+        if (any_lit) {
+          rtcOccluded16(valid, scene.embree(), ctx, &shadow);
+          for (int l = 0; l < 16; ++l) light[l] = (valid[l] && shadow.tfar[l] < 0) ? c.ambient : light[l];  // occluded: tfar = -inf
+        }
       }
     }
     for (int l = 0; l < 16; ++l) {
-      if (l >= used || gid[l] == RTC_INVALID_GEOMETRY_ID) continue;
-      float r = cr[l] * light[l], g = cg[l] * light[l], b = cb[l] * light[l];
+      const float k = w[l] * hit[l] * light[l];
       if constexpr (kHaze) {
-        const float tr = std::exp(-rh.ray.tfar[l] * c.haze_inv_m);
-        r = r * tr + c.haze_colour.r * (1 - tr);
-        g = g * tr + c.haze_colour.g * (1 - tr);
-        b = b * tr + c.haze_colour.b * (1 - tr);
+        const float tr = std::exp(std::fmax(-rh.ray.tfar[l] * c.haze_inv_m, -80.0f)), kh = w[l] * hit[l] * (1 - tr);
+        acc_r[l] += k * tr * cr[l] + kh * c.haze_colour.r;
+        acc_g[l] += k * tr * cg[l] + kh * c.haze_colour.g;
+        acc_b[l] += k * tr * cb[l] + kh * c.haze_colour.b;
+      } else {
+        acc_r[l] += k * cr[l], acc_g[l] += k * cg[l], acc_b[l] += k * cb[l];
       }
-      acc_r[l] += w[l] * r, acc_g[l] += w[l] * g, acc_b[l] += w[l] * b;
     }
   }
   return res;
@@ -364,6 +371,7 @@ ShadeContext make_context(const Scene& scene, const Miss& miss, const Effects& f
     const Eigen::Vector3d s = fx.sun->direction.normalized();
     for (int k = 0; k < 3; ++k) c.sun[k] = static_cast<float>(s[k]);
     c.ambient = static_cast<float>(fx.sun->ambient);
+    c.shadows = fx.sun->shadows;
   }
   if (fx.haze) {
     c.haze_inv_m = static_cast<float>(1.0 / fx.haze->distance_m);
