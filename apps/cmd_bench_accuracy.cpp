@@ -180,7 +180,7 @@ void add_bench_accuracy(CLI::App& bench) {
     // Outputs: CSV (one line per method, count and viewpoint + pooled), JSON, Markdown.
     std::ostringstream csv;
     csv << "method,requested_samples,samples,rays_per_view,viewpoint,rmse_255,p99_255,max_255,view_s_median\n";
-    char buf[256];
+    char buf[768];
     nlohmann::json jrows = nlohmann::json::array();
     for (const Row& r : rows) {
       for (std::size_t v = 0; v <= views.size(); ++v) {
@@ -216,11 +216,53 @@ void add_bench_accuracy(CLI::App& bench) {
        << " samples. Error per ommatidium: RMS over the three channels, 0-255; pooled over the viewpoints. "
           "Time: median of "
        << o->runs << " renders per viewpoint.\n\n";
+    md << "Methods: `disk`, `square`, `vogel`: the pattern as is, bilinear lookups; `vogel-rotated`: the Vogel "
+          "spiral rotated per ommatidium; `filtered`: rotated Vogel with ray-cone filtered (mip-mapped trilinear) "
+          "lookups; `adaptive`: `filtered` probes (the sample count), refined with "
+       << o->refine_factor
+       << "x as many rays where the probes disagree (among themselves or with a neighbour's; depth ratio "
+       << o->depth_ratio << "). See docs/renderer.md.\n\n";
     md << "| method | samples | rays per view | RMSE | p99 | max | view time (s) |\n|---|---:|---:|---:|---:|---:|---:|\n";
     for (const Row& r : rows) {
       std::snprintf(buf, sizeof buf, "| %s | %d | %zu | %.3f | %.3f | %.3f | %.4f |\n", r.method.c_str(), r.samples,
                     r.rays_per_view, r.pooled.rmse_255, r.pooled.p99_255, r.pooled.max_255, r.view_s_median);
       md << buf;
+    }
+    // Rays each method needs for the thesis disk's error at 462 samples
+    // (log-log interpolation between the measured counts).
+    const Row* thesis = nullptr;
+    for (const Row& r : rows)
+      if (r.method == "disk" && r.requested == 462) thesis = &r;
+    if (thesis) {
+      const double target = thesis->pooled.rmse_255;
+      std::snprintf(buf, sizeof buf,
+                    "\n## Rays for the thesis' error\n\nThe thesis-style disk with 462 requested samples (%d traced) "
+                    "reaches RMSE %.3f with %zu rays per view. Rays each method needs for that error "
+                    "(log-log interpolation between measured counts):\n\n| method | rays per view | of the disk's |\n"
+                    "|---|---:|---:|\n",
+                    thesis->samples, target, thesis->rays_per_view);
+      md << buf;
+      for (const std::string& m : o->methods) {
+        std::vector<const Row*> rs;
+        for (const Row& r : rows)
+          if (r.method == m) rs.push_back(&r);
+        std::sort(rs.begin(), rs.end(), [](const Row* a, const Row* b) { return a->rays_per_view < b->rays_per_view; });
+        double need = -1;
+        for (std::size_t k = 0; k + 1 < rs.size() && need < 0; ++k) {
+          const double e0 = rs[k]->pooled.rmse_255, e1 = rs[k + 1]->pooled.rmse_255;
+          if (e0 > target && e1 <= target && e0 > 0 && e1 > 0) {
+            const double f = std::log(e0 / target) / std::log(e0 / e1);
+            need = std::exp(std::log(static_cast<double>(rs[k]->rays_per_view)) +
+                            f * std::log(static_cast<double>(rs[k + 1]->rays_per_view) / rs[k]->rays_per_view));
+          }
+        }
+        if (!rs.empty() && rs.front()->pooled.rmse_255 <= target) need = static_cast<double>(rs.front()->rays_per_view);
+        if (need > 0)
+          std::snprintf(buf, sizeof buf, "| %s | %.3g | %.2f |\n", m.c_str(), need, need / thesis->rays_per_view);
+        else
+          std::snprintf(buf, sizeof buf, "| %s | not reached in the sweep | - |\n", m.c_str());
+        md << buf;
+      }
     }
     const std::filesystem::path dir(out_dir);
     std::filesystem::create_directories(dir);  // only now: a refused run leaves nothing behind
@@ -228,7 +270,7 @@ void add_bench_accuracy(CLI::App& bench) {
     TemporaryDirectory tmp;
     write_file_atomic(tmp.path() + "/accuracy.json", j.dump(2) + "\n");
     run_python_script(kPlotAccuracyScript, tmp.path(), {tmp.path() + "/accuracy.json", tmp.path() + "/accuracy.png"});
-    md << "\n![Error vs time](accuracy.png)\n";
+    md << "\n![Error vs time and vs rays](accuracy.png)\n";
     write_files_atomic({{(dir / "accuracy.csv").string(), csv.str(), ""},
                         {(dir / "accuracy.json").string(), j.dump(2) + "\n", ""},
                         {(dir / "accuracy.md").string(), md.str(), ""},
