@@ -34,7 +34,7 @@ TEST(CliBench, AccuracyWritesTablesErrorsFallAndRunsAreDeterministic) {
   const std::string csv = read_text(dir.file("a/accuracy.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 * 4);  // header + 4 configurations x (3 views + all)
   EXPECT_NE(read_text(dir.file("a/accuracy.md")).find("| vogel | 64 |"), std::string::npos);
-  EXPECT_EQ(beeview::test::png_size(read_text(dir.file("a/accuracy.png"))), std::make_pair(1100, 650));
+  EXPECT_EQ(beeview::test::png_size(read_text(dir.file("a/accuracy.png"))), std::make_pair(1500, 650));
   // The same command gives the same errors.
   ASSERT_EQ(run_cli(args + " --out b", dir.path()).exit_code, 0);
   const auto k = nlohmann::json::parse(read_text(dir.file("b/accuracy.json")));
@@ -66,4 +66,47 @@ TEST(CliBench, QualityPresetsAreDeterministicAndMatchTheirSampleCounts) {
   EXPECT_EQ(run_cli(base + "--quality best -o f.png", dir.path()).exit_code, 2);
   EXPECT_EQ(run_cli(base + "--samples 0 -o f.png", dir.path()).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("f.png")));
+}
+
+TEST(CliBench, AdaptiveTracesMoreRaysOnlyWhereNeededAndReportsThem) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-scene --out demo --triangles 10000 --texture-px 128", dir.path()).exit_code, 0);
+  const auto r = run_cli(
+      "bench accuracy --scene demo/scene.obj --runs 1 --counts 16 --reference-samples 400 --methods disk,adaptive "
+      "--refine-factor 4 --out a",
+      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("a/accuracy.json")));
+  ASSERT_EQ(j["rows"].size(), 2u);
+  const auto& adaptive = j["rows"][1];
+  EXPECT_EQ(adaptive["method"], "adaptive");
+  // Probes for all 10928 ommatidia, 4 x 16 more rays for the refined ones: strictly between.
+  const std::size_t rays = adaptive["rays_per_view"].get<std::size_t>();
+  EXPECT_GT(rays, 10928u * 16);
+  EXPECT_LT(rays, 10928u * (16 + 64));
+  EXPECT_LT(adaptive["rmse_255"].get<double>(), j["rows"][0]["rmse_255"].get<double>());
+  EXPECT_EQ(run_cli("bench accuracy --scene demo/scene.obj --refine-factor 1 --out c", dir.path()).exit_code, 2);
+}
+
+TEST(CliBench, EffectsTableListsEveryEffectWithTheLimit) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-scene --out demo --triangles 10000 --texture-px 128", dir.path()).exit_code, 0);
+  const auto r = run_cli("bench effects --scene demo/scene.obj --runs 3 --samples 16 --out fx", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("fx/effects.json")));
+  ASSERT_EQ(j["rows"].size(), 8u);
+  std::vector<std::string> names;
+  for (const auto& row : j["rows"]) {
+    names.push_back(row["effect"]);
+    EXPECT_EQ(row["off_s"].size(), 3u);
+    EXPECT_EQ(row["on_s"].size(), 3u);
+    for (double t : row["on_s"]) EXPECT_GT(t, 0.0);
+  }
+  for (const char* e : {"skydome", "haze", "sun with shadow rays", "texture lookup: filtered", "per-ommatidium acceptance"})
+    EXPECT_NE(std::find(names.begin(), names.end(), e), names.end()) << e;
+  EXPECT_EQ(j["limit_s"].size(), 8u * 3);
+  const std::string md = read_text(dir.file("fx/effects.md"));
+  EXPECT_NE(md.find("ratio limit/view"), std::string::npos);
+  EXPECT_NE(md.find("| A/A (baseline vs baseline) |"), std::string::npos);
+  EXPECT_EQ(run_cli("bench effects --scene demo/scene.obj --runs 2", dir.path()).exit_code, 2);
 }

@@ -168,3 +168,32 @@ TEST(CliEyeFile, BenchRenderTracesTheFileEye) {
   EXPECT_EQ(j["rays_per_view"].get<std::size_t>(), 6374u * 4);
   EXPECT_GT(j["ratio_median"].get<double>(), 0.0);
 }
+
+TEST(CliEffects, SunAndHazeChangeTheImageAndBadDeclarationsFailClearly) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-scene --out demo --triangles 10000 --texture-px 128", dir.path()).exit_code, 0);
+  const std::string base = "render --scene demo/scene.obj --camera panoramic --width 200 ";
+  ASSERT_EQ(run_cli(base + "-o plain.png", dir.path()).exit_code, 0);
+  ASSERT_EQ(run_cli(base + "--sun 135,30 -o sun.png", dir.path()).exit_code, 0);
+  ASSERT_EQ(run_cli(base + "--haze 50 -o haze.png", dir.path()).exit_code, 0);
+  EXPECT_NE(read_text(dir.file("plain.png")), read_text(dir.file("sun.png")));
+  EXPECT_NE(read_text(dir.file("plain.png")), read_text(dir.file("haze.png")));
+  // The same declaration in the scene's effects file gives the same image.
+  std::ofstream(dir.file("demo/scene.effects.json")) << R"({"sun": {"heading_deg": 135, "elevation_deg": 30}})";
+  ASSERT_EQ(run_cli(base + "-o sun_file.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_text(dir.file("sun.png")), read_text(dir.file("sun_file.png")));
+  ASSERT_EQ(run_cli(base + "--no-effects -o plain2.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_text(dir.file("plain.png")), read_text(dir.file("plain2.png")));
+  // Bad declarations: exit 2, the file and field named, no image.
+  std::ofstream(dir.file("demo/scene.effects.json")) << R"({"haze": {"distance_m": -3}})";
+  const auto bad = run_cli(base + "-o bad.png", dir.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("scene.effects.json"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("haze.distance_m"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.png")));
+  std::filesystem::remove(dir.file("demo/scene.effects.json"));
+  EXPECT_EQ(run_cli(base + "--sun 10,95 -o bad.png", dir.path()).exit_code, 2);
+  EXPECT_EQ(run_cli(base + "--haze -1 -o bad.png", dir.path()).exit_code, 2);
+  EXPECT_EQ(run_cli(base + "--sun-ambient 0.5 -o bad.png", dir.path()).exit_code, 2);  // no sun declared
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.png")));
+}
