@@ -2,6 +2,7 @@
 // they are called only on CPUs that have it): one packet = one register.
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #include "sky_packet.h"
@@ -133,6 +134,46 @@ void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, co
   if (bilinear) return accumulate_regs<true, false>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
   if (repeat) return accumulate_regs<false, true>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
   return accumulate_regs<false, false>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
+}
+
+// Filtered (trilinear, mip-mapped) lookups of a packet in one pass: uv,
+// level of detail = log2 footprint (m) + the triangle's log2 texels per metre,
+// then one bilinear packet lookup per mip level that some lane reads (usually
+// one or two: the rays of a packet have similar footprints).
+void shade_packet16_filtered_avx512(const float* triangle_uv, const float* log2_density, const unsigned* prim_id,
+                                    const float* bu, const float* bv, const float* log2_fp, const float* w,
+                                    const detail::SkyLevel* levels, int level_count, bool repeat, float* acc_r,
+                                    float* acc_g, float* acc_b) {
+  const __m512 ww = _mm512_loadu_ps(w);
+  const __mmask16 on = _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ);
+  if (!on) return;
+  __m512 u, v;
+  uv_regs(triangle_uv, prim_id, bu, bv, ww, u, v);
+  const __m512i prim = _mm512_loadu_si512(prim_id);
+  const __m512 density = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, prim, log2_density, 4);
+  const __m512 lod = _mm512_add_ps(_mm512_loadu_ps(log2_fp), density);
+  // Level l0 = clamp(floor(lod), 0, top), weight 1 - f; level l0 + 1 weight f.
+  const float top = static_cast<float>(level_count - 1);
+  const __m512 clamped = _mm512_min_ps(_mm512_max_ps(lod, _mm512_setzero_ps()), _mm512_set1_ps(top));
+  const __m512 fl = _mm512_roundscale_ps(clamped, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  const __m512 f = _mm512_sub_ps(clamped, fl);
+  const __m512i l0 = _mm512_cvttps_epi32(fl);
+  const int lo = _mm512_mask_reduce_min_epi32(on, l0);
+  const int hi = std::min(_mm512_mask_reduce_max_epi32(on, l0) + 1, level_count - 1);
+  const __m512 w0 = _mm512_mul_ps(ww, _mm512_sub_ps(_mm512_set1_ps(1.0f), f)), w1 = _mm512_mul_ps(ww, f);
+  for (int k = lo; k <= hi; ++k) {
+    const __m512i kk = _mm512_set1_epi32(k);
+    const __mmask16 at0 = on & _mm512_cmpeq_epi32_mask(l0, kk);
+    const __mmask16 at1 = on & _mm512_cmpeq_epi32_mask(_mm512_add_epi32(l0, _mm512_set1_epi32(1)), kk);
+    if (!(at0 | at1)) continue;
+    const __m512 wk = _mm512_add_ps(_mm512_maskz_mov_ps(at0, w0), _mm512_maskz_mov_ps(at1, w1));
+    if (!_mm512_cmp_ps_mask(wk, _mm512_setzero_ps(), _CMP_GT_OQ)) continue;
+    const detail::SkyLevel& L = levels[k];
+    if (repeat)
+      accumulate_regs<true, true>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
+    else
+      accumulate_regs<true, false>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
+  }
 }
 
 void interpolate_uv16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,

@@ -15,6 +15,7 @@
 #include <tiny_obj_loader.h>
 
 #include "beeview/input_error.h"
+#include "sky_packet.h"
 
 namespace beeview::render {
 
@@ -171,10 +172,27 @@ Scene::Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<M
   set_filter(filter);
 }
 
+#if defined(__x86_64__)
+void shade_packet16_filtered_avx512(const float* triangle_uv, const float* log2_density, const unsigned* prim_id,
+                                    const float* bu, const float* bv, const float* log2_fp, const float* w,
+                                    const detail::SkyLevel* levels, int level_count, bool repeat, float* acc_r,
+                                    float* acc_g, float* acc_b);
+#endif
+
 void Scene::set_filter(TextureFilter filter) {
   filter_ = filter;
-  if (filter == TextureFilter::Filtered)
+  if (filter == TextureFilter::Filtered && mip_views_.empty()) {
     for (auto& t : textures_) t.build_mipmaps();
+    // Plain views of every level for the vector kernel (textures do not move after this).
+    for (const auto& t : textures_) {
+      std::vector<detail::SkyLevel> v;
+      for (int k = 0; k < t.levels(); ++k) {
+        const Texture& l = t.level(k);
+        v.push_back({l.tiles(), l.width(), l.height(), l.tiles_x()});
+      }
+      mip_views_.push_back(std::move(v));
+    }
+  }
 }
 
 void Scene::accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
@@ -183,6 +201,15 @@ void Scene::accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, con
   TextureWrap wrap;
   const Texture* tex = packet_texture(geom_id, wrap);
   const Mesh& m = meshes_[geom_id];
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  const int t = materials_[m.material].texture;
+  if (avx512 && static_cast<std::size_t>(t) < mip_views_.size() && !mip_views_[t].empty())
+    return shade_packet16_filtered_avx512(m.triangle_uv.data(), m.log2_density.data(), prim_id, bu, bv,
+                                          log2_footprint_m, w, mip_views_[t].data(),
+                                          static_cast<int>(mip_views_[t].size()), wrap == TextureWrap::Repeat,
+                                          acc_r, acc_g, acc_b);
+#endif
   alignas(64) float su[16], sv[16], lod[16];
   interpolate_uv16(geom_id, prim_id, bu, bv, w, su, sv);
   for (int l = 0; l < 16; ++l) lod[l] = w[l] > 0 ? log2_footprint_m[l] + m.log2_density[prim_id[l]] : 0.0f;

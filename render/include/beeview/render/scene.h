@@ -19,6 +19,9 @@
 #include "beeview/render/texture.h"
 
 namespace beeview::render {
+namespace detail {
+struct SkyLevel;  // one texture level as plain data (sky_packet.h)
+}
 
 // How the scene file's axes map to beeview's right-handed, y-up world.
 enum class AxisConvention {
@@ -177,6 +180,8 @@ class Scene {
   std::vector<Material> materials_;
   std::vector<Texture> textures_;
   TextureFilter filter_;
+  // Per texture, its mip levels for the vector kernel (set by set_filter(Filtered)).
+  std::vector<std::vector<detail::SkyLevel>> mip_views_;
 };
 
 }  // namespace beeview::render
