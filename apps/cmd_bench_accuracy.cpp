@@ -51,8 +51,8 @@ void add_bench_accuracy(CLI::App& bench) {
     int reference_samples = 9900;
     std::vector<int> counts = {1, 4, 16, 56, 132, 240, 462, 1000, 2000};
     std::vector<std::string> methods = {"disk", "square", "vogel", "vogel-rotated", "filtered", "adaptive"};
-    int refine_factor = 6;
-    double depth_ratio = 1.25;
+    int refine_factor = 12;
+    double depth_ratio = 2.5;
     std::vector<double> distances_m;
   };
   auto o = std::make_shared<Opts>();

@@ -53,7 +53,11 @@ void add_bench_effects(CLI::App& bench) {
     if (!scene.skydome)
       std::fprintf(stderr, "beeview bench effects: the scene has no skydome; its row measures nothing\n");
     const render::Sampler sampler = make_sampler(o->view);
-    const render::CompoundEye eye = make_eye(o->view);
+    // The baseline eye has one constant acceptance angle (also for --eye-file:
+    // the per-ommatidium acceptance row then switches the file's own angles on).
+    ViewOptions constant_opts = o->view;
+    constant_opts.acceptance_rule = "constant";
+    const render::CompoundEye eye = make_eye(constant_opts);
     ViewOptions local_opts = o->view;
     local_opts.acceptance_rule = "local";
     const render::CompoundEye local_eye = make_eye(local_opts);
@@ -61,7 +65,8 @@ void add_bench_effects(CLI::App& bench) {
     render::Renderer renderer(*scene.scene);
 
     // The baseline: nothing declared (bilinear lookups, no skydome, the
-    // constant acceptance angle, no sun, no haze).
+    // constant acceptance angle, no sun, no haze), whatever the scene's effects
+    // file or the options declare; each row switches one effect on.
     const render::Effects none{false, std::nullopt, std::nullopt};
     const render::CompoundEye* current_eye = &eye;
     auto baseline = [&]() {
@@ -88,7 +93,8 @@ void add_bench_effects(CLI::App& bench) {
            fx.skydome = true;
            renderer.set_effects(fx);
          }},
-        {"per-ommatidium acceptance", "local rule: every ommatidium its own angle", [&] { current_eye = &local_eye; }},
+        {"per-ommatidium acceptance", "local rule: every ommatidium its own angle (other cones: other rays)",
+         [&] { current_eye = &local_eye; }},
         {"sun, Lambert only", "Lambert shading, no shadow rays", [&] {
            render::Effects fx = none;
            fx.sun = sun;

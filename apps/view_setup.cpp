@@ -104,9 +104,23 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
                   "Lambert shading with shadow rays (off by default: photogrammetry textures contain their lighting)")
       ->delimiter(',')
       ->expected(2);
-  cmd->add_option("--sun-ambient", o.sun_ambient, "sun: light in shadow as a fraction of direct sun, [0, 1]");
+  auto finite_in = [](double lo, double hi, bool open_lo, const char* what) {
+    return [=](const std::string& v) {
+      double x = 0;
+      try {
+        x = std::stod(v);
+      } catch (const std::exception&) {
+        return std::string("must be ") + what;
+      }
+      const bool ok = std::isfinite(x) && (open_lo ? x > lo : x >= lo) && x <= hi;
+      return ok ? std::string() : std::string("must be ") + what;
+    };
+  };
+  cmd->add_option("--sun-ambient", o.sun_ambient, "sun: light in shadow as a fraction of direct sun, [0, 1]")
+      ->check(finite_in(0, 1, false, "a number in [0, 1]"));
   cmd->add_flag("--no-shadows", o.no_shadows, "sun: Lambert shading only, no shadow rays");
-  cmd->add_option("--haze", o.haze_m, "declare distance haze with this extinction distance (m, > 0)");
+  cmd->add_option("--haze", o.haze_m, "declare distance haze with this extinction distance (m, > 0)")
+      ->check(finite_in(0, 1e12, true, "a finite distance > 0 m"));
 }
 
 LoadedScene load_scene(const ViewOptions& o) {
@@ -152,7 +166,10 @@ LoadedScene load_scene(const ViewOptions& o) {
     if (o.sun_ambient > 1) throw CLI::ValidationError("--sun-ambient", "must be in [0, 1]");
     out.effects.sun->ambient = o.sun_ambient;
   }
-  if (o.no_shadows && out.effects.sun) out.effects.sun->shadows = false;
+  if (o.no_shadows) {
+    if (!out.effects.sun) throw CLI::ValidationError("--no-shadows", "needs a sun (--sun or the effects file)");
+    out.effects.sun->shadows = false;
+  }
   if (o.haze_m != 0) {
     if (!(o.haze_m > 0) || !std::isfinite(o.haze_m)) throw CLI::ValidationError("--haze", "must be a distance > 0 m");
     render::Haze haze = out.effects.haze.value_or(render::Haze{});
@@ -160,6 +177,7 @@ LoadedScene load_scene(const ViewOptions& o) {
     out.effects.haze = haze;
   }
   if (o.no_skydome) out.effects.skydome = false;
+  if (!o.skydome.empty() && !o.no_skydome) out.effects.skydome = true;  // an explicit --skydome FILE is meant to be seen
   if (declared_filter && o.texture_filter.empty()) out.scene->set_filter(*declared_filter);
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   malloc_trim(0);  // hand the loader's temporary memory back to the system

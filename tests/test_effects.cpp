@@ -7,11 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "beeview/input_error.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/effects.h"
 #include "beeview/render/renderer.h"
+#include "texture_builder.h"
 
 using namespace beeview::render;
 
@@ -219,18 +221,52 @@ TEST(Effects, TheBeeViewSunDarkensOnlyOmmatidiaLookingIntoTheShadow) {
 }
 
 TEST(Effects, UndeclaredEffectsChangeNothingAndSkydomeCanBeSwitchedOff) {
+  // With a skydome set: the default declaration (skydome on) and an explicit
+  // one with the same content render bit-identically; declaring "skydome":
+  // false makes exactly the miss pixels the background colour and leaves
+  // every hit pixel as it was.
   const Scene scene = ground_and_roof();
-  Renderer a(scene), b(scene);
-  a.set_background(kBackground);
-  b.set_background(kBackground);
-  b.set_effects(Effects{});  // explicitly "nothing declared"
+  auto flat = [](double, double) { return Rgb{0.9f, 0.2f, 0.1f}; };
+  const Skydome sky(beeview::test::texture_from(64, 16, flat), {0, 0, 0}, 30, -5, 10, 0, {0, 1, 0}, {0, 0, -1});
+  Renderer a(scene), b(scene), c(scene);
+  for (Renderer* r : {&a, &b, &c}) {
+    r->set_background(kBackground);
+    r->set_skydome(&sky);
+  }
+  Effects declared;
+  declared.skydome = true;
+  b.set_effects(declared);
+  Effects off;
+  off.skydome = false;
+  c.set_effects(off);
   PinholeCamera cam;
-  cam.width = 64, cam.height = 48;
+  cam.width = 64, cam.height = 48, cam.vfov_deg = 70;
   const Pose pose = camera_pose();
-  const Image x = a.render(cam, pose), y = b.render(cam, pose);
+  const Image x = a.render(cam, pose), y = b.render(cam, pose), z = c.render(cam, pose);
+  int misses = 0, hits = 0;
   for (int j = 0; j < cam.height; ++j)
-    for (int i = 0; i < cam.width; ++i)
-      for (int c = 0; c < 3; ++c) ASSERT_EQ(x.at(i, j, c), y.at(i, j, c));
+    for (int i = 0; i < cam.width; ++i) {
+      Eigen::Vector3d p;
+      double t = 0;
+      const int what = classify(pose.position(), pose.rotation() * cam.direction(i, j), p, t);
+      const float bg[3] = {kBackground.r, kBackground.g, kBackground.b};
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(x.at(i, j, k), y.at(i, j, k));
+        if (what == 0) {
+          EXPECT_EQ(z.at(i, j, k), bg[k]);  // the background instead of the skydome
+        } else {
+          EXPECT_EQ(z.at(i, j, k), x.at(i, j, k));
+        }
+      }
+      (what == 0 ? misses : hits)++;
+    }
+  EXPECT_GT(misses, 200);
+  EXPECT_GT(hits, 1000);
+  // ... and the skydome really was visible in the first two.
+  bool saw_sky = false;
+  for (int j = 0; j < cam.height && !saw_sky; ++j)
+    for (int i = 0; i < cam.width && !saw_sky; ++i) saw_sky = std::fabs(x.at(i, j, 0) - kBackground.r) > 0.05f;
+  EXPECT_TRUE(saw_sky);
 }
 
 TEST(Effects, InvalidValuesAreInputErrors) {
@@ -253,7 +289,8 @@ TEST(Effects, InvalidValuesAreInputErrors) {
 }
 
 TEST(EffectsFile, ReadsEveryFieldAndConvertsTheSunDirection) {
-  const std::string path = (std::filesystem::temp_directory_path() / "beeview_effects_ok.json").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("beeview_effects_ok_" + std::to_string(::getpid()) + ".json")).string();
   std::ofstream(path) << R"({"_comment": "test", "texture_filter": "filtered", "skydome": false,
     "sun": {"heading_deg": 90, "elevation_deg": 30, "ambient": 0.2, "shadows": false},
     "haze": {"distance_m": 1500, "colour": [0.7, 0.8, 0.9]}})";
@@ -275,7 +312,8 @@ TEST(EffectsFile, ReadsEveryFieldAndConvertsTheSunDirection) {
 }
 
 TEST(EffectsFile, BadFilesNameTheFileAndTheField) {
-  const std::string path = (std::filesystem::temp_directory_path() / "beeview_effects_bad.json").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("beeview_effects_bad_" + std::to_string(::getpid()) + ".json")).string();
   auto error_of = [&](const std::string& text) {
     std::ofstream(path) << text;
     try {

@@ -45,12 +45,23 @@ TEST(Mipmaps, LevelsAreBoxAveragesDownToOneTexel) {
   EXPECT_NEAR(t.level(1).texel(1, 0).r * 255, 110, 1e-3);
   EXPECT_NEAR(t.level(2).texel(0, 0).r * 255, 105, 1e-3);
   EXPECT_NEAR(t.level(2).texel(0, 0).g * 255, 10, 1e-3);
-  // Odd sizes end at 1 x 1 too; building twice changes nothing.
-  Texture odd = beeview::test::texture_from(5, 3, checker);
+  // Odd sizes end at 1 x 1 too, and no texel is dropped: the last box of an
+  // odd side takes 3 texels. 3 x 1 with red 30, 60, 240 -> 1 x 1 of 110.
+  Texture odd = from_bytes(3, 1, {30, 0, 0, 60, 0, 0, 240, 0, 0});
   odd.build_mipmaps();
-  odd.build_mipmaps();
-  EXPECT_EQ(odd.levels(), 3);  // 5x3, 2x1, 1x1
-  EXPECT_EQ(odd.level(2).width(), 1);
+  odd.build_mipmaps();  // building twice changes nothing
+  ASSERT_EQ(odd.levels(), 2);
+  EXPECT_NEAR(odd.level(1).texel(0, 0).r * 255, 110, 1e-3);
+  // 5 x 3 -> 2 x 1 (boxes: columns 0-1 and 2-4, all 3 rows) -> 1 x 1 (the mean of the two boxes).
+  std::vector<std::uint8_t> five;
+  for (int k = 0; k < 15; ++k) five.insert(five.end(), {static_cast<std::uint8_t>(10 * k), 0, 0});
+  Texture t53 = from_bytes(5, 3, five);
+  t53.build_mipmaps();
+  ASSERT_EQ(t53.levels(), 3);  // 5x3, 2x1, 1x1
+  // Column box 0-1 over rows 0-2: values 0,10,50,60,100,110 -> 55; columns 2-4: 20..140 -> 80.
+  EXPECT_NEAR(t53.level(1).texel(0, 0).r * 255, 55, 1e-3);
+  EXPECT_NEAR(t53.level(1).texel(1, 0).r * 255, 80, 1e-3);
+  EXPECT_NEAR(t53.level(2).texel(0, 0).r * 255, 68, 1e-3);  // (55 + 80 + 1) / 2, rounded
 }
 
 TEST(Mipmaps, LookupsBlendTheTwoNearestLevels) {

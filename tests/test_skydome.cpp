@@ -125,6 +125,7 @@ TEST(Skydome, PacketShadingMatchesThePerRayColour) {
   // The vectorised packet step against colour_from(), for rays that see the
   // wall, the sky and the ground, from the centre and from off-centre.
   const Skydome sky(panorama(720, 135, smooth), {0, 5, 0}, 1000, -120, 150, 25, kUp, kNorth);
+  int kinds[3] = {0, 0, 0};  // wall, sky, ground lanes
   for (const Eigen::Vector3d& origin : {Eigen::Vector3d(0, 5, 0), Eigen::Vector3d(300, 40, -500)}) {
     const Eigen::Vector3d rel = origin - sky.centre();
     const float o[3] = {static_cast<float>(rel.x()), static_cast<float>(rel.y()), static_cast<float>(rel.z())};
@@ -137,14 +138,55 @@ TEST(Skydome, PacketShadingMatchesThePerRayColour) {
         dx[l] = static_cast<float>(d.x()), dy[l] = static_cast<float>(d.y()), dz[l] = static_cast<float>(d.z());
         w[l] = l == 3 ? 0.0f : 0.5f;
       }
-      const unsigned wall = sky.shade16(params, dx, dy, dz, w, r, g, b);
+      const unsigned masks = sky.shade16(params, dx, dy, dz, w, r, g, b);
       for (int l = 0; l < 16; ++l) {
         const Rgb e = sky.colour_from(o, dx[l], dy[l], dz[l]);
         EXPECT_NEAR(r[l], w[l] * e.r, 2e-4) << packet << "/" << l;
         EXPECT_NEAR(g[l], w[l] * e.g, 2e-4) << packet << "/" << l;
         EXPECT_NEAR(b[l], w[l] * e.b, 2e-4) << packet << "/" << l;
-        if (l == 3) EXPECT_EQ((wall >> l) & 1u, 0u);
+        if (l == 3) {
+          EXPECT_EQ((masks >> l) & 1u, 0u);
+          EXPECT_EQ((masks >> (16 + l)) & 1u, 0u);
+          continue;
+        }
+        const bool wall = (masks >> l) & 1u, ground = (masks >> (16 + l)) & 1u;
+        EXPECT_FALSE(wall && ground);
+        (wall ? kinds[0] : ground ? kinds[2] : kinds[1])++;
+        // Ground lanes get exactly the ground colour.
+        if (ground) EXPECT_NEAR(r[l], w[l] * SkyColours{}.ground.r, 1e-6);
       }
     }
+  }
+  // The packets really covered wall, sky and ground lanes.
+  EXPECT_GT(kinds[0], 20);
+  EXPECT_GT(kinds[1], 20);
+  EXPECT_GT(kinds[2], 10);
+}
+
+TEST(Skydome, FilteredPacketLookupsReadTheMipLevels) {
+  // With lod > 0 the wall lanes read the trilinear mip lookup of the panorama.
+  const Skydome sky(panorama(720, 135, smooth), {0, 5, 0}, 1000, -120, 150, 25, kUp, kNorth);
+  const float o[3] = {0, 0, 0};
+  const Skydome::PacketParams params = sky.packet_params(o);
+  alignas(64) float dx[16], dy[16], dz[16], w[16], r[16] = {}, g[16] = {}, b[16] = {};
+  for (int l = 0; l < 16; ++l) {
+    const double az = 0.37 * l, el = 0.01 * (l - 8);  // all on the wall
+    dx[l] = static_cast<float>(std::cos(el) * std::sin(az));
+    dy[l] = static_cast<float>(std::sin(el));
+    dz[l] = static_cast<float>(-std::cos(el) * std::cos(az));
+    w[l] = 1.0f;
+  }
+  const float lod = 1.6f;
+  const unsigned masks = sky.shade16(params, dx, dy, dz, w, r, g, b, lod);
+  EXPECT_EQ(masks & 0xFFFFu, 0xFFFFu);
+  for (int l = 0; l < 16; ++l) {
+    // The same (u, v) as colour_from, read with sample_lod.
+    const double heading = std::atan2(static_cast<double>(dx[l]), -static_cast<double>(dz[l])) * 180 / kPi;
+    const double t = 1000 / std::hypot(static_cast<double>(dx[l]), static_cast<double>(dz[l]));
+    const double h = t * dy[l] + 0;  // origin at the centre's height
+    const float u = static_cast<float>((heading - 25) / 360), v = static_cast<float>((h + 120) / 270);
+    const Rgb e = sky.panorama().sample_lod(u, v, lod, TextureWrap::Repeat);
+    EXPECT_NEAR(r[l], e.r, 2e-3) << l;
+    EXPECT_NEAR(b[l], e.b, 2e-3) << l;
   }
 }

@@ -194,7 +194,8 @@ void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tile
 
 // The skydome's packet step (detail::sky_packet16, in AVX-512 registers) and
 // the bilinear panorama lookup of its wall lanes.
-// Trilinear when f > 0: level l0 weighted 1 - f, level l1 weighted f. Returns the wall lanes.
+// Trilinear when f > 0: level l0 weighted 1 - f, level l1 weighted f. Returns
+// the wall lanes (bits 0-15) and the ground lanes (bits 16-31).
 unsigned sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
                             const float* dz, const float* w, const detail::SkyLevel& l0, const detail::SkyLevel& l1,
                             float f, float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
@@ -231,7 +232,8 @@ unsigned sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, co
     c = _mm512_mask_mov_ps(c, ground, bc(p.ground[k]));
     _mm512_storeu_ps(acc[k], _mm512_fmadd_ps(ww, c, _mm512_loadu_ps(acc[k])));
   }
-  if (!wall) return 0;
+  const unsigned masks = static_cast<unsigned>(wall) | (static_cast<unsigned>(ground) << 16);
+  if (!wall) return masks;
   // Heading of the wall point: atan2(east, north) without libm (~1e-5 rad).
   const __m512 pe = _mm512_fmadd_ps(t, de, bc(p.oe)), pn = _mm512_fmadd_ps(t, dn, bc(p.on));
   const __m512 ae = _mm512_abs_ps(pe), an = _mm512_abs_ps(pn);
@@ -253,7 +255,7 @@ unsigned sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, co
   if (f > 0)
     accumulate_regs<true, true>(l1.tiles, l1.width, l1.height, l1.tiles_x, uw, vw, _mm512_mul_ps(w_wall, bc(f)),
                                 acc_r, acc_g, acc_b);
-  return wall;
+  return masks;
 }
 
 }  // namespace beeview::render

@@ -233,7 +233,8 @@ struct ShadeContext {
 };
 
 struct PacketResult {
-  unsigned wall_mask = 0;  // lanes that saw the skydome wall
+  unsigned sky_masks = 0;  // skydome lanes: wall (bits 0-15), ground below it (bits 16-31)
+  int shadow_rays = 0;     // shadow rays traced
 };
 
 // The lanes of one packet shaded into per-lane accumulators acc_*[l] +=
@@ -254,7 +255,7 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
   }
   if (any_miss) {
     if constexpr (kSky) {
-      res.wall_mask = c.miss->skydome->shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r,
+      res.sky_masks = c.miss->skydome->shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r,
                                                acc_g, acc_b, kFiltered ? c.sky_lod : 0.0f);
     } else {
       for (int l = 0; l < 16; ++l) miss[l] += mw[l];
@@ -342,6 +343,7 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
           shadow.flags[l] = 0;
         }
         if (any_lit) {
+          for (int l = 0; l < 16; ++l) res.shadow_rays += valid[l] != 0;
           rtcOccluded16(valid, scene.embree(), ctx, &shadow);
           for (int l = 0; l < 16; ++l) light[l] = (valid[l] && shadow.tfar[l] < 0) ? c.ambient : light[l];  // occluded: tfar = -inf
         }
@@ -413,14 +415,14 @@ struct Sums {
 // What an ommatidium's probe rays saw, for adaptive refinement.
 struct Probe {
   unsigned geom = RTC_INVALID_GEOMETRY_ID;
-  bool multi = false, hit = false, miss = false, wall = false, sky = false;
+  bool multi = false, hit = false, miss = false, wall = false, sky = false, ground = false;
   float tmin = std::numeric_limits<float>::infinity(), tmax = 0;
-  void add(const RTCRayHit16& rh, int used, unsigned wall_mask) {
+  void add(const RTCRayHit16& rh, int used, unsigned sky_masks) {
     for (int l = 0; l < used; ++l) {
       const unsigned g = rh.hit.geomID[l];
       if (g == RTC_INVALID_GEOMETRY_ID) {
         miss = true;
-        ((wall_mask >> l) & 1u ? wall : sky) = true;
+        ((sky_masks >> l) & 1u ? wall : (sky_masks >> (16 + l)) & 1u ? ground : sky) = true;
         continue;
       }
       if (hit && g != geom) multi = true;
@@ -431,14 +433,15 @@ struct Probe {
     }
   }
   // Two ommatidia whose probes each agree see the same thing.
+  // (o itself disagreeing means an edge in o's cone, possibly near this one's rim.)
   bool agrees_with(const Probe& o, float depth_ratio, bool sky_known) const {
-    if (hit != o.hit || miss != o.miss) return false;
+    if (o.multi || (o.hit && o.miss) || hit != o.hit || miss != o.miss) return false;
     if (hit) return geom == o.geom && std::fmax(tmax, o.tmax) <= depth_ratio * std::fmin(tmin, o.tmin);
-    return !sky_known || (wall == o.wall && sky == o.sky);
+    return !sky_known || (wall == o.wall && sky == o.sky && ground == o.ground);
   }
   bool agree(float depth_ratio, bool sky_known) const {
     if (multi || (hit && miss)) return false;
-    if (sky_known && wall && sky) return false;
+    if (sky_known && static_cast<int>(wall) + static_cast<int>(sky) + static_cast<int>(ground) > 1) return false;
     return !hit || tmax <= depth_ratio * tmin;
   }
 };
@@ -541,7 +544,8 @@ struct EyeJob {
             auto shade = [&](int k0, int used) {
               const PacketResult res = shade_packet<kSky, kFiltered, kSun, kHaze>(c, q.rh, &tab.w[k0], used, acc.r,
                                                                                  acc.g, acc.b, acc.miss, &ctx);
-              if (probe) probe->add(q.rh, used, res.wall_mask);
+              if (probe) probe->add(q.rh, used, res.sky_masks);
+              if constexpr (kSun) local_shadow += static_cast<std::size_t>(res.shadow_rays);
             };
             for (int k0 = 0; k0 < n; k0 += 16) {
               // Sample directions: cos(rho) axis + sin(rho) (x e_az + y e_el), 16 at a time.
@@ -563,8 +567,6 @@ struct EyeJob {
                 }
               rtcIntersect16(q.valid, scene.embree(), &ctx, &q.rh);
               local_rays += static_cast<std::size_t>(used);
-              if constexpr (kSun)
-                for (int l = 0; l < used; ++l) local_shadow += q.rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
               shade(k0, used);
             }
           };
@@ -578,7 +580,8 @@ struct EyeJob {
           // Pass 1 (refinement): the probes disagree among themselves or with a
           // neighbour's (an edge near the rim of the cone that its own probes missed).
           bool agree = probes[i].agree(depth_ratio, kSky);
-          for (int k = 0; agree && k < 6; ++k) agree = probes[i].agrees_with(probes[near[i][k]], depth_ratio, kSky);
+          for (int k = 0; agree && !near.empty() && k < 6; ++k)
+            agree = probes[i].agrees_with(probes[near[i][k]], depth_ratio, kSky);
           if (agree) continue;
           acc.clear();
           integrate(*rt, refine->sample_count(), refine->cell_width(), nullptr);

@@ -41,11 +41,12 @@ inline float atan2_branchfree(float y, float x) {
 // w_wall = w; the others get w_wall = 0 and add w x (gradient sky or ground
 // colour) to acc_r/g/b. With `sky_image`, sky lanes are not shaded here:
 // their weight goes to w_sky (the caller shades them), else w_sky = 0.
+// is_ground: 1 for lanes that see the ground below the wall, else 0.
 inline void sky_packet16(const SkyPacketParams& params, bool sky_image, const float* __restrict dx,
                          const float* __restrict dy, const float* __restrict dz, const float* __restrict w,
                          float* __restrict u, float* __restrict v, float* __restrict w_wall,
-                         float* __restrict w_sky, float* __restrict acc_r, float* __restrict acc_g,
-                         float* __restrict acc_b) {
+                         float* __restrict w_sky, float* __restrict is_ground, float* __restrict acc_r,
+                         float* __restrict acc_g, float* __restrict acc_b) {
   const SkyPacketParams p = params;  // a local copy: no aliasing with the outputs
   // Lane states are 0/1 floats (not bools), so that the loop vectorises.
   const float image = sky_image ? 1.0f : 0.0f;
@@ -74,6 +75,7 @@ inline void sky_packet16(const SkyPacketParams& params, bool sky_image, const fl
     const float s = std::fmax(0.0f, du / std::sqrt(std::fmax(len2, 1e-30f)));
     const float ws = sky * (1.0f - image) * w[l], wg = ground * w[l];
     w_sky[l] = sky * image * w[l];
+    is_ground[l] = ground;
     acc_r[l] += ws * (p.horizon[0] + (p.zenith[0] - p.horizon[0]) * s) + wg * p.ground[0];
     acc_g[l] += ws * (p.horizon[1] + (p.zenith[1] - p.horizon[1]) * s) + wg * p.ground[1];
     acc_b[l] += ws * (p.horizon[2] + (p.zenith[2] - p.horizon[2]) * s) + wg * p.ground[2];

@@ -164,13 +164,14 @@ unsigned Skydome::shade16(const PacketParams& params, const float* dx, const flo
   } else
 #endif
   {
-    alignas(64) float u[16], v[16], ww[16], lods[16];
-    detail::sky_packet16(p, image, dx, dy, dz, w, u, v, ww, w_sky, acc_r, acc_g, acc_b);
+    alignas(64) float u[16], v[16], ww[16], lods[16], ground[16];
+    detail::sky_packet16(p, image, dx, dy, dz, w, u, v, ww, w_sky, ground, acc_r, acc_g, acc_b);
     for (int l = 0; l < 16; ++l) {
       wall |= static_cast<unsigned>(ww[l] > 0) << l;
+      wall |= static_cast<unsigned>(ground[l] > 0) << (16 + l);
       lods[l] = lod;
     }
-    if (wall) panorama_.accumulate16_lod(u, v, lods, ww, TextureWrap::Repeat, acc_r, acc_g, acc_b);
+    if (wall & 0xFFFFu) panorama_.accumulate16_lod(u, v, lods, ww, TextureWrap::Repeat, acc_r, acc_g, acc_b);
   }
   if (image)
     for (int l = 0; l < 16; ++l)

@@ -147,18 +147,27 @@ void Texture::build_mipmaps() {
   while (src->width_ > 1 || src->height_ > 1) {
     const int w = std::max(1, src->width_ / 2), h = std::max(1, src->height_ / 2);
     std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
+    // Source texels of output texel k along a side of n source texels: 2k and
+    // 2k + 1; the last output texel of an odd side also takes the last source
+    // texel (a 3-texel box), so no texel is dropped; a side of 1 stays 1.
+    auto range = [](int k, int out, int n, int& a, int& b) {
+      a = std::min(2 * k, n - 1);
+      b = (k == out - 1) ? n - 1 : std::min(2 * k + 1, n - 1);
+    };
     for (int j = 0; j < h; ++j)
       for (int i = 0; i < w; ++i) {
-        // 2 x 2 box (the last row / column of an odd level is folded into its neighbour).
-        const int i0 = std::min(2 * i, src->width_ - 1), i1 = std::min(2 * i + 1, src->width_ - 1);
-        const int j0 = std::min(2 * j, src->height_ - 1), j1 = std::min(2 * j + 1, src->height_ - 1);
-        const std::uint32_t t[4] = {src->tiles_[src->tile_index(i0, j0)], src->tiles_[src->tile_index(i1, j0)],
-                                    src->tiles_[src->tile_index(i0, j1)], src->tiles_[src->tile_index(i1, j1)]};
-        for (int c = 0; c < 3; ++c) {
-          unsigned sum = 2;  // rounding
-          for (std::uint32_t x : t) sum += (x >> (8 * c)) & 0xFFu;
-          rgb[(static_cast<std::size_t>(j) * w + i) * 3 + c] = static_cast<std::uint8_t>(sum / 4);
-        }
+        int i0, i1, j0, j1;
+        range(i, w, src->width_, i0, i1);
+        range(j, h, src->height_, j0, j1);
+        unsigned sum[3] = {0, 0, 0}, count = 0;
+        for (int y = j0; y <= j1; ++y)
+          for (int x = i0; x <= i1; ++x) {
+            const std::uint32_t t = src->tiles_[src->tile_index(x, y)];
+            for (int c = 0; c < 3; ++c) sum[c] += (t >> (8 * c)) & 0xFFu;
+            ++count;
+          }
+        for (int c = 0; c < 3; ++c)
+          rgb[(static_cast<std::size_t>(j) * w + i) * 3 + c] = static_cast<std::uint8_t>((sum[c] + count / 2) / count);
       }
     mips_.emplace_back(w, h, std::move(rgb));
     src = &mips_.back();

@@ -49,7 +49,7 @@ class Renderer {
     // nearest neighbours (an edge near the rim of its cone), is integrated
     // again with `refine` instead (the probes are then discarded).
     std::optional<Sampler> refine;
-    double depth_ratio = 1.25;  // > 1
+    double depth_ratio = 2.5;  // > 1 (bench accuracy: 1.25 .. 1000 tried, 2.5 near the best per ray)
   };
   void set_integration(Integration integration);
   const Integration& integration() const { return integration_; }
@@ -71,8 +71,9 @@ class Renderer {
   std::vector<Rgb> render(const CompoundEye& eye, const Sampler& sampler, const Pose& pose,
                           EyeStats* stats = nullptr) const;
 
-  // Rays of a bee view exactly as render() traces them (origin and unit
-  // direction in the BVH's local float frame), for the benchmark's limit.
+  // Primary rays of a bee view exactly as render() traces them, probes and
+  // refinements included (origin and unit direction in the BVH's local float
+  // frame), for the benchmark's limit; shadow rays are not included.
   struct Rays {
     std::vector<float> ox, oy, oz, dx, dy, dz;
   };

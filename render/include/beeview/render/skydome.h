@@ -52,7 +52,8 @@ class Skydome {
     alignas(16) float data[32];
   };
   // lod > 0: the wall is read with a filtered (trilinear, mip-mapped) lookup
-  // 2^lod panorama texels wide. Returns the mask of lanes that saw the wall.
+  // 2^lod panorama texels wide. Returns the mask of lanes that saw the wall
+  // (bits 0-15) and of those that saw the ground below it (bits 16-31).
   PacketParams packet_params(const float o_rel[3]) const;
   unsigned shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
                    float* acc_r, float* acc_g, float* acc_b, float lod = 0) const;

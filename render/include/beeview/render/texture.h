@@ -80,7 +80,8 @@ class Texture {
   void accumulate16(const float* u, const float* v, const float* w, TextureFilter filter, TextureWrap wrap,
                     float* acc_r, float* acc_g, float* acc_b) const;
   // Mip-map chain for Filtered lookups: levels 1, 2, ... of 2 x 2 box
-  // averages down to 1 x 1 (memory +1/3). Idempotent.
+  // averages (sides halved, rounded down; the last texel of an odd side joins
+  // the last box, so every texel counts) down to 1 x 1 (memory +1/3). Idempotent.
   void build_mipmaps();
   // Number of levels (1 without mip-maps).
   int levels() const { return 1 + static_cast<int>(mips_.size()); }
