@@ -495,9 +495,11 @@ TEST(EyeMetrics, DensityOfAKnownBand) {
   // A uniform eye: N directions over the sphere have N / 4 pi per steradian in
   // every bin (Fibonacci points: within 6 % in 10 x 10-degree bins away from the poles).
   const int n = 100000;
-  for (const auto& b : density_map(fibonacci_sphere(n), 10, 10))
-    if (b.elevation_min_deg >= -60 && b.elevation_max_deg <= 60)
+  for (const auto& b : density_map(fibonacci_sphere(n), 10, 10)) {
+    if (b.elevation_min_deg >= -60 && b.elevation_max_deg <= 60) {
       EXPECT_NEAR(b.per_sr, n / (4 * kPi), 0.06 * n / (4 * kPi)) << b.azimuth_min_deg << " " << b.elevation_min_deg;
+    }
+  }
   // Per FOV solid angle in elevation bands: the full-sphere eye's FOV is the band.
   const auto sphere = fibonacci_sphere(20000);
   const Coverage fov(coverage_cones(sphere));
