@@ -13,10 +13,9 @@
 
 namespace beeview::test {
 
-// The inside of a textured UV sphere of radius r around c (48 x 24 quads):
-// every ray from near c hits it. uv = (longitude / 2 pi, (latitude + pi/2) / pi).
-inline render::Scene inside_sphere(const Eigen::Vector3d& c, double r, render::Texture texture,
-                                   render::TextureFilter filter) {
+// Adds a UV sphere of radius r around c (48 x 24 quads) with material
+// `material` to a builder: uv = (longitude / 2 pi, (latitude + pi/2) / pi).
+inline void add_sphere(render::SceneBuilder& sb, const Eigen::Vector3d& c, double r, int material) {
   constexpr double kPi = 3.14159265358979323846;
   const int nlon = 48, nlat = 24;
   std::vector<double> pos;
@@ -34,11 +33,18 @@ inline render::Scene inside_sphere(const Eigen::Vector3d& c, double r, render::T
       const std::uint32_t a = j * (nlon + 1) + i, b = a + 1, cc = a + nlon + 1, d = cc + 1;
       tri.insert(tri.end(), {a, b, d, a, d, cc});
     }
+  std::vector<std::int32_t> uvt(tri.begin(), tri.end());
+  sb.add_mesh(pos, uv, tri, uvt, material);
+}
+
+// The inside of a textured UV sphere of radius r around c: every ray from
+// near c hits it.
+inline render::Scene inside_sphere(const Eigen::Vector3d& c, double r, render::Texture texture,
+                                   render::TextureFilter filter) {
   render::SceneBuilder sb;
   const int t = sb.add_texture(std::move(texture));
   const int m = sb.add_material({"sphere", {1, 0, 1}, t, render::TextureWrap::Repeat});
-  std::vector<std::int32_t> uvt(tri.begin(), tri.end());
-  sb.add_mesh(pos, uv, tri, uvt, m);
+  add_sphere(sb, c, r, m);
   return std::move(sb).build(filter);
 }
 

@@ -157,27 +157,7 @@ TEST(Adaptive, RefinesOnlyWhereProbesDisagreeAndConverges) {
   const int tex = sb.add_texture(beeview::test::texture_from(768, 384, checker));
   const int mat = sb.add_material({"sphere", {1, 0, 1}, tex, TextureWrap::Repeat});
   const int dark = sb.add_material({"square", {0.05f, 0.05f, 0.05f}, -1, TextureWrap::Repeat});
-  {
-    // The sphere, rebuilt here with its own builder (inside_sphere builds a whole scene).
-    constexpr double kPi = 3.14159265358979323846;
-    const int nlon = 48, nlat = 24;
-    std::vector<double> pos;
-    std::vector<float> uv;
-    std::vector<std::uint32_t> tri;
-    for (int j = 0; j <= nlat; ++j)
-      for (int i = 0; i <= nlon; ++i) {
-        const double lon = 2 * kPi * i / nlon, lat = -kPi / 2 + kPi * j / nlat;
-        pos.insert(pos.end(), {5 * std::cos(lat) * std::sin(lon), 5 * std::sin(lat), 5 * std::cos(lat) * std::cos(lon)});
-        uv.insert(uv.end(), {static_cast<float>(1.0 * i / nlon), static_cast<float>(1.0 * j / nlat)});
-      }
-    for (int j = 0; j < nlat; ++j)
-      for (int i = 0; i < nlon; ++i) {
-        const std::uint32_t a = j * (nlon + 1) + i, b = a + 1, c = a + nlon + 1, d = c + 1;
-        tri.insert(tri.end(), {a, b, d, a, d, c});
-      }
-    std::vector<std::int32_t> uvt(tri.begin(), tri.end());
-    sb.add_mesh(pos, uv, tri, uvt, mat);
-  }
+  beeview::test::add_sphere(sb, {0, 0, 0}, 5, mat);
   sb.add_mesh({-1, -1, -2, 1, -1, -2, 1, 1, -2, -1, 1, -2}, {}, {0, 1, 2, 0, 2, 3}, {}, dark);  // 2 m ahead, 53 deg wide
   Scene scene = std::move(sb).build(TextureFilter::Bilinear);
   Renderer ref_renderer(scene);

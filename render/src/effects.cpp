@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "beeview/input_error.h"
+#include "json_file.h"
 
 namespace beeview::render {
 
@@ -55,12 +56,7 @@ Eigen::Vector3d direction_from_heading_elevation(double heading_deg, double elev
 
 EffectsDeclaration load_effects(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north) {
   using nlohmann::json;
-  json doc;
-  try {
-    doc = json::parse(read_text_file(path));
-  } catch (const json::exception& e) {
-    throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
-  }
+  const json doc = detail::read_json_file(path);
   if (!doc.is_object()) throw InputError(path, 0, "", "must be a JSON object");
   auto number = [&](const json& obj, const char* key, const std::string& field, double fallback) {
     auto it = obj.find(key);

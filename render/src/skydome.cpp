@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "beeview/input_error.h"
+#include "json_file.h"
 #include "sky_packet.h"
 
 namespace beeview::render {
@@ -194,12 +195,7 @@ Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) con
 
 Skydome load_skydome(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north) {
   using nlohmann::json;
-  json doc;
-  try {
-    doc = json::parse(read_text_file(path));
-  } catch (const json::exception& e) {
-    throw InputError(path, 0, "", std::string("invalid JSON: ") + e.what());
-  }
+  const json doc = detail::read_json_file(path);
   auto num = [&](const char* key) {
     auto it = doc.find(key);
     if (it == doc.end() || !it->is_number()) throw InputError(path, 0, key, "missing or not a number");
