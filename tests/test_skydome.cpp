@@ -153,7 +153,9 @@ TEST(Skydome, PacketShadingMatchesThePerRayColour) {
         EXPECT_FALSE(wall && ground);
         (wall ? kinds[0] : ground ? kinds[2] : kinds[1])++;
         // Ground lanes get exactly the ground colour.
-        if (ground) EXPECT_NEAR(r[l], w[l] * SkyColours{}.ground.r, 1e-6);
+        if (ground) {
+          EXPECT_NEAR(r[l], w[l] * SkyColours{}.ground.r, 1e-6);
+        }
       }
     }
   }
