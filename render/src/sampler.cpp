@@ -1,7 +1,11 @@
 #include "beeview/render/sampler.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "beeview/input_error.h"
 
@@ -49,17 +53,46 @@ Sampler::Sampler(SamplerKind kind, int requested_count) : kind_(kind) {
       const double r = requested_count == 1 ? 0.0 : std::sqrt((i + 0.5) / requested_count);
       offsets_.emplace_back(r * std::cos(i * kGoldenAngle), r * std::sin(i * kGoldenAngle));
     }
+    // Traced in Morton (Z-curve) order of their position, so that 16
+    // consecutive points (one packet) are a compact patch of the disk; the
+    // spiral's own order scatters them over all of it (incoherent packets).
+    auto morton = [](const Eigen::Vector2d& p) {
+      auto spread = [](std::uint32_t v) {  // bits of v into the even bits
+        v &= 0xFFFF;
+        v = (v | (v << 8)) & 0x00FF00FF;
+        v = (v | (v << 4)) & 0x0F0F0F0F;
+        v = (v | (v << 2)) & 0x33333333;
+        return (v | (v << 1)) & 0x55555555;
+      };
+      const auto q = [](double c) { return static_cast<std::uint32_t>(std::lround((c + 1) * 0.5 * 65535)); };
+      return spread(q(p.x())) | (spread(q(p.y())) << 1);
+    };
+    std::stable_sort(offsets_.begin(), offsets_.end(),
+                     [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return morton(a) < morton(b); });
   } else {
     const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(requested_count)))));
+    // Cell order: first the whole 4 x 4 blocks (row-major within a block,
+    // blocks row-major), then the leftover cells of the last rows / columns
+    // (row-major). The renderer traces 16 consecutive samples as one packet,
+    // so a packet is a compact patch of the cone (coherent traversal, nearby
+    // texels) rather than a strip across it.
+    std::vector<std::pair<int, int>> cells;
+    const int whole = n / 4 * 4;
+    for (int bj = 0; bj < whole; bj += 4)
+      for (int bi = 0; bi < whole; bi += 4)
+        for (int j = bj; j < bj + 4; ++j)
+          for (int i = bi; i < bi + 4; ++i) cells.emplace_back(i, j);
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        // Cell centres of an n x n grid on [-1, 1]²: no duplicates, (0,0) only for odd n.
-        const double x = (2.0 * i + 1) / n - 1, y = (2.0 * j + 1) / n - 1;
-        if (kind == SamplerKind::Square)
-          offsets_.emplace_back(x, y);
-        else
-          offsets_.push_back(rosca(x, y) * (std::sqrt(kPi) / 2));  // onto the unit disk
-      }
+      for (int i = 0; i < n; ++i)
+        if (i >= whole || j >= whole) cells.emplace_back(i, j);
+    for (const auto& [i, j] : cells) {
+      // Cell centres of an n x n grid on [-1, 1]²: no duplicates, (0,0) only for odd n.
+      const double x = (2.0 * i + 1) / n - 1, y = (2.0 * j + 1) / n - 1;
+      if (kind == SamplerKind::Square)
+        offsets_.emplace_back(x, y);
+      else
+        offsets_.push_back(rosca(x, y) * (std::sqrt(kPi) / 2));  // onto the unit disk
+    }
   }
   // Gaussian with FWHM 1 (in units of Δρ): exp(-4 ln 2 r²).
   double sum = 0;
