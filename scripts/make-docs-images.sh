@@ -33,7 +33,7 @@ for p in outline overlap density against alignment; do cp "$V/$p.png" "docs/vali
 rm -rf "$V"
 
 # --- Accuracy vs time (docs/accuracy/): every sampling method and sample count
-# against a 9900-sample Vogel reference on the demo world (about 3.5 minutes).
+# against a 9900-sample Vogel reference on the demo world (a few minutes).
 $B bench accuracy --out docs/accuracy
 # ... and on the thesis test canvas seen from 2, 1, 0.5, 0.25 and 0.1 m.
 $B bench accuracy --scene $C --position 0,0,2 --look-at 0,0,0 --distances 2,1,0.5,0.25,0.1 --out docs/accuracy/canvas

@@ -71,21 +71,18 @@ struct Packet {
   }
 };
 
-// What the miss rays see: a constant colour, or the skydome from the ray
-// origin (o_rel: origin relative to the skydome centre, scene axes).
+// The skydome as the miss rays of one origin see it (null skydome: misses
+// add their weight to the per-lane `miss` sums, which become the background).
 struct Miss {
-  Rgb background;
   const Skydome* skydome;
-  float o_rel[3];
   Skydome::PacketParams params{};
-  Miss(const Rgb& bg, const Skydome* sky, const Eigen::Vector3d& origin_world) : background(bg), skydome(sky) {
-    const Eigen::Vector3d o = sky ? Eigen::Vector3d(origin_world - sky->centre()) : Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) o_rel[k] = static_cast<float>(o[k]);
-    if (sky) params = sky->packet_params(o_rel);
+  Miss(const Skydome* sky, const Eigen::Vector3d& origin_world) : skydome(sky) {
+    if (!sky) return;
+    const Eigen::Vector3d o = origin_world - sky->centre();
+    const float o_rel[3] = {static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())};
+    params = sky->packet_params(o_rel);
   }
-  Rgb colour(float dx, float dy, float dz) const { return skydome ? skydome->colour_from(o_rel, dx, dy, dz) : background; }
 };
-
 
 // Per-sampler table of (cos rho, sin rho x̂, sin rho ŷ) for one acceptance angle.
 struct OffsetTable {
@@ -222,7 +219,6 @@ constexpr float kFootprintScale = 1.0f;
 struct ShadeContext {
   const Scene* scene;
   const Miss* miss;
-  const Effects* effects;
   float sun[3];          // unit, towards the sun (BVH frame = scene axes)
   float ambient;         // sun: light in shadow
   bool shadows;          // sun: trace shadow rays
@@ -368,7 +364,6 @@ ShadeContext make_context(const Scene& scene, const Miss& miss, const Effects& f
   ShadeContext c{};
   c.scene = &scene;
   c.miss = &miss;
-  c.effects = &fx;
   if (fx.sun) {
     const Eigen::Vector3d s = fx.sun->direction.normalized();
     for (int k = 0; k < 3; ++k) c.sun[k] = static_cast<float>(s[k]);
@@ -486,7 +481,7 @@ struct EyeJob {
       const Eigen::Vector3d eye_world = pose.position() + r * eye.offset_m(e);
       const Eigen::Vector3d o = eye_world - scene.origin();
       const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
-      const Miss eye_sky(background, skydome, eye_world);
+      const Miss eye_sky(skydome, eye_world);
       // Tables for the eye's first acceptance angle; ommatidia with another
       // angle fill their own (per-task scratch tables, no allocation per ommatidium).
       const double acceptance = omm[0].acceptance_deg;
@@ -529,7 +524,7 @@ struct EyeJob {
           if (own_origins) {
             const Eigen::Vector3d oi = local_origin(eye, e, i, pose, scene.origin());
             q.set_origin(static_cast<float>(oi.x()), static_cast<float>(oi.y()), static_cast<float>(oi.z()));
-            if (kSky) own_sky.emplace(background, skydome, Eigen::Vector3d(oi + scene.origin()));
+            if (kSky) own_sky.emplace(skydome, Eigen::Vector3d(oi + scene.origin()));
           }
           const Miss& sky = own_sky ? *own_sky : eye_sky;
           ShadeContext c = make_context(scene, sky, renderer.effects());
@@ -619,7 +614,7 @@ struct CameraJob {
 
   template <bool kSky, bool kFiltered, bool kSun, bool kHaze>
   void run() const {
-    const Miss background_or_sky(renderer.background(), skydome, pose.position());
+    const Miss background_or_sky(skydome, pose.position());
     const Eigen::Vector3d o = pose.position() - scene.origin();
     const float ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
     const Eigen::Matrix3d r = pose.rotation();
@@ -632,8 +627,6 @@ struct CameraJob {
       Packet p;
       p.set_origin(ox, oy, oz);
       int px[16], py[16];
-      alignas(64) float ones[16];
-      for (int l = 0; l < 16; ++l) ones[l] = 1.0f;
       for (int t = range.begin(); t < range.end(); ++t) {
         const int tx = (t % tiles_x) * 4, ty = (t / tiles_x) * 4;
         int n = 0;
@@ -649,7 +642,7 @@ struct CameraJob {
         p.reset(n);
         rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
         alignas(64) float w[16];
-        for (int l = 0; l < 16; ++l) w[l] = l < n ? ones[l] : 0.0f;
+        for (int l = 0; l < 16; ++l) w[l] = l < n ? 1.0f : 0.0f;  // one ray per pixel
         Sums s;
         shade_packet<kSky, false, kSun, kHaze>(c, p.rh, w, n, s.r, s.g, s.b, s.miss, &ctx);
         for (int l = 0; l < n; ++l) {
