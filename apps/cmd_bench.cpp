@@ -48,6 +48,7 @@ void add_bench(CLI::App& app) {
     ViewOptions view;
     int views = 5;
     std::string json;
+    std::string kernels = "auto";
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = bench->add_subcommand(
@@ -55,6 +56,9 @@ void add_bench(CLI::App& app) {
   add_view_options(cmd, o->view);
   cmd->add_option("--views", o->views, "number of views (headings spread over 360 degrees), >= 1")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the results as JSON");
+  cmd->add_option("--kernels", o->kernels, "auto: the AVX-512 kernels where the CPU has them; generic: the portable ones")
+      ->check(CLI::IsMember({"auto", "generic"}))
+      ->capture_default_str();
   cmd->callback([o]() {
     if (o->views < 1) throw CLI::ValidationError("--views", "must be at least 1");
     const auto mem0 = memory_mib();
@@ -65,10 +69,13 @@ void add_bench(CLI::App& app) {
     render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get());
     render::Renderer renderer(*scene.scene);
     configure_renderer(renderer, scene);
+    renderer.set_kernels(o->kernels == "generic" ? render::Renderer::Kernels::Generic : render::Renderer::Kernels::Auto);
     const std::size_t rays_per_view = eye.size() * static_cast<std::size_t>(sampler.sample_count());
-    std::fprintf(stderr, "beeview bench: %s, %zu triangles, loaded in %.2f s; %zu ommatidia x %d samples = %zu rays/view; %d threads\n",
+    std::fprintf(stderr,
+                 "beeview bench: %s, %zu triangles, loaded in %.2f s; %zu ommatidia x %d samples = %zu rays/view; %d "
+                 "threads; %s kernels\n",
                  scene.path.c_str(), scene.scene->triangle_count(), scene.load_s, eye.size(), sampler.sample_count(),
-                 rays_per_view, tbb::info::default_concurrency());
+                 rays_per_view, tbb::info::default_concurrency(), renderer.kernel_name().c_str());
 
     renderer.render(eye, sampler, pose);  // warm-up (threads, caches)
     std::vector<double> view_s, limit_s, ratio;
@@ -94,7 +101,8 @@ void add_bench(CLI::App& app) {
     std::printf("rays per view        %zu (%zu ommatidia x %d %s samples)\n", rays_per_view, eye.size(),
                 sampler.sample_count(), render::to_string(sampler.kind()).c_str());
     std::printf("view time            median %.4f s (min %.4f, max %.4f) over %d views\n", vs.median, vs.min, vs.max, o->views);
-    std::printf("renderer throughput  %.1f Mrays/s\n", rays_per_view / vs.median / 1e6);
+    std::printf("renderer throughput  %.1f Mrays/s (%s kernels)\n", rays_per_view / vs.median / 1e6,
+                renderer.kernel_name().c_str());
     std::printf("limit (Embree only)  median %.4f s (min %.4f, max %.4f), %.1f Mrays/s\n", ls.median, ls.min, ls.max,
                 rays_per_view / ls.median / 1e6);
     std::printf("ratio limit/view     median %.3f (min %.3f, max %.3f)\n", rs.median, rs.min, rs.max);
@@ -112,6 +120,7 @@ void add_bench(CLI::App& app) {
           {"sampler", render::to_string(sampler.kind())},
           {"rays_per_view", rays_per_view},
           {"threads", tbb::info::default_concurrency()},
+          {"kernels", renderer.kernel_name()},
           {"view_s", view_s},
           {"limit_s", limit_s},
           {"view_s_median", vs.median},

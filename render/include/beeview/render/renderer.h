@@ -6,6 +6,7 @@
 // Embree as coherent 16-wide packets (a 4x4 pixel tile for the cameras).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "beeview/render/camera.h"
@@ -54,6 +55,15 @@ class Renderer {
   void set_integration(Integration integration);
   const Integration& integration() const { return integration_; }
 
+  // The compiled kernels: Auto runs the AVX-512 copy on CPUs that have it
+  // (x86-64-v4) and the generic one elsewhere; Generic always runs the
+  // generic one (to compare the two; the colours agree to float rounding).
+  enum class Kernels { Auto, Generic };
+  void set_kernels(Kernels kernels) { kernels_ = kernels; }
+  Kernels kernels() const { return kernels_; }
+  // The kernel copy render() runs with the current setting: "avx512" or "generic".
+  std::string kernel_name() const;
+
   // What render(eye, ...) traced (for the benchmarks).
   struct EyeStats {
     std::size_t rays = 0;       // primary rays, probes and refinements
@@ -92,6 +102,7 @@ class Renderer {
   const Skydome* skydome_ = nullptr;
   Effects effects_;
   Integration integration_;
+  Kernels kernels_ = Kernels::Auto;
 };
 
 }  // namespace beeview::render
