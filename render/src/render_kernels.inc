@@ -61,11 +61,14 @@ struct Packet {
 struct Miss {
   const Skydome* skydome;
   Skydome::PacketParams params{};
+  detail::SkyPacketParams unpacked{};  // the same parameters, for the fused AVX-512 step
   Miss(const Skydome* sky, const Eigen::Vector3d& origin_world) : skydome(sky) {
     if (!sky) return;
     const Eigen::Vector3d o = origin_world - sky->centre();
     const float o_rel[3] = {static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z())};
     params = sky->packet_params(o_rel);
+    static_assert(sizeof(unpacked) <= sizeof(params.data), "SkyPacketParams must fit Skydome::PacketParams");
+    std::memcpy(&unpacked, params.data, sizeof unpacked);
   }
 };
 
@@ -236,8 +239,24 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
   }
   if (any_miss) {
     if constexpr (kSky) {
-      res.sky_masks = c.miss->skydome->shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r,
-                                               acc_g, acc_b, kFiltered ? c.sky_lod : 0.0f);
+      const Skydome& sky = *c.miss->skydome;
+      const float lod = kFiltered ? c.sky_lod : 0.0f;
+#if BEEVIEW_KERNELS_AVX512
+      if (!sky.has_sky_image()) {
+        // Skydome::shade16's AVX-512 step, inlined (same colours).
+        int k0, k1;
+        float f;
+        sky.wall_levels(lod, k0, k1, f);
+        auto level = [&](int k) {
+          const Texture& t = sky.panorama().level(k);
+          return detail::SkyLevel{t.tiles(), t.width(), t.height(), t.tiles_x()};
+        };
+        alignas(64) float w_sky[16];
+        res.sky_masks = sky_regs(c.miss->unpacked, false, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, level(k0),
+                                 level(k1), f, w_sky, acc_r, acc_g, acc_b);
+      } else
+#endif
+        res.sky_masks = sky.shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r, acc_g, acc_b, lod);
     } else {
       for (int l = 0; l < 16; ++l) miss[l] += mw[l];
     }
@@ -246,6 +265,35 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
   unsigned todo = 0;
   for (int l = 0; l < used; ++l) todo |= static_cast<unsigned>(gid[l] != RTC_INVALID_GEOMETRY_ID) << l;
   if (!todo) return res;
+#if BEEVIEW_KERNELS_AVX512
+  if constexpr (!kFiltered && !kPerLane) {
+    // All hits on one fully textured mesh (most packets): uv and texels in
+    // registers, without the per-mesh loop; the same arithmetic as
+    // Scene::accumulate16, so the same colours.
+    const unsigned g0 = gid[__builtin_ctz(todo)];
+    const __mmask16 on = static_cast<__mmask16>(todo);
+    TextureWrap wrap;
+    const Texture* tex = nullptr;
+    if (_mm512_mask_cmpeq_epi32_mask(on, _mm512_loadu_si512(gid), _mm512_set1_epi32(static_cast<int>(g0))) == on &&
+        (tex = scene.packet_texture(g0, wrap)) != nullptr) {
+      const __m512 ww = _mm512_maskz_loadu_ps(on, w);
+      __m512 u, v;
+      uv_regs(scene.triangle_uv(g0), rh.hit.primID, rh.hit.u, rh.hit.v, ww, u, v);
+      const bool bilinear = scene.filter() != TextureFilter::Nearest, repeat = wrap == TextureWrap::Repeat;
+      const std::uint32_t* t = tex->tiles();
+      const int tw = tex->width(), th = tex->height(), tx = tex->tiles_x();
+      if (bilinear && repeat)
+        accumulate_regs<true, true>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
+      else if (bilinear)
+        accumulate_regs<true, false>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
+      else if (repeat)
+        accumulate_regs<false, true>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
+      else
+        accumulate_regs<false, false>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
+      return res;
+    }
+  }
+#endif
   alignas(64) float log2_fp[16];
   if constexpr (kFiltered) {
     // Footprint (m) = spread x t / sqrt(|cos incidence|), cos from the geometric normal.

@@ -1,7 +1,11 @@
 #include "beeview/render/renderer.h"
 
 #include "beeview/input_error.h"
+#include "sky_packet.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 #include <pmmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -22,7 +26,9 @@ namespace beeview::render {
 namespace generic {
 namespace {
 #define BEEVIEW_KERNELS_NAME "generic"
+#define BEEVIEW_KERNELS_AVX512 0
 #include "render_kernels.inc"
+#undef BEEVIEW_KERNELS_AVX512
 #undef BEEVIEW_KERNELS_NAME
 }  // namespace
 }  // namespace generic
@@ -35,13 +41,23 @@ namespace {
 #define BEEVIEW_HAVE_AVX512_KERNELS 1
 #pragma GCC push_options
 #pragma GCC target("arch=x86-64-v4")
+// GCC 12's AVX-512 headers trip -Wuninitialized on _mm512_undefined_* (a known
+// false positive); -Wpsabi notes that lambdas return __m512 (internal, inlined).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wpsabi"
 namespace avx512 {
 namespace {
 #define BEEVIEW_KERNELS_NAME "avx512"
+#define BEEVIEW_KERNELS_AVX512 1
+#include "avx512_packet.inc"
 #include "render_kernels.inc"
+#undef BEEVIEW_KERNELS_AVX512
 #undef BEEVIEW_KERNELS_NAME
 }  // namespace
 }  // namespace avx512
+#pragma GCC diagnostic pop
 #pragma GCC pop_options
 #endif
 

@@ -142,6 +142,13 @@ Skydome::PacketParams Skydome::packet_params(const float o[3]) const {
   return out;
 }
 
+void Skydome::wall_levels(float lod, int& level0, int& level1, float& fraction) const {
+  const int top = panorama_.levels() - 1;
+  level0 = lod > 0 ? std::min(static_cast<int>(lod), top) : 0;
+  level1 = std::min(level0 + 1, top);
+  fraction = (lod > 0 && level0 < top) ? lod - static_cast<float>(level0) : 0.0f;
+}
+
 unsigned Skydome::shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz,
                           const float* w, float* acc_r, float* acc_g, float* acc_b, float lod) const {
   detail::SkyPacketParams p;
@@ -149,10 +156,9 @@ unsigned Skydome::shade16(const PacketParams& params, const float* dx, const flo
   const bool image = sky_image_.has_value();
   alignas(64) float w_sky[16];
   unsigned wall = 0;
-  // The two mip levels of a filtered lookup (lod <= 0: level 0 alone).
-  const int top = panorama_.levels() - 1;
-  const int k0 = lod > 0 ? std::min(static_cast<int>(lod), top) : 0;
-  const float f = (lod > 0 && k0 < top) ? lod - static_cast<float>(k0) : 0.0f;
+  int k0, k1;
+  float f;
+  wall_levels(lod, k0, k1, f);
   auto level = [&](int k) {
     const Texture& t = panorama_.level(k);
     return detail::SkyLevel{t.tiles(), t.width(), t.height(), t.tiles_x()};
@@ -160,8 +166,7 @@ unsigned Skydome::shade16(const PacketParams& params, const float* dx, const flo
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512) {
-    wall = sky_shade16_avx512(p, image, dx, dy, dz, w, level(k0), level(std::min(k0 + 1, top)), f, w_sky, acc_r,
-                              acc_g, acc_b);
+    wall = sky_shade16_avx512(p, image, dx, dy, dz, w, level(k0), level(k1), f, w_sky, acc_r, acc_g, acc_b);
   } else
 #endif
   {

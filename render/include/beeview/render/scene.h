@@ -127,6 +127,9 @@ class Scene {
     wrap = mat.wrap;
     return (m.full_uv && mat.texture >= 0) ? &textures_[mat.texture] : nullptr;
   }
+  // Per-triangle texture coordinates of mesh geom_id (u0, v0, u1 - u0, v1 - v0,
+  // u2 - u0, v2 - v0 per triangle; empty unless the mesh has a packet_texture).
+  const float* triangle_uv(unsigned geom_id) const { return meshes_[geom_id].triangle_uv.data(); }
   // Interpolated texture coordinates of 16 hits on mesh geom_id (which must
   // have a packet_texture); lanes with w == 0 are ignored (their output is 0).
   void interpolate_uv16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,

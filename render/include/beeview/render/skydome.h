@@ -55,6 +55,10 @@ class Skydome {
   // 2^lod panorama texels wide. Returns the mask of lanes that saw the wall
   // (bits 0-15) and of those that saw the ground below it (bits 16-31).
   PacketParams packet_params(const float o_rel[3]) const;
+  // The wall's mip levels for a lookup lod (as shade16 reads them): level0
+  // weighted 1 - fraction, level1 weighted fraction (lod <= 0: level 0 alone).
+  void wall_levels(float lod, int& level0, int& level1, float& fraction) const;
+  bool has_sky_image() const { return sky_image_.has_value(); }
   unsigned shade16(const PacketParams& params, const float* dx, const float* dy, const float* dz, const float* w,
                    float* acc_r, float* acc_g, float* acc_b, float lod = 0) const;
 
