@@ -101,10 +101,22 @@ inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const flo
     v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, bc(t[5]), _mm512_fmadd_ps(b1, bc(t[3]), bc(t[1]))));
     return;
   }
-  const __m512i base = _mm512_mullo_epi32(prim, _mm512_set1_epi32(6));
-  auto get = [&](int k) { return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, base, triangle_uv + k, 4); };
-  u = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, get(4), _mm512_fmadd_ps(b1, get(2), get(0))));
-  v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, get(5), _mm512_fmadd_ps(b1, get(3), get(1))));
+  // Each (u, v) pair of a triangle is one 64-bit element: three pairs, two
+  // 8-lane gathers each (half the elements of six 16-lane gathers), then split
+  // into u and v. Lanes that are off read triangle 0 (always present) and are zeroed.
+  const __m512i base = _mm512_mullo_epi32(_mm512_maskz_mov_epi32(on, prim), _mm512_set1_epi32(6));
+  const __m256i lo = _mm512_castsi512_si256(base), hi = _mm512_extracti64x4_epi64(base, 1);
+  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
+  __m512 pu[3], pv[3];
+  for (int k = 0; k < 3; ++k) {
+    const long long* pairs = reinterpret_cast<const long long*>(triangle_uv + 2 * k);
+    const __m512i a = _mm512_i32gather_epi64(lo, pairs, 4), b = _mm512_i32gather_epi64(hi, pairs, 4);
+    pu[k] = _mm512_castsi512_ps(_mm512_permutex2var_epi32(a, even, b));
+    pv[k] = _mm512_castsi512_ps(_mm512_permutex2var_epi32(a, odd, b));
+  }
+  u = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, pu[2], _mm512_fmadd_ps(b1, pu[1], pu[0])));
+  v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, pv[2], _mm512_fmadd_ps(b1, pv[1], pv[0])));
 }
 
 // The skydome's packet step (detail::sky_packet16, in AVX-512 registers) and
