@@ -267,19 +267,24 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
   if (!todo) return res;
 #if BEEVIEW_KERNELS_AVX512
   if constexpr (!kFiltered && !kPerLane) {
-    // All hits on one fully textured mesh (most packets): uv and texels in
-    // registers, without the per-mesh loop; the same arithmetic as
-    // Scene::accumulate16, so the same colours.
-    const unsigned g0 = gid[__builtin_ctz(todo)];
-    const __mmask16 on = static_cast<__mmask16>(todo);
-    TextureWrap wrap;
-    const Texture* tex = nullptr;
-    if (_mm512_mask_cmpeq_epi32_mask(on, _mm512_loadu_si512(gid), _mm512_set1_epi32(static_cast<int>(g0))) == on &&
-        (tex = scene.packet_texture(g0, wrap)) != nullptr) {
+    // Hits on fully textured meshes (nearly all packets: usually one mesh):
+    // uv and texels in registers, mesh by mesh; the same arithmetic as
+    // Scene::accumulate16, so the same colours. A mesh without a texture
+    // leaves its lanes (and the rest) to the general loop below.
+    const __m512i gids = _mm512_loadu_si512(gid);
+    const bool bilinear = scene.filter() != TextureFilter::Nearest;
+    while (todo) {
+      const unsigned g0 = gid[__builtin_ctz(todo)];
+      TextureWrap wrap;
+      const Texture* tex = scene.packet_texture(g0, wrap);
+      if (!tex) break;
+      const __mmask16 on = _mm512_mask_cmpeq_epi32_mask(static_cast<__mmask16>(todo), gids,
+                                                        _mm512_set1_epi32(static_cast<int>(g0)));
+      todo &= ~static_cast<unsigned>(on);
       const __m512 ww = _mm512_maskz_loadu_ps(on, w);
       __m512 u, v;
       uv_regs(scene.triangle_uv(g0), rh.hit.primID, rh.hit.u, rh.hit.v, ww, u, v);
-      const bool bilinear = scene.filter() != TextureFilter::Nearest, repeat = wrap == TextureWrap::Repeat;
+      const bool repeat = wrap == TextureWrap::Repeat;
       const std::uint32_t* t = tex->tiles();
       const int tw = tex->width(), th = tex->height(), tx = tex->tiles_x();
       if (bilinear && repeat)
@@ -290,8 +295,8 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
         accumulate_regs<false, true>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
       else
         accumulate_regs<false, false>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
-      return res;
     }
+    if (!todo) return res;
   }
 #endif
   alignas(64) float log2_fp[16];
