@@ -86,6 +86,15 @@ inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, i
   _mm512_storeu_ps(acc_b, _mm512_add_ps(_mm512_loadu_ps(acc_b), b));
 }
 
+// accumulate_regs for a run-time filter (bilinear or nearest) and wrap.
+inline void lookup_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
+                        __m512 u, __m512 v, __m512 w, float* acc_r, float* acc_g, float* acc_b) {
+  if (bilinear && repeat) return accumulate_regs<true, true>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (bilinear) return accumulate_regs<true, false>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (repeat) return accumulate_regs<false, true>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  return accumulate_regs<false, false>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+}
+
 // Interpolated uv of 16 hits (lanes with w <= 0 give 0, without loading).
 inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv, __m512 ww,
                     __m512& u, __m512& v) {

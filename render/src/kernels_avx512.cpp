@@ -9,16 +9,7 @@
 
 namespace beeview::render {
 namespace {
-
 #include "avx512_packet.inc"
-
-template <bool kBilinear, bool kRepeat>
-void accumulate_avx512(const std::uint32_t* tiles, int width, int height, int tiles_x, const float* u, const float* v,
-                       const float* w, float* acc_r, float* acc_g, float* acc_b) {
-  accumulate_regs<kBilinear, kRepeat>(tiles, width, height, tiles_x, _mm512_loadu_ps(u), _mm512_loadu_ps(v),
-                                      _mm512_loadu_ps(w), acc_r, acc_g, acc_b);
-}
-
 }  // namespace
 
 // uv interpolation and texture lookup of a packet in one pass.
@@ -28,10 +19,7 @@ void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, co
   const __m512 ww = _mm512_loadu_ps(w);
   __m512 u, v;
   uv_regs(triangle_uv, prim_id, bu, bv, ww, u, v);
-  if (bilinear && repeat) return accumulate_regs<true, true>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
-  if (bilinear) return accumulate_regs<true, false>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
-  if (repeat) return accumulate_regs<false, true>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
-  return accumulate_regs<false, false>(tiles, width, height, tiles_x, u, v, ww, acc_r, acc_g, acc_b);
+  lookup_regs(tiles, width, height, tiles_x, bilinear, repeat, u, v, ww, acc_r, acc_g, acc_b);
 }
 
 // Filtered (trilinear, mip-mapped) lookups of a packet in one pass: uv,
@@ -84,10 +72,8 @@ void interpolate_uv16_avx512(const float* triangle_uv, const unsigned* prim_id, 
 
 void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tiles_x, bool bilinear, bool repeat,
                          const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
-  if (bilinear && repeat) return accumulate_avx512<true, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-  if (bilinear) return accumulate_avx512<true, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-  if (repeat) return accumulate_avx512<false, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-  return accumulate_avx512<false, false>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  lookup_regs(t, width, height, tiles_x, bilinear, repeat, _mm512_loadu_ps(u), _mm512_loadu_ps(v), _mm512_loadu_ps(w),
+              acc_r, acc_g, acc_b);
 }
 
 // The skydome's packet step (sky_regs in avx512_packet.inc).

@@ -284,17 +284,8 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
       const __m512 ww = _mm512_maskz_loadu_ps(on, w);
       __m512 u, v;
       uv_regs(scene.triangle_uv(g0), rh.hit.primID, rh.hit.u, rh.hit.v, ww, u, v);
-      const bool repeat = wrap == TextureWrap::Repeat;
-      const std::uint32_t* t = tex->tiles();
-      const int tw = tex->width(), th = tex->height(), tx = tex->tiles_x();
-      if (bilinear && repeat)
-        accumulate_regs<true, true>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
-      else if (bilinear)
-        accumulate_regs<true, false>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
-      else if (repeat)
-        accumulate_regs<false, true>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
-      else
-        accumulate_regs<false, false>(t, tw, th, tx, u, v, ww, acc_r, acc_g, acc_b);
+      lookup_regs(tex->tiles(), tex->width(), tex->height(), tex->tiles_x(), bilinear, wrap == TextureWrap::Repeat, u,
+                  v, ww, acc_r, acc_g, acc_b);
     }
     if (!todo) return res;
   }
