@@ -213,8 +213,20 @@ struct ShadeContext {
   float haze_inv_m;      // 1 / haze distance
   Rgb haze_colour;
   float spread_rad;      // filtered lookups: width of one ray's share of the cone
-  float sky_lod;         // filtered lookups: panorama mip level of the wall
+  float sky_lod;         // wall lookup lod (0 unless filtered); set by set_sky_lod with ...
+  detail::SkyLevel sky_l0, sky_l1;  // ... the panorama levels it reads
+  float sky_f;                      // ... and the weight of sky_l1
 };
+
+// The wall's lookup level of detail and the panorama levels it reads.
+inline void set_sky_lod(ShadeContext& c, float lod) {
+  c.sky_lod = lod;
+  const Skydome& sky = *c.miss->skydome;
+  int k0, k1;
+  sky.wall_levels(lod, k0, k1, c.sky_f);
+  c.sky_l0 = detail::level_view(sky.panorama().level(k0));
+  c.sky_l1 = detail::level_view(sky.panorama().level(k1));
+}
 
 struct PacketResult {
   unsigned sky_masks = 0;  // skydome lanes: wall (bits 0-15), ground below it (bits 16-31)
@@ -240,23 +252,16 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
   if (any_miss) {
     if constexpr (kSky) {
       const Skydome& sky = *c.miss->skydome;
-      const float lod = kFiltered ? c.sky_lod : 0.0f;
 #if BEEVIEW_KERNELS_AVX512
       if (!sky.has_sky_image()) {
         // Skydome::shade16's AVX-512 step, inlined (same colours).
-        int k0, k1;
-        float f;
-        sky.wall_levels(lod, k0, k1, f);
-        auto level = [&](int k) {
-          const Texture& t = sky.panorama().level(k);
-          return detail::SkyLevel{t.tiles(), t.width(), t.height(), t.tiles_x()};
-        };
         alignas(64) float w_sky[16];
-        res.sky_masks = sky_regs(c.miss->unpacked, false, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, level(k0),
-                                 level(k1), f, w_sky, acc_r, acc_g, acc_b);
+        res.sky_masks = sky_regs(c.miss->unpacked, false, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, c.sky_l0,
+                                 c.sky_l1, c.sky_f, w_sky, acc_r, acc_g, acc_b);
       } else
 #endif
-        res.sky_masks = sky.shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r, acc_g, acc_b, lod);
+        res.sky_masks =
+            sky.shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, mw, acc_r, acc_g, acc_b, c.sky_lod);
     } else {
       for (int l = 0; l < 16; ++l) miss[l] += mw[l];
     }
@@ -403,6 +408,7 @@ ShadeContext make_context(const Scene& scene, const Miss& miss, const Effects& f
     c.haze_inv_m = static_cast<float>(1.0 / fx.haze->distance_m);
     c.haze_colour = fx.haze->colour;
   }
+  if (miss.skydome) set_sky_lod(c, 0.0f);
   return c;
 }
 
@@ -568,8 +574,8 @@ struct EyeJob {
           auto integrate = [&](const OffsetTable& tab, int n, double cell_width, Probe* probe) {
             c.spread_rad = static_cast<float>(acc_rad * cell_width);
             if constexpr (kSky && kFiltered)
-              c.sky_lod = fast_log2(std::fmax(kFootprintScale * c.spread_rad * skydome->panorama().width() /
-                                                  6.28318530717958647692f, 1e-30f));
+              set_sky_lod(c, fast_log2(std::fmax(kFootprintScale * c.spread_rad * skydome->panorama().width() /
+                                                     6.28318530717958647692f, 1e-30f)));
             auto shade = [&](Packet& q, int k0, int used) {
               const PacketResult res = shade_packet<kSky, kFiltered, kSun, kHaze>(c, q.rh, &tab.w[k0], used, acc.r,
                                                                                  acc.g, acc.b, acc.miss, &ctx);

@@ -186,10 +186,7 @@ void Scene::set_filter(TextureFilter filter) {
     // Plain views of every level for the vector kernel (textures do not move after this).
     for (const auto& t : textures_) {
       std::vector<detail::SkyLevel> v;
-      for (int k = 0; k < t.levels(); ++k) {
-        const Texture& l = t.level(k);
-        v.push_back({l.tiles(), l.width(), l.height(), l.tiles_x()});
-      }
+      for (int k = 0; k < t.levels(); ++k) v.push_back(detail::level_view(t.level(k)));
       mip_views_.push_back(std::move(v));
     }
   }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "beeview/render/texture.h"
+
 namespace beeview::render::detail {
 
 // Everything the packet step needs, in float, for one ray origin.
@@ -25,6 +27,7 @@ struct SkyLevel {
   const std::uint32_t* tiles;
   int width, height, tiles_x;
 };
+inline SkyLevel level_view(const Texture& t) { return {t.tiles(), t.width(), t.height(), t.tiles_x()}; }
 
 // atan2 to ~1e-5 rad without a libm call and without branches.
 inline float atan2_branchfree(float y, float x) {

@@ -159,10 +159,7 @@ unsigned Skydome::shade16(const PacketParams& params, const float* dx, const flo
   int k0, k1;
   float f;
   wall_levels(lod, k0, k1, f);
-  auto level = [&](int k) {
-    const Texture& t = panorama_.level(k);
-    return detail::SkyLevel{t.tiles(), t.width(), t.height(), t.tiles_x()};
-  };
+  auto level = [&](int k) { return detail::level_view(panorama_.level(k)); };
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512) {
