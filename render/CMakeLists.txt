@@ -4,6 +4,7 @@
 add_library(beeview_render STATIC
   src/directions.cpp
   src/image.cpp
+  src/buffer.cpp
   src/texture.cpp
   src/kernels_avx2.cpp
   src/kernels_avx512.cpp

@@ -1,7 +1,7 @@
 // AVX-512 packet lookups shared by kernels_avx512.cpp and the AVX-512 copy of
 // the renderer's kernels (renderer.cpp): included inside an anonymous
 // namespace of code compiled for AVX-512, after <immintrin.h>, <algorithm>,
-// <cstdint> and "sky_packet.h". (No include guard: included once per such translation unit.)
+// <cstdint>, <embree3/rtcore_ray.h> and "sky_packet.h". (No include guard: included once per such translation unit.)
 
 template <bool kBilinear, bool kRepeat>
 inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, __m512 uu, __m512 vv,
@@ -126,6 +126,31 @@ inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const flo
   }
   u = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, pu[2], _mm512_fmadd_ps(b1, pu[1], pu[0])));
   v = _mm512_maskz_mov_ps(on, _mm512_fmadd_ps(b2, pv[2], _mm512_fmadd_ps(b1, pv[1], pv[0])));
+}
+
+// Texture coordinates of 16 hits on a planar-mapped mesh, from the hit points
+// p = org + tfar dir (scene-local metres): u = a_u . p + b_u, v = a_v . p + b_v
+// (plane as Scene::uv_plane). Lanes not in `on` give 0.
+inline void plane_uv_regs(const float* plane, const RTCRay16& ray, __mmask16 on, __m512& u, __m512& v) {
+  const __m512 t = _mm512_loadu_ps(ray.tfar);
+  const __m512 px = _mm512_fmadd_ps(t, _mm512_loadu_ps(ray.dir_x), _mm512_loadu_ps(ray.org_x));
+  const __m512 py = _mm512_fmadd_ps(t, _mm512_loadu_ps(ray.dir_y), _mm512_loadu_ps(ray.org_y));
+  const __m512 pz = _mm512_fmadd_ps(t, _mm512_loadu_ps(ray.dir_z), _mm512_loadu_ps(ray.org_z));
+  auto affine = [&](const float* a) {
+    const __m512 r = _mm512_fmadd_ps(_mm512_set1_ps(a[2]), pz,
+                                     _mm512_fmadd_ps(_mm512_set1_ps(a[1]), py,
+                                                     _mm512_fmadd_ps(_mm512_set1_ps(a[0]), px, _mm512_set1_ps(a[3]))));
+    return _mm512_maskz_mov_ps(on, r);
+  };
+  u = affine(plane), v = affine(plane + 4);
+}
+
+// Texture coordinates of 16 hits (Scene::hit_uv16): from the plane when the
+// mesh has one (plane != nullptr), else interpolated from triangle_uv.
+inline void hit_uv_regs(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, __m512 ww, __m512& u,
+                        __m512& v) {
+  if (plane) return plane_uv_regs(plane, rh.ray, _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ), u, v);
+  uv_regs(triangle_uv, rh.hit.primID, rh.hit.u, rh.hit.v, ww, u, v);
 }
 
 // The skydome's packet step (detail::sky_packet16, in AVX-512 registers) and

@@ -98,6 +98,27 @@ void interpolate_uv16_avx2(const float* triangle_uv, const unsigned* prim_id, co
   }
 }
 
+// Planar-mapped uv of 16 hits (Scene::hit_uv16): the same fused multiply-adds,
+// in the same order, as plane_uv_regs and the scalar form, so the same values.
+void plane_uv16_avx2(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
+                     const float* w, float* su, float* sv) {
+  for (int o = 0; o < 16; o += 8) {
+    const __m256 t = _mm256_loadu_ps(tfar + o);
+    const __m256 px = _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[0] + o), _mm256_loadu_ps(org[0] + o));
+    const __m256 py = _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[1] + o), _mm256_loadu_ps(org[1] + o));
+    const __m256 pz = _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[2] + o), _mm256_loadu_ps(org[2] + o));
+    const __m256 on = _mm256_cmp_ps(_mm256_loadu_ps(w + o), _mm256_setzero_ps(), _CMP_GT_OQ);
+    auto affine = [&](const float* a) {
+      const __m256 r = _mm256_fmadd_ps(_mm256_set1_ps(a[2]), pz,
+                                       _mm256_fmadd_ps(_mm256_set1_ps(a[1]), py,
+                                                       _mm256_fmadd_ps(_mm256_set1_ps(a[0]), px, _mm256_set1_ps(a[3]))));
+      return _mm256_and_ps(r, on);
+    };
+    _mm256_storeu_ps(su + o, affine(plane));
+    _mm256_storeu_ps(sv + o, affine(plane + 4));
+  }
+}
+
 void accumulate16_avx2(const std::uint32_t* t, int width, int height, int tiles_x, bool bilinear, bool repeat,
                        const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
   if (bilinear && repeat) return accumulate_avx2<true, true>(t, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include <embree3/rtcore_ray.h>
+
 #include "sky_packet.h"
 
 namespace beeview::render {
@@ -13,12 +15,12 @@ namespace {
 }  // namespace
 
 // uv interpolation and texture lookup of a packet in one pass.
-void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
-                           const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
-                           bool bilinear, bool repeat, float* acc_r, float* acc_g, float* acc_b) {
+void shade_packet16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w,
+                           const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
+                           float* acc_r, float* acc_g, float* acc_b) {
   const __m512 ww = _mm512_loadu_ps(w);
   __m512 u, v;
-  uv_regs(triangle_uv, prim_id, bu, bv, ww, u, v);
+  hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
   lookup_regs(tiles, width, height, tiles_x, bilinear, repeat, u, v, ww, acc_r, acc_g, acc_b);
 }
 
@@ -26,16 +28,16 @@ void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, co
 // level of detail = log2 footprint (m) + the triangle's log2 texels per metre,
 // then one bilinear packet lookup per mip level that some lane reads (usually
 // one or two: the rays of a packet have similar footprints).
-void shade_packet16_filtered_avx512(const float* triangle_uv, const float* log2_density, const unsigned* prim_id,
-                                    const float* bu, const float* bv, const float* log2_fp, const float* w,
+void shade_packet16_filtered_avx512(const float* triangle_uv, const float* plane, const float* log2_density,
+                                    const RTCRayHit16& rh, const float* log2_fp, const float* w,
                                     const detail::SkyLevel* levels, int level_count, bool repeat, float* acc_r,
                                     float* acc_g, float* acc_b) {
   const __m512 ww = _mm512_loadu_ps(w);
   const __mmask16 on = _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ);
   if (!on) return;
   __m512 u, v;
-  uv_regs(triangle_uv, prim_id, bu, bv, ww, u, v);
-  const __m512i prim = _mm512_loadu_si512(prim_id);
+  hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
+  const __m512i prim = _mm512_loadu_si512(rh.hit.primID);
   const __m512 density = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, prim, log2_density, 4);
   const __m512 lod = _mm512_add_ps(_mm512_loadu_ps(log2_fp), density);
   // Level l0 = clamp(floor(lod), 0, top), weight 1 - f; level l0 + 1 weight f.
@@ -62,10 +64,10 @@ void shade_packet16_filtered_avx512(const float* triangle_uv, const float* log2_
   }
 }
 
-void interpolate_uv16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
-                             const float* w, float* su, float* sv) {
+void hit_uv16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w, float* su,
+                     float* sv) {
   __m512 u, v;
-  uv_regs(triangle_uv, prim_id, bu, bv, _mm512_loadu_ps(w), u, v);
+  hit_uv_regs(triangle_uv, plane, rh, _mm512_loadu_ps(w), u, v);
   _mm512_storeu_ps(su, u);
   _mm512_storeu_ps(sv, v);
 }

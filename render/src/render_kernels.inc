@@ -288,7 +288,7 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
       todo &= ~static_cast<unsigned>(on);
       const __m512 ww = _mm512_maskz_loadu_ps(on, w);
       __m512 u, v;
-      uv_regs(scene.triangle_uv(g0), rh.hit.primID, rh.hit.u, rh.hit.v, ww, u, v);
+      hit_uv_regs(scene.triangle_uv(g0), scene.uv_plane(g0), rh, ww, u, v);
       lookup_regs(tex->tiles(), tex->width(), tex->height(), tex->tiles_x(), bilinear, wrap == TextureWrap::Repeat, u,
                   v, ww, acc_r, acc_g, acc_b);
     }
@@ -322,9 +322,9 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
     TextureWrap wrap;
     if (scene.packet_texture(g, wrap)) {
       if constexpr (kFiltered)
-        scene.accumulate16_filtered(g, rh.hit.primID, rh.hit.u, rh.hit.v, log2_fp, gw, out_r, out_g, out_b);
+        scene.accumulate16_filtered(g, rh, log2_fp, gw, out_r, out_g, out_b);
       else
-        scene.accumulate16(g, rh.hit.primID, rh.hit.u, rh.hit.v, gw, out_r, out_g, out_b);
+        scene.accumulate16(g, rh, gw, out_r, out_g, out_b);
     } else {
       for (int l = 0; l < 16; ++l)
         if ((mask >> l) & 1u) {

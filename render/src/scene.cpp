@@ -1,6 +1,7 @@
 #include "beeview/render/scene.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -38,6 +39,50 @@ struct Scene::Impl {
 };
 
 namespace {
+// The affine map uv = A p + b (p in scene-local metres) that reproduces every
+// corner's uv to within tol_uv, if there is one (least squares through the
+// centroid; minimum norm where the mesh is flat or a line).
+std::optional<std::array<float, 8>> fit_uv_plane(const std::vector<double>& positions, const Eigen::Vector3d& origin,
+                                                 const std::vector<std::uint32_t>& triangles,
+                                                 const std::vector<std::int32_t>& uv_triangles,
+                                                 const std::vector<float>& uvs, double tol_uv) {
+  const std::size_t n = triangles.size();
+  if (n == 0 || uv_triangles.size() != n) return std::nullopt;
+  auto pos = [&](std::size_t k) {
+    const std::size_t i = 3 * static_cast<std::size_t>(triangles[k]);
+    return Eigen::Vector3d(positions[i] - origin.x(), positions[i + 1] - origin.y(), positions[i + 2] - origin.z());
+  };
+  auto uv = [&](std::size_t k) {
+    const std::size_t i = 2 * static_cast<std::size_t>(uv_triangles[k]);
+    return Eigen::Vector2d(uvs[i], uvs[i + 1]);
+  };
+  Eigen::Vector3d pm = Eigen::Vector3d::Zero();
+  Eigen::Vector2d um = Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < n; ++k) pm += pos(k), um += uv(k);
+  pm /= static_cast<double>(n), um /= static_cast<double>(n);
+  Eigen::Matrix3d ppt = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> pu = Eigen::Matrix<double, 3, 2>::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d dp = pos(k) - pm;
+    ppt += dp * dp.transpose();
+    pu += dp * (uv(k) - um).transpose();
+  }
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> cod(ppt);
+  const Eigen::Matrix<double, 3, 2> a = cod.solve(pu);  // columns: gradients of u and v
+  if (!a.allFinite()) return std::nullopt;
+  const Eigen::Vector2d b = um - a.transpose() * pm;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d r = a.transpose() * pos(k) + b - uv(k);
+    if (!(std::fabs(r.x()) <= tol_uv && std::fabs(r.y()) <= tol_uv)) return std::nullopt;
+  }
+  std::array<float, 8> plane;
+  for (int c = 0; c < 2; ++c) {
+    for (int d = 0; d < 3; ++d) plane[4 * c + d] = static_cast<float>(a(d, c));
+    plane[4 * c + 3] = static_cast<float>(b(c));
+  }
+  return plane;
+}
+
 void embree_error(void* user, RTCError code, const char* str) {
   auto* impl = static_cast<Scene::Impl*>(user);
   impl->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (str ? str : "");
@@ -123,7 +168,7 @@ Scene SceneBuilder::build(TextureFilter filter) && {
     impl->vertex_count += nv;
     const bool full_uv = !m.uv_triangles.empty() &&
                          std::all_of(m.uv_triangles.begin(), m.uv_triangles.end(), [](std::int32_t i) { return i >= 0; });
-    std::vector<float> triangle_uv;
+    Buffer<float> triangle_uv;
     if (full_uv) {
       triangle_uv.resize(2 * m.uv_triangles.size());
       for (std::size_t t = 0; t < nt; ++t) {
@@ -153,8 +198,14 @@ Scene SceneBuilder::build(TextureFilter filter) && {
         log2_density[t] = (world > 0 && uv > 0) ? static_cast<float>(0.5 * std::log2(uv * texels / world)) : -100.0f;
       }
     }
+    std::optional<std::array<float, 8>> plane;
+    if (full_uv && tex_index >= 0) {
+      const Texture& tex = textures_[tex_index];
+      plane = fit_uv_plane(m.positions, impl->origin, impl->triangles.back(), m.uv_triangles, m.uvs,
+                           1.0 / (256.0 * std::max(tex.width(), tex.height())));
+    }
     shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv),
-                       std::move(log2_density)});
+                       std::move(log2_density), plane.has_value(), plane.value_or(std::array<float, 8>{})});
     std::vector<double>().swap(m.positions);
   }
   rtcCommitScene(impl->scene);
@@ -173,8 +224,8 @@ Scene::Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<M
 }
 
 #if defined(__x86_64__)
-void shade_packet16_filtered_avx512(const float* triangle_uv, const float* log2_density, const unsigned* prim_id,
-                                    const float* bu, const float* bv, const float* log2_fp, const float* w,
+void shade_packet16_filtered_avx512(const float* triangle_uv, const float* plane, const float* log2_density,
+                                    const RTCRayHit16& rh, const float* log2_fp, const float* w,
                                     const detail::SkyLevel* levels, int level_count, bool repeat, float* acc_r,
                                     float* acc_g, float* acc_b);
 #endif
@@ -192,9 +243,8 @@ void Scene::set_filter(TextureFilter filter) {
   }
 }
 
-void Scene::accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
-                                  const float* log2_footprint_m, const float* w, float* acc_r, float* acc_g,
-                                  float* acc_b) const {
+void Scene::accumulate16_filtered(unsigned geom_id, const RTCRayHit16& hits, const float* log2_footprint_m,
+                                  const float* w, float* acc_r, float* acc_g, float* acc_b) const {
   TextureWrap wrap;
   const Texture* tex = packet_texture(geom_id, wrap);
   const Mesh& m = meshes_[geom_id];
@@ -202,14 +252,14 @@ void Scene::accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, con
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   const int t = materials_[m.material].texture;
   if (avx512 && static_cast<std::size_t>(t) < mip_views_.size() && !mip_views_[t].empty())
-    return shade_packet16_filtered_avx512(m.triangle_uv.data(), m.log2_density.data(), prim_id, bu, bv,
+    return shade_packet16_filtered_avx512(m.triangle_uv.data(), uv_plane(geom_id), m.log2_density.data(), hits,
                                           log2_footprint_m, w, mip_views_[t].data(),
                                           static_cast<int>(mip_views_[t].size()), wrap == TextureWrap::Repeat,
                                           acc_r, acc_g, acc_b);
 #endif
   alignas(64) float su[16], sv[16], lod[16];
-  interpolate_uv16(geom_id, prim_id, bu, bv, w, su, sv);
-  for (int l = 0; l < 16; ++l) lod[l] = w[l] > 0 ? log2_footprint_m[l] + m.log2_density[prim_id[l]] : 0.0f;
+  hit_uv16(geom_id, hits, w, su, sv);
+  for (int l = 0; l < 16; ++l) lod[l] = w[l] > 0 ? log2_footprint_m[l] + m.log2_density[hits.hit.primID[l]] : 0.0f;
   tex->accumulate16_lod(su, sv, lod, w, wrap, acc_r, acc_g, acc_b);
 }
 Scene::Scene(Scene&&) noexcept = default;
@@ -219,44 +269,69 @@ Scene::~Scene() = default;
 #if defined(__x86_64__)
 void interpolate_uv16_avx2(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
                            const float* w, float* su, float* sv);
-void interpolate_uv16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
-                             const float* w, float* su, float* sv);
-void shade_packet16_avx512(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
-                           const float* w, const std::uint32_t* tiles, int width, int height, int tiles_x,
-                           bool bilinear, bool repeat, float* acc_r, float* acc_g, float* acc_b);
+void hit_uv16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w, float* su,
+                     float* sv);
+void plane_uv16_avx2(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
+                     const float* w, float* su, float* sv);
+void shade_packet16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w,
+                           const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
+                           float* acc_r, float* acc_g, float* acc_b);
 #endif
 
-void Scene::accumulate16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
-                         float* acc_r, float* acc_g, float* acc_b) const {
+void Scene::accumulate16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* acc_r, float* acc_g,
+                         float* acc_b) const {
   TextureWrap wrap;
   const Texture* tex = packet_texture(geom_id, wrap);
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512)
-    return shade_packet16_avx512(meshes_[geom_id].triangle_uv.data(), prim_id, bu, bv, w, tex->tiles(), tex->width(),
-                                 tex->height(), tex->tiles_x(), filter_ != TextureFilter::Nearest,
+    return shade_packet16_avx512(meshes_[geom_id].triangle_uv.data(), uv_plane(geom_id), hits, w, tex->tiles(),
+                                 tex->width(), tex->height(), tex->tiles_x(), filter_ != TextureFilter::Nearest,
                                  wrap == TextureWrap::Repeat, acc_r, acc_g, acc_b);
 #endif
   alignas(64) float su[16], sv[16];
-  interpolate_uv16(geom_id, prim_id, bu, bv, w, su, sv);
+  hit_uv16(geom_id, hits, w, su, sv);
   tex->accumulate16(su, sv, w, filter_, wrap, acc_r, acc_g, acc_b);
 }
 
-void Scene::interpolate_uv16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
-                             const float* w, float* su, float* sv) const {
+void Scene::hit_uv16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* su, float* sv) const {
   const Mesh& m = meshes_[geom_id];
+  const float* plane = uv_plane(geom_id);
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return hit_uv16_avx512(m.triangle_uv.data(), plane, hits, w, su, sv);
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (avx512) return interpolate_uv16_avx512(m.triangle_uv.data(), prim_id, bu, bv, w, su, sv);
-  if (avx2) return interpolate_uv16_avx2(m.triangle_uv.data(), prim_id, bu, bv, w, su, sv);
+#endif
+  if (plane) {
+    const RTCRay16& r = hits.ray;
+#if defined(__x86_64__)
+    if (avx2) {
+      const float* org[3] = {r.org_x, r.org_y, r.org_z};
+      const float* dir[3] = {r.dir_x, r.dir_y, r.dir_z};
+      return plane_uv16_avx2(plane, org, dir, r.tfar, w, su, sv);
+    }
+#endif
+    // The same fused multiply-adds, in the same order, as the vector forms.
+    for (int l = 0; l < 16; ++l) {
+      const float px = std::fma(r.tfar[l], r.dir_x[l], r.org_x[l]);
+      const float py = std::fma(r.tfar[l], r.dir_y[l], r.org_y[l]);
+      const float pz = std::fma(r.tfar[l], r.dir_z[l], r.org_z[l]);
+      const float u = std::fma(plane[2], pz, std::fma(plane[1], py, std::fma(plane[0], px, plane[3])));
+      const float v = std::fma(plane[6], pz, std::fma(plane[5], py, std::fma(plane[4], px, plane[7])));
+      su[l] = w[l] > 0 ? u : 0.0f;
+      sv[l] = w[l] > 0 ? v : 0.0f;
+    }
+    return;
+  }
+#if defined(__x86_64__)
+  if (avx2) return interpolate_uv16_avx2(m.triangle_uv.data(), hits.hit.primID, hits.hit.u, hits.hit.v, w, su, sv);
 #endif
   for (int l = 0; l < 16; ++l) {
     su[l] = sv[l] = 0.0f;
     if (!(w[l] > 0)) continue;
-    const float* t = &m.triangle_uv[6 * static_cast<std::size_t>(prim_id[l])];
-    su[l] = t[0] + bu[l] * t[2] + bv[l] * t[4];
-    sv[l] = t[1] + bu[l] * t[3] + bv[l] * t[5];
+    const float* t = &m.triangle_uv[6 * static_cast<std::size_t>(hits.hit.primID[l])];
+    su[l] = t[0] + hits.hit.u[l] * t[2] + hits.hit.v[l] * t[4];
+    sv[l] = t[1] + hits.hit.u[l] * t[3] + hits.hit.v[l] * t[5];
   }
 }
 

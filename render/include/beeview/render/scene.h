@@ -11,11 +11,13 @@
 #include <embree3/rtcore.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "beeview/render/buffer.h"
 #include "beeview/render/texture.h"
 
 namespace beeview::render {
@@ -130,21 +132,27 @@ class Scene {
   // Per-triangle texture coordinates of mesh geom_id (u0, v0, u1 - u0, v1 - v0,
   // u2 - u0, v2 - v0 per triangle; empty unless the mesh has a packet_texture).
   const float* triangle_uv(unsigned geom_id) const { return meshes_[geom_id].triangle_uv.data(); }
-  // Interpolated texture coordinates of 16 hits on mesh geom_id (which must
-  // have a packet_texture); lanes with w == 0 are ignored (their output is 0).
-  void interpolate_uv16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
-                        float* su, float* sv) const;
+  // The planar mapping of mesh geom_id (a_u[3], b_u, a_v[3], b_v; uv from the
+  // hit point in scene-local metres, no per-triangle read), or nullptr.
+  const float* uv_plane(unsigned geom_id) const {
+    const Mesh& m = meshes_[geom_id];
+    return m.planar_uv ? m.uv_plane.data() : nullptr;
+  }
+  // Texture coordinates of 16 hits on mesh geom_id (which must have a
+  // packet_texture): from the hit point (org + tfar dir) on planar-mapped
+  // meshes (uv_plane), else interpolated from the triangle's corners with
+  // Embree's barycentrics. Lanes with w <= 0 are ignored (their output is 0).
+  void hit_uv16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* su, float* sv) const;
   // acc[c][l] += w[l] * colour of hit l, for 16 hits on mesh geom_id (which
-  // must have a packet_texture); lanes with w == 0 are ignored.
-  void accumulate16(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv, const float* w,
-                    float* acc_r, float* acc_g, float* acc_b) const;
+  // must have a packet_texture); lanes with w <= 0 are ignored.
+  void accumulate16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* acc_r, float* acc_g,
+                    float* acc_b) const;
 
   // Filtered form of accumulate16 (needs set_filter(Filtered)): each hit's
   // lookup covers 2^log2_footprint_m[l] metres on the surface (trilinear,
   // mip level from the triangle's texel density).
-  void accumulate16_filtered(unsigned geom_id, const unsigned* prim_id, const float* bu, const float* bv,
-                             const float* log2_footprint_m, const float* w, float* acc_r, float* acc_g,
-                             float* acc_b) const;
+  void accumulate16_filtered(unsigned geom_id, const RTCRayHit16& hits, const float* log2_footprint_m, const float* w,
+                             float* acc_r, float* acc_g, float* acc_b) const;
 
   // Colour of a hit: the texture at the interpolated uv, else the material's
   // diffuse colour. (Kd does not tint textures: photogrammetry textures carry
@@ -172,9 +180,14 @@ class Scene {
     bool full_uv = false;  // every triangle has 3 valid uv indices
     // With full_uv: per triangle u0, v0, u1 - u0, v1 - v0, u2 - u0, v2 - v0, so
     // that the packet kernel interpolates with one independent load per value.
-    std::vector<float> triangle_uv;
+    Buffer<float> triangle_uv;
     // With full_uv and a texture: per triangle log2(texels per metre) of level 0.
     std::vector<float> log2_density;
+    // Planar mapping (full_uv, textured, every corner's uv an affine function of
+    // its position to 1/256 texel: orthophotos on a terrain): u = a_u . p + b_u,
+    // v = a_v . p + b_v with p in scene-local metres; a_u, b_u, a_v, b_v.
+    bool planar_uv = false;
+    std::array<float, 8> uv_plane{};
   };
   Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
         std::vector<Texture> textures, TextureFilter filter);

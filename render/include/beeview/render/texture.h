@@ -14,25 +14,9 @@
 #include <string>
 #include <vector>
 
-namespace beeview::render {
+#include "beeview/render/buffer.h"
 
-namespace detail {
-// Allocates on 64-byte boundaries, so that each 4 x 4 texel tile is exactly
-// one cache line (a tile read then never straddles two lines).
-template <class T>
-struct CacheLineAllocator {
-  using value_type = T;
-  CacheLineAllocator() = default;
-  template <class U>
-  CacheLineAllocator(const CacheLineAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t(64)); }
-  template <class U>
-  bool operator==(const CacheLineAllocator<U>&) const noexcept { return true; }
-  template <class U>
-  bool operator!=(const CacheLineAllocator<U>&) const noexcept { return false; }
-};
-}  // namespace detail
+namespace beeview::render {
 
 // Nearest and Bilinear read level 0. Filtered (ray-cone filtering): the eye
 // renderer reads a mip-mapped, trilinear lookup whose footprint matches each
@@ -139,7 +123,7 @@ class Texture {
   }
   int width_, height_;
   std::size_t tiles_x_;
-  std::vector<std::uint32_t, detail::CacheLineAllocator<std::uint32_t>> tiles_;
+  Buffer<std::uint32_t> tiles_;
   std::vector<Texture> mips_;  // levels 1 ... (empty until build_mipmaps)
 };
 
