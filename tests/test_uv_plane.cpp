@@ -15,6 +15,18 @@
 
 using namespace beeview::render;
 
+// The library's planar-uv forms (render/src/scene.cpp, kernels_avx2.cpp), which
+// Scene::hit_uv16 chooses between by CPU: declared here to test all of them on
+// any machine.
+namespace beeview::render {
+void plane_uv16_scalar(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
+                       const float* w, float* su, float* sv);
+#if defined(__x86_64__)
+void plane_uv16_avx2(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
+                     const float* w, float* su, float* sv);
+#endif
+}  // namespace beeview::render
+
 namespace {
 Rgb grey(double u, double) { return {static_cast<float>(u), 0.5f, 0.5f}; }
 
@@ -24,8 +36,10 @@ double height_m(double dx, double dz) { return 3 * std::sin(0.11 * dx) * std::co
 // A hilly G x G grid over [x0, x0 + size] x [z0, z0 + size] with the
 // orthophoto mapping u = (x - x0) / size, v = 1 - (z - z0) / size; `bend`
 // moves the uv of one inner vertex by that much.
-Scene terrain(double x0, double z0, double size, int g, float bend = 0, int texture_px = 256) {
+Scene terrain(double x0, double z0, double size, int g, float bend = 0, int texture_px = 256,
+              bool origin_at_zero = false) {
   SceneBuilder sb;
+  if (origin_at_zero) sb.set_origin({0, 0, 0});
   const int t = sb.add_texture(beeview::test::texture_from(texture_px, texture_px, grey));
   const int m = sb.add_material({"ground", {1, 1, 1}, t, TextureWrap::Clamp});
   std::vector<double> pos;
@@ -105,8 +119,11 @@ TEST(UvPlane, IsFoundForAnOrthophotoOnHillyTerrain) {
   const float* plane = scene.uv_plane(0);
   ASSERT_NE(plane, nullptr);
   // u = (x + 50) / 100 and v = 1 - (z + 50) / 100 in world metres; the plane is
-  // in scene-local metres (x_world = x_local + origin).
-  const Eigen::Vector3d c = scene.origin();
+  // anchored at the mesh's centroid c (scene-local: world = local + origin),
+  // which lies inside the terrain.
+  const Eigen::Vector3d c = scene.origin() + Eigen::Vector3d(plane[8], plane[9], plane[10]);
+  EXPECT_GT(c.x(), -50);
+  EXPECT_LT(c.x(), 50);
   EXPECT_NEAR(plane[0], 0.01, 1e-7);
   EXPECT_NEAR(plane[1], 0.0, 1e-7);
   EXPECT_NEAR(plane[2], 0.0, 1e-7);
@@ -115,6 +132,7 @@ TEST(UvPlane, IsFoundForAnOrthophotoOnHillyTerrain) {
   EXPECT_NEAR(plane[5], 0.0, 1e-7);
   EXPECT_NEAR(plane[6], -0.01, 1e-7);
   EXPECT_NEAR(plane[7], 1 - (c.z() + 50) / 100, 1e-6);
+  EXPECT_EQ(plane[11], 0.0f);
 }
 
 TEST(UvPlane, IsFoundForAFlatGroundWhereHeightGivesNoInformation) {
@@ -129,8 +147,15 @@ TEST(UvPlane, IsFoundForAFlatGroundWhereHeightGivesNoInformation) {
   // u = (x + 10) / 5, v = (z + 10) / 5; minimum norm: no slope along y.
   EXPECT_NEAR(plane[0], 0.2, 1e-7);
   EXPECT_NEAR(plane[1], 0.0, 1e-7);
-  EXPECT_NEAR(plane[6], 0.2, 1e-7);
+  EXPECT_NEAR(plane[2], 0.0, 1e-7);
+  EXPECT_NEAR(plane[4], 0.0, 1e-7);
   EXPECT_NEAR(plane[5], 0.0, 1e-7);
+  EXPECT_NEAR(plane[6], 0.2, 1e-7);
+  // The centroid (the quad's centre, y = 2) maps to its uv, (2, 2).
+  const Eigen::Vector3d c = scene.origin() + Eigen::Vector3d(plane[8], plane[9], plane[10]);
+  EXPECT_NEAR(c.y(), 2.0, 1e-6);
+  EXPECT_NEAR(plane[3], (c.x() + 10) / 5, 1e-6);
+  EXPECT_NEAR(plane[7], (c.z() + 10) / 5, 1e-6);
 }
 
 TEST(UvPlane, IsNotUsedForAtlasesOrBentMappings) {
@@ -164,4 +189,61 @@ TEST(UvPlane, GivesTheInterpolatedCoordinatesAtEveryHitNearAndFar) {
   const Agreement b = compare_with_barycentric(far_scene, 491000, 5629000, {493000, 60, 5631000}, 1900);
   EXPECT_GT(b.hits, 900);
   EXPECT_LT(b.max_uv_diff, 1.0 / (256 * 4096));
+}
+
+TEST(UvPlane, StaysExactForASmallMeshFarFromTheSceneOrigin) {
+  // A 2 m orthophoto quad (1024 texels) 7 km from the scene's origin (a
+  // multi-tile scene): the float error must follow the mesh and the viewing
+  // distance, not the distance to the origin. Within 1/256 texel of the
+  // barycentric uv (unanchored, the plane would be ~0.1 texel off here).
+  const Scene scene = terrain(5000, 5000, 2, 4, 0, 1024, /*origin_at_zero=*/true);
+  ASSERT_NE(scene.uv_plane(0), nullptr);
+  const Agreement a = compare_with_barycentric(scene, 5000, 5000, {5001, 3, 5001}, 0.9);
+  EXPECT_GT(a.hits, 900);
+  EXPECT_LT(a.max_uv_diff, 1.0 / (256 * 1024));
+}
+
+TEST(UvPlane, ScalarAvx2AndAvx512FormsGiveTheSameBits) {
+  // Rays from a bee 40 m above a 4 km terrain (random, deterministic): the
+  // plain, AVX2 and (through hit_uv16, where the CPU has it) AVX-512 forms of
+  // the planar uv agree bit for bit, including the zeroed lanes.
+  const Scene scene = terrain(491000, 5629000, 4000, 200, 0, 4096);
+  const float* plane = scene.uv_plane(0);
+  ASSERT_NE(plane, nullptr);
+  std::uint32_t seed = 12345;
+  auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0f; };
+  int compared = 0;
+  for (int p = 0; p < 100; ++p) {
+    alignas(64) RTCRayHit16 rh{};
+    alignas(64) float w[16], s0[16], v0[16], s1[16], v1[16], s2[16], v2[16];
+    for (int l = 0; l < 16; ++l) {
+      rh.ray.org_x[l] = 100 * rnd() - 50, rh.ray.org_y[l] = 40, rh.ray.org_z[l] = 100 * rnd() - 50;
+      rh.ray.dir_x[l] = rnd() - 0.5f, rh.ray.dir_y[l] = -0.05f - rnd(), rh.ray.dir_z[l] = rnd() - 0.5f;
+      rh.ray.tfar[l] = 3000 * rnd();
+      rh.hit.geomID[l] = 0, rh.hit.primID[l] = 0;
+      w[l] = rnd() < 0.8f ? rnd() : 0.0f;
+    }
+    const float* org[3] = {rh.ray.org_x, rh.ray.org_y, rh.ray.org_z};
+    const float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
+    plane_uv16_scalar(plane, org, dir, rh.ray.tfar, w, s0, v0);
+    scene.hit_uv16(0, rh, w, s1, v1);
+    for (int l = 0; l < 16; ++l) {
+      EXPECT_EQ(s0[l], s1[l]);
+      EXPECT_EQ(v0[l], v1[l]);
+      if (!(w[l] > 0)) {
+        EXPECT_EQ(s0[l], 0.0f);
+      }
+      ++compared;
+    }
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+      plane_uv16_avx2(plane, org, dir, rh.ray.tfar, w, s2, v2);
+      for (int l = 0; l < 16; ++l) {
+        EXPECT_EQ(s0[l], s2[l]);
+        EXPECT_EQ(v0[l], v2[l]);
+      }
+    }
+#endif
+  }
+  EXPECT_EQ(compared, 1600);
 }

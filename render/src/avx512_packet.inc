@@ -129,13 +129,17 @@ inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const flo
 }
 
 // Texture coordinates of 16 hits on a planar-mapped mesh, from the hit points
-// p = org + tfar dir (scene-local metres): u = a_u . p + b_u, v = a_v . p + b_v
-// (plane as Scene::uv_plane). Lanes not in `on` give 0.
+// relative to the mesh's anchor c: p = (org - c) + tfar dir (metres), then
+// u = a_u . p + u_c, v = a_v . p + v_c (plane as Scene::uv_plane). Lanes not
+// in `on` give 0.
 inline void plane_uv_regs(const float* plane, const RTCRay16& ray, __mmask16 on, __m512& u, __m512& v) {
   const __m512 t = _mm512_loadu_ps(ray.tfar);
-  const __m512 px = _mm512_fmadd_ps(t, _mm512_loadu_ps(ray.dir_x), _mm512_loadu_ps(ray.org_x));
-  const __m512 py = _mm512_fmadd_ps(t, _mm512_loadu_ps(ray.dir_y), _mm512_loadu_ps(ray.org_y));
-  const __m512 pz = _mm512_fmadd_ps(t, _mm512_loadu_ps(ray.dir_z), _mm512_loadu_ps(ray.org_z));
+  auto rel = [&](const float* org, const float* dir, float c) {
+    return _mm512_fmadd_ps(t, _mm512_loadu_ps(dir), _mm512_sub_ps(_mm512_loadu_ps(org), _mm512_set1_ps(c)));
+  };
+  const __m512 px = rel(ray.org_x, ray.dir_x, plane[8]);
+  const __m512 py = rel(ray.org_y, ray.dir_y, plane[9]);
+  const __m512 pz = rel(ray.org_z, ray.dir_z, plane[10]);
   auto affine = [&](const float* a) {
     const __m512 r = _mm512_fmadd_ps(_mm512_set1_ps(a[2]), pz,
                                      _mm512_fmadd_ps(_mm512_set1_ps(a[1]), py,

@@ -104,9 +104,11 @@ void plane_uv16_avx2(const float* plane, const float* const org[3], const float*
                      const float* w, float* su, float* sv) {
   for (int o = 0; o < 16; o += 8) {
     const __m256 t = _mm256_loadu_ps(tfar + o);
-    const __m256 px = _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[0] + o), _mm256_loadu_ps(org[0] + o));
-    const __m256 py = _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[1] + o), _mm256_loadu_ps(org[1] + o));
-    const __m256 pz = _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[2] + o), _mm256_loadu_ps(org[2] + o));
+    auto rel = [&](int k) {
+      return _mm256_fmadd_ps(t, _mm256_loadu_ps(dir[k] + o),
+                             _mm256_sub_ps(_mm256_loadu_ps(org[k] + o), _mm256_set1_ps(plane[8 + k])));
+    };
+    const __m256 px = rel(0), py = rel(1), pz = rel(2);
     const __m256 on = _mm256_cmp_ps(_mm256_loadu_ps(w + o), _mm256_setzero_ps(), _CMP_GT_OQ);
     auto affine = [&](const float* a) {
       const __m256 r = _mm256_fmadd_ps(_mm256_set1_ps(a[2]), pz,

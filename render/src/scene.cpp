@@ -39,13 +39,17 @@ struct Scene::Impl {
 };
 
 namespace {
-// The affine map uv = A p + b (p in scene-local metres) that reproduces every
-// corner's uv to within tol_uv, if there is one (least squares through the
-// centroid; minimum norm where the mesh is flat or a line).
-std::optional<std::array<float, 8>> fit_uv_plane(const std::vector<double>& positions, const Eigen::Vector3d& origin,
-                                                 const std::vector<std::uint32_t>& triangles,
-                                                 const std::vector<std::int32_t>& uv_triangles,
-                                                 const std::vector<float>& uvs, double tol_uv) {
+// The affine map uv = A (p - c) + uv_c (p in scene-local metres, c the mesh's
+// centroid as a float, uv_c the uv there) that reproduces every corner's uv to
+// within tol_uv, if there is one (least squares through the centroid; minimum
+// norm where the mesh is flat or a line). Checked as the kernels evaluate it:
+// in float, from the float corner positions Embree traces. Anchoring at the
+// mesh keeps the float error relative to the mesh's size and the viewing
+// distance, not to the distance from the scene's origin.
+std::optional<std::array<float, 12>> fit_uv_plane(const std::vector<double>& positions, const Eigen::Vector3d& origin,
+                                                  const std::vector<std::uint32_t>& triangles,
+                                                  const std::vector<std::int32_t>& uv_triangles,
+                                                  const std::vector<float>& uvs, double tol_uv) {
   const std::size_t n = triangles.size();
   if (n == 0 || uv_triangles.size() != n) return std::nullopt;
   auto pos = [&](std::size_t k) {
@@ -68,17 +72,27 @@ std::optional<std::array<float, 8>> fit_uv_plane(const std::vector<double>& posi
     pu += dp * (uv(k) - um).transpose();
   }
   const Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> cod(ppt);
-  const Eigen::Matrix<double, 3, 2> a = cod.solve(pu);  // columns: gradients of u and v
-  if (!a.allFinite()) return std::nullopt;
-  const Eigen::Vector2d b = um - a.transpose() * pm;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::Vector2d r = a.transpose() * pos(k) + b - uv(k);
-    if (!(std::fabs(r.x()) <= tol_uv && std::fabs(r.y()) <= tol_uv)) return std::nullopt;
+  const Eigen::Matrix<double, 3, 2> a = cod.solve(pu);  // columns: gradients of u and v (per metre)
+  if (!a.allFinite() || !pm.allFinite()) return std::nullopt;
+  const Eigen::Vector3f c = pm.cast<float>();
+  const Eigen::Vector2d uv_c = um + a.transpose() * (c.cast<double>() - pm);
+  std::array<float, 12> plane{};
+  for (int k = 0; k < 2; ++k) {
+    for (int d = 0; d < 3; ++d) plane[4 * k + d] = static_cast<float>(a(d, k));
+    plane[4 * k + 3] = static_cast<float>(uv_c(k));
   }
-  std::array<float, 8> plane;
-  for (int c = 0; c < 2; ++c) {
-    for (int d = 0; d < 3; ++d) plane[4 * c + d] = static_cast<float>(a(d, c));
-    plane[4 * c + 3] = static_cast<float>(b(c));
+  for (int d = 0; d < 3; ++d) plane[8 + d] = c(d);
+  for (const float x : plane)
+    if (!std::isfinite(x)) return std::nullopt;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3f p = pos(k).cast<float>();  // as Embree has it
+    const float dx = p.x() - c.x(), dy = p.y() - c.y(), dz = p.z() - c.z();
+    const Eigen::Vector2d want = uv(k);
+    for (int j = 0; j < 2; ++j) {
+      const float* q = &plane[4 * j];
+      const float got = std::fma(q[2], dz, std::fma(q[1], dy, std::fma(q[0], dx, q[3])));
+      if (!(std::fabs(got - want(j)) <= tol_uv)) return std::nullopt;
+    }
   }
   return plane;
 }
@@ -198,14 +212,14 @@ Scene SceneBuilder::build(TextureFilter filter) && {
         log2_density[t] = (world > 0 && uv > 0) ? static_cast<float>(0.5 * std::log2(uv * texels / world)) : -100.0f;
       }
     }
-    std::optional<std::array<float, 8>> plane;
+    std::optional<std::array<float, 12>> plane;
     if (full_uv && tex_index >= 0) {
       const Texture& tex = textures_[tex_index];
       plane = fit_uv_plane(m.positions, impl->origin, impl->triangles.back(), m.uv_triangles, m.uvs,
                            1.0 / (256.0 * std::max(tex.width(), tex.height())));
     }
     shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv),
-                       std::move(log2_density), plane.has_value(), plane.value_or(std::array<float, 8>{})});
+                       std::move(log2_density), plane.has_value(), plane.value_or(std::array<float, 12>{})});
     std::vector<double>().swap(m.positions);
   }
   rtcCommitScene(impl->scene);
@@ -294,6 +308,22 @@ void Scene::accumulate16(unsigned geom_id, const RTCRayHit16& hits, const float*
   tex->accumulate16(su, sv, w, filter_, wrap, acc_r, acc_g, acc_b);
 }
 
+// Planar-mapped uv of 16 hits in plain C++: the same fused multiply-adds, in
+// the same order, as plane_uv16_avx2 and plane_uv_regs, so the same values
+// (UvPlane.ScalarAvx2AndAvx512FormsGiveTheSameBits).
+void plane_uv16_scalar(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
+                       const float* w, float* su, float* sv) {
+  for (int l = 0; l < 16; ++l) {
+    const float px = std::fma(tfar[l], dir[0][l], org[0][l] - plane[8]);
+    const float py = std::fma(tfar[l], dir[1][l], org[1][l] - plane[9]);
+    const float pz = std::fma(tfar[l], dir[2][l], org[2][l] - plane[10]);
+    const float u = std::fma(plane[2], pz, std::fma(plane[1], py, std::fma(plane[0], px, plane[3])));
+    const float v = std::fma(plane[6], pz, std::fma(plane[5], py, std::fma(plane[4], px, plane[7])));
+    su[l] = w[l] > 0 ? u : 0.0f;
+    sv[l] = w[l] > 0 ? v : 0.0f;
+  }
+}
+
 void Scene::hit_uv16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* su, float* sv) const {
   const Mesh& m = meshes_[geom_id];
   const float* plane = uv_plane(geom_id);
@@ -304,24 +334,12 @@ void Scene::hit_uv16(unsigned geom_id, const RTCRayHit16& hits, const float* w, 
 #endif
   if (plane) {
     const RTCRay16& r = hits.ray;
+    const float* org[3] = {r.org_x, r.org_y, r.org_z};
+    const float* dir[3] = {r.dir_x, r.dir_y, r.dir_z};
 #if defined(__x86_64__)
-    if (avx2) {
-      const float* org[3] = {r.org_x, r.org_y, r.org_z};
-      const float* dir[3] = {r.dir_x, r.dir_y, r.dir_z};
-      return plane_uv16_avx2(plane, org, dir, r.tfar, w, su, sv);
-    }
+    if (avx2) return plane_uv16_avx2(plane, org, dir, r.tfar, w, su, sv);
 #endif
-    // The same fused multiply-adds, in the same order, as the vector forms.
-    for (int l = 0; l < 16; ++l) {
-      const float px = std::fma(r.tfar[l], r.dir_x[l], r.org_x[l]);
-      const float py = std::fma(r.tfar[l], r.dir_y[l], r.org_y[l]);
-      const float pz = std::fma(r.tfar[l], r.dir_z[l], r.org_z[l]);
-      const float u = std::fma(plane[2], pz, std::fma(plane[1], py, std::fma(plane[0], px, plane[3])));
-      const float v = std::fma(plane[6], pz, std::fma(plane[5], py, std::fma(plane[4], px, plane[7])));
-      su[l] = w[l] > 0 ? u : 0.0f;
-      sv[l] = w[l] > 0 ? v : 0.0f;
-    }
-    return;
+    return plane_uv16_scalar(plane, org, dir, r.tfar, w, su, sv);
   }
 #if defined(__x86_64__)
   if (avx2) return interpolate_uv16_avx2(m.triangle_uv.data(), hits.hit.primID, hits.hit.u, hits.hit.v, w, su, sv);

@@ -3,6 +3,7 @@
 // buffers of 4 MiB and more are also 2 MiB aligned and advised for transparent
 // huge pages (Linux madvise; ignored where THP is off), so that the scattered
 // reads of a view do not miss the TLB (bench render, disk 441: see docs/renderer.md).
+// Such a buffer is rounded up to whole 2 MiB pages (at most 2 MiB more each).
 #pragma once
 
 #include <cstddef>

@@ -132,8 +132,11 @@ class Scene {
   // Per-triangle texture coordinates of mesh geom_id (u0, v0, u1 - u0, v1 - v0,
   // u2 - u0, v2 - v0 per triangle; empty unless the mesh has a packet_texture).
   const float* triangle_uv(unsigned geom_id) const { return meshes_[geom_id].triangle_uv.data(); }
-  // The planar mapping of mesh geom_id (a_u[3], b_u, a_v[3], b_v; uv from the
-  // hit point in scene-local metres, no per-triangle read), or nullptr.
+  // The planar mapping of mesh geom_id, or nullptr: 12 floats a_u[3], u_c,
+  // a_v[3], v_c, c[3], 0, with u = a_u . (p - c) + u_c and v likewise, p a
+  // point on the mesh in scene-local metres, c the mesh's centroid there,
+  // a_u, a_v in uv per metre. Exact to 1/256 texel (of the larger side of
+  // level 0) at every corner, evaluated in float as the kernels do.
   const float* uv_plane(unsigned geom_id) const {
     const Mesh& m = meshes_[geom_id];
     return m.planar_uv ? m.uv_plane.data() : nullptr;
@@ -141,7 +144,10 @@ class Scene {
   // Texture coordinates of 16 hits on mesh geom_id (which must have a
   // packet_texture): from the hit point (org + tfar dir) on planar-mapped
   // meshes (uv_plane), else interpolated from the triangle's corners with
-  // Embree's barycentrics. Lanes with w <= 0 are ignored (their output is 0).
+  // Embree's barycentrics. Lanes with w > 0 must be hits on geom_id, with
+  // org, dir (any length), tfar, primID, u, v as rtcIntersect16 left them;
+  // lanes with w <= 0 are ignored (their output is 0). Not clamped to the
+  // triangle: planar uv of a hit just outside an edge (float) extrapolate.
   void hit_uv16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* su, float* sv) const;
   // acc[c][l] += w[l] * colour of hit l, for 16 hits on mesh geom_id (which
   // must have a packet_texture); lanes with w <= 0 are ignored.
@@ -184,10 +190,9 @@ class Scene {
     // With full_uv and a texture: per triangle log2(texels per metre) of level 0.
     std::vector<float> log2_density;
     // Planar mapping (full_uv, textured, every corner's uv an affine function of
-    // its position to 1/256 texel: orthophotos on a terrain): u = a_u . p + b_u,
-    // v = a_v . p + b_v with p in scene-local metres; a_u, b_u, a_v, b_v.
+    // its position to 1/256 texel: orthophotos on a terrain); see uv_plane().
     bool planar_uv = false;
-    std::array<float, 8> uv_plane{};
+    std::array<float, 12> uv_plane{};
   };
   Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
         std::vector<Texture> textures, TextureFilter filter);
