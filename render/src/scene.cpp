@@ -219,7 +219,7 @@ Scene SceneBuilder::build(TextureFilter filter) && {
                            1.0 / (256.0 * std::max(tex.width(), tex.height())));
     }
     shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv),
-                       std::move(log2_density), plane.has_value(), plane.value_or(std::array<float, 12>{})});
+                       std::move(log2_density), plane});
     std::vector<double>().swap(m.positions);
   }
   rtcCommitScene(impl->scene);

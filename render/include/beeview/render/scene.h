@@ -139,7 +139,7 @@ class Scene {
   // level 0) at every corner, evaluated in float as the kernels do.
   const float* uv_plane(unsigned geom_id) const {
     const Mesh& m = meshes_[geom_id];
-    return m.planar_uv ? m.uv_plane.data() : nullptr;
+    return m.uv_plane ? m.uv_plane->data() : nullptr;
   }
   // Texture coordinates of 16 hits on mesh geom_id (which must have a
   // packet_texture): from the hit point (org + tfar dir) on planar-mapped
@@ -191,8 +191,7 @@ class Scene {
     std::vector<float> log2_density;
     // Planar mapping (full_uv, textured, every corner's uv an affine function of
     // its position to 1/256 texel: orthophotos on a terrain); see uv_plane().
-    bool planar_uv = false;
-    std::array<float, 12> uv_plane{};
+    std::optional<std::array<float, 12>> uv_plane;
   };
   Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
         std::vector<Texture> textures, TextureFilter filter);
