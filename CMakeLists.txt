@@ -14,6 +14,14 @@ if(BEEVIEW_WARNINGS_AS_ERRORS)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizers for the whole build, e.g. -DBEEVIEW_SANITIZE=address,undefined
+# (scripts/test-sanitizers.sh): every error aborts the test that hit it.
+set(BEEVIEW_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
+if(BEEVIEW_SANITIZE)
+  add_compile_options(-fsanitize=${BEEVIEW_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${BEEVIEW_SANITIZE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BeeviewDependencies)
 

@@ -151,6 +151,22 @@ Species parse_species_json(const std::string& text, const std::string& label) {
     throw InputError(label, line, "", "invalid JSON: " + msg);
   }
   if (!doc.is_object()) throw InputError(label, 0, "", "a species file must be a JSON object");
+  // Unknown keys are errors (a misspelt "acceptence_deg" must not silently
+  // leave the default); keys starting with '_' are comments, "fit" is the
+  // record written by eye fit-species.
+  auto check_keys = [&](const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      if (!it.key().empty() && it.key()[0] == '_') continue;
+      bool known = false;
+      for (const char* k : keys) known = known || it.key() == k;
+      if (!known) throw InputError(label, 0, where + it.key(), "unknown key");
+    }
+  };
+  check_keys(doc, {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "fit"}, "");
+  if (auto it = doc.find("interommatidial_deg"); it != doc.end() && it->is_object())
+    check_keys(*it, {"h_min", "h_mid", "h_max", "v_min", "v_max"}, "interommatidial_deg.");
+  if (auto it = doc.find("border"); it != doc.end() && it->is_object())
+    check_keys(*it, {"lateral", "frontal", "lateral_outside_deg", "frontal_outside_deg"}, "border.");
 
   Species s;
   s.name = get_string(doc, "name", label, true);
@@ -235,6 +251,8 @@ BorderTables parse_border_csv(const std::string& text, const std::string& label)
       present[i] = !cells[i].empty();
       if (!present[i]) continue;
       v[i] = parse_number(cells[i], label, line_no, kColumns[i]);
+      if (i % 2 == 0 && !(v[i] >= -90 && v[i] <= 90))
+        throw InputError(label, line_no, kColumns[i], "must be in [-90, 90], got " + cells[i]);
     }
     for (int half = 0; half < 2; ++half) {
       const int i = 2 * half;

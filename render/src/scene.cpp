@@ -8,6 +8,8 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <sstream>
+#include <cstdlib>
 #include <stdexcept>
 
 #ifndef TINYOBJLOADER_USE_DOUBLE
@@ -401,6 +403,46 @@ Eigen::Vector3d convert_axes(double x, double y, double z, AxisConvention axes) 
   return {x, y, z};
 }
 
+// A face record's references: each corner v[/vt[/vn]] must name a vertex (and
+// texture coordinate) defined on an earlier line: 1-based, or negative
+// (relative to the last one). tinyobjloader drops a face that does not, without
+// a word.
+struct ForwardRef {  // the largest positive reference beyond what was defined so far
+  long index = 0;
+  int line = 0, corner = 0;
+};
+void check_face(const std::string& path, int line_no, const std::string& line, long v_count, long vt_count,
+                ForwardRef forward[2]) {
+  std::istringstream corners(line.substr(1));
+  std::string corner;
+  int k = 0;
+  while (corners >> corner) {
+    if (corner[0] == '#') break;
+    ++k;
+    std::size_t at = 0;
+    for (int part = 0; part < 2 && at <= corner.size(); ++part) {
+      const std::size_t slash = corner.find('/', at);
+      const std::string ref = corner.substr(at, slash == std::string::npos ? std::string::npos : slash - at);
+      at = slash == std::string::npos ? corner.size() + 1 : slash + 1;
+      if (part == 1 && ref.empty()) continue;  // v//vn: no texture coordinate
+      const long count = part == 0 ? v_count : vt_count;
+      const char* what = part == 0 ? "vertex" : "texture coordinate";
+      static const std::string plural[2] = {"vertices", "texture coordinates"};
+      char* end = nullptr;
+      const long i = std::strtol(ref.c_str(), &end, 10);
+      if (ref.empty() || *end != '\0')
+        throw InputError(path, line_no, "f", "corner " + std::to_string(k) + ": '" + corner + "' is not v[/vt[/vn]]");
+      if (i == 0 || (i < 0 && -i > count))
+        throw InputError(path, line_no, "f",
+                         "corner " + std::to_string(k) + " refers to " + what + " " + std::to_string(i) + ", but " +
+                             std::to_string(count) + " " + (count == 1 ? what + std::string(" is") : plural[part] + " are") +
+                             " defined before it");
+      if (i > count && i > forward[part].index) forward[part] = {i, line_no, k};
+    }
+  }
+  if (k < 3) throw InputError(path, line_no, "f", "a face needs at least 3 corners, got " + std::to_string(k));
+}
+
 // tinyobjloader reads an unparsable number ("nan", "1.2.3", "abc") as 0
 // without a word. Scan the numeric records (v, vt, vn) first: only digits,
 // signs, '.', 'e'/'E' and blanks may appear there. Names line and field.
@@ -409,9 +451,17 @@ void check_obj_numbers(const std::string& path) {
   if (!in) throw InputError(path, 0, "", "cannot open scene file for reading");
   std::string line;
   int n = 0;
+  long v_count = 0, vt_count = 0;
+  ForwardRef forward[2];
   while (std::getline(in, line)) {
     ++n;
+    if (line.size() >= 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
+      check_face(path, n, line, v_count, vt_count, forward);
+      continue;
+    }
     if (line.size() < 2 || line[0] != 'v') continue;
+    if (line[1] == ' ' || line[1] == '\t') ++v_count;
+    if (line[1] == 't' && line.size() > 2 && (line[2] == ' ' || line[2] == '\t')) ++vt_count;
     std::size_t start;
     const char* field;
     if (line[1] == ' ' || line[1] == '\t') {
@@ -438,6 +488,16 @@ void check_obj_numbers(const std::string& path) {
       throw InputError(path, n, field, "expects " + std::string(field[1] == 't' ? "at least 1" : "3") +
                                            " numbers, got " + std::to_string(values));
   }
+  const long total[2] = {v_count, vt_count};
+  for (int part = 0; part < 2; ++part)
+    if (forward[part].index > total[part]) {
+      const std::string what = part == 0 ? "vertex" : "texture coordinate";
+      const std::string whats = part == 0 ? "vertices" : "texture coordinates";
+      throw InputError(path, forward[part].line, "f",
+                       "corner " + std::to_string(forward[part].corner) + " refers to " + what + " " +
+                           std::to_string(forward[part].index) + ", but the file defines " +
+                           std::to_string(total[part]) + " " + (total[part] == 1 ? what : whats));
+    }
 }
 
 }  // namespace
@@ -562,6 +622,9 @@ Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
       offset += 3;
     }
   }
+  bool any_triangle = false;
+  for (const Group& g : groups) any_triangle = any_triangle || !g.tris.empty();
+  if (!any_triangle) throw InputError(path, 0, "f", "no faces: the scene has no triangles to render");
   for (int gi = 0; gi < n_groups; ++gi) {
     Group& g = groups[gi];
     if (g.tris.empty()) continue;

@@ -213,12 +213,23 @@ Skydome load_skydome(const std::string& path, const Eigen::Vector3d& up, const E
       !(*c)[2].is_number())
     throw InputError(path, 0, "centre_m", "must be [x, y, z] in scene metres");
   const Eigen::Vector3d centre((*c)[0].get<double>(), (*c)[1].get<double>(), (*c)[2].get<double>());
+  // The numbers first (cheap, and their errors should not wait for an image).
+  const double radius = num("radius_m"), bottom = num("bottom_m"), top = num("top_m"), heading = num("heading_deg");
+  if (!std::isfinite(radius) || !(radius > 0)) throw InputError(path, 0, "radius_m", "must be positive");
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  auto image = [&](const char* key) {
+    try {
+      return Texture::load((base / str(key)).string());
+    } catch (const InputError& e) {
+      throw InputError(path, 0, key, e.what());
+    }
+  };
   std::optional<Texture> sky_image;
-  if (doc.contains("sky_image")) sky_image = Texture::load((base / str("sky_image")).string());
+  if (doc.contains("sky_image")) sky_image = image("sky_image");
+  Texture panorama = image("panorama");
   try {
-    return Skydome(Texture::load((base / str("panorama")).string()), centre, num("radius_m"), num("bottom_m"),
-                   num("top_m"), num("heading_deg"), up, north, SkyColours{}, std::move(sky_image));
+    return Skydome(std::move(panorama), centre, radius, bottom, top, heading, up, north, SkyColours{},
+                   std::move(sky_image));
   } catch (const InputError& e) {
     throw InputError(path, 0, e.field(), e.reason());
   }

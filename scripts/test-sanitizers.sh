@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Builds beeview with AddressSanitizer + UndefinedBehaviorSanitizer in
+# ./build-asan (RelWithDebInfo) and runs the whole test suite there. Any
+# sanitizer report fails the test that triggered it (-fno-sanitize-recover,
+# halt_on_error). Installs what is missing first, like scripts/test.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+BUILD_DIR=${BEEVIEW_ASAN_BUILD_DIR:-build-asan}
+if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEEVIEW_SANITIZE=address,undefined
+fi
+cmake --build "$BUILD_DIR" -j "$(nproc)"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+cd "$BUILD_DIR"
+ctest --output-on-failure -j "$(nproc)"
