@@ -162,6 +162,11 @@ Scene SceneBuilder::build(TextureFilter filter) && {
   rtcSetDeviceErrorFunction(impl->device, embree_error, impl.get());
   impl->scene = rtcNewScene(impl->device);
   rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
+  // Watertight intersection: without it a ray through a vertex or along an
+  // edge shared by two triangles can pass between them (HardCases.RaysThrough
+  // SharedVerticesAndEdgesDoNotLeakThroughAClosedMesh); the limit in bench
+  // render traces the same scene, so it pays the same.
+  rtcSetSceneFlags(impl->scene, RTC_SCENE_FLAG_ROBUST);
 
   std::vector<Scene::Mesh> shading;
   for (auto& m : meshes_) {

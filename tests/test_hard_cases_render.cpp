@@ -1,0 +1,225 @@
+// Hard cases of the renderer (issue 7): each states its expected value, bound
+// or exact error. Degenerate sample counts and cones, cameras at the poles of
+// their own frame, texture coordinates outside [0, 1], tiny and lopsided
+// textures, degenerate and grazing geometry, non-finite input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "beeview/input_error.h"
+#include "beeview/render/compound_eye.h"
+#include "beeview/render/renderer.h"
+#include "scene_util.h"
+#include "texture_builder.h"
+
+using namespace beeview::render;
+using beeview::InputError;
+
+namespace {
+Rgb swirl(double u, double v) {
+  return {static_cast<float>(0.5 + 0.4 * std::sin(9 * u)), static_cast<float>(0.5 + 0.4 * std::cos(7 * v)),
+          static_cast<float>(u * v)};
+}
+Rgb constant(double, double) { return {0.2f, 0.6f, 0.4f}; }
+
+// Three ommatidia of the right eye (and their mirror images).
+CompoundEye three_ommatidia(double acceptance_deg) {
+  return CompoundEye({{0, 0}, {30, 10}, {60, -20}}, acceptance_deg);
+}
+
+double max_abs_diff(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d = std::max({d, static_cast<double>(std::fabs(a[i].r - b[i].r)), static_cast<double>(std::fabs(a[i].g - b[i].g)),
+                  static_cast<double>(std::fabs(a[i].b - b[i].b))});
+  return d;
+}
+}  // namespace
+
+TEST(HardCases, OneSampleIsTheAxisWithWeightOneForEveryPattern) {
+  for (SamplerKind k : {SamplerKind::Disk, SamplerKind::Square, SamplerKind::Vogel}) {
+    const Sampler s(k, 1);
+    ASSERT_EQ(s.sample_count(), 1) << to_string(k);
+    EXPECT_EQ(s.offsets()[0].norm(), 0.0) << to_string(k);
+    EXPECT_DOUBLE_EQ(s.weights()[0], 1.0) << to_string(k);
+  }
+}
+
+TEST(HardCases, ZeroOrNegativeSampleCountsAreAClearError) {
+  for (int n : {0, -3}) {
+    try {
+      Sampler(SamplerKind::Disk, n);
+      FAIL() << n;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("sample"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(HardCases, AcceptanceOf1e6DegreesSeesExactlyWhatTheAxisRaySees) {
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(128, 64, swirl),
+                                                   TextureFilter::Bilinear);
+  Renderer r(scene);
+  Pose pose;
+  const auto axis = r.render(three_ommatidia(1e-6), Sampler(SamplerKind::Disk, 1), pose);
+  const auto cone = r.render(three_ommatidia(1e-6), Sampler(SamplerKind::Disk, 441), pose);
+  ASSERT_EQ(axis.size(), 6u);
+  EXPECT_LT(max_abs_diff(axis, cone), 1e-5);
+}
+
+TEST(HardCases, WideConesOf90And179DegreesGiveTheUniformColourExactly) {
+  // Inside a uniformly coloured sphere every ray sees (0.2, 0.6, 0.4) (8-bit:
+  // 51/255, 153/255, 102/255), so any weighting must too: weights sum to 1 and
+  // no weight underflows into NaN, however wide the cone.
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
+                                                   TextureFilter::Bilinear);
+  Renderer r(scene);
+  for (double acc : {90.0, 179.0}) {
+    for (SamplerKind k : {SamplerKind::Disk, SamplerKind::Vogel}) {
+      const auto c = r.render(three_ommatidia(acc), Sampler(k, 441), Pose());
+      for (const Rgb& p : c) {
+        EXPECT_NEAR(p.r, 51 / 255.0, 2e-6) << acc;
+        EXPECT_NEAR(p.g, 153 / 255.0, 2e-6) << acc;
+        EXPECT_NEAR(p.b, 102 / 255.0, 2e-6) << acc;
+      }
+    }
+  }
+}
+
+TEST(HardCases, RaysThroughSharedVerticesAndEdgesDoNotLeakThroughAClosedMesh) {
+  // Regression (found by the wide-cone case below): without Embree's robust
+  // (watertight) mode, a ray through a vertex or along an edge shared by
+  // triangles of a closed mesh could pass between them. Here the sphere's
+  // vertices lie every 7.5 degrees, and so do these ommatidia: every colour
+  // must be the sphere's, never the background.
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
+                                                   TextureFilter::Bilinear);
+  Renderer r(scene);
+  r.set_background({1, 0, 1});
+  std::vector<beeview::eye::Direction> dirs;
+  for (int a = 0; a <= 8; ++a)
+    for (int e = -4; e <= 4; ++e) dirs.push_back({7.5 * a, 7.5 * e});
+  for (int n : {1, 4, 16}) {
+    const auto c = r.render(CompoundEye(dirs, 1e-6), Sampler(SamplerKind::Disk, n), Pose());
+    ASSERT_EQ(c.size(), 2 * dirs.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      EXPECT_NEAR(c[i].r, 51 / 255.0, 2e-6) << n << " samples, ommatidium " << i;
+      EXPECT_NEAR(c[i].g, 153 / 255.0, 2e-6) << n << " samples, ommatidium " << i;
+    }
+  }
+}
+
+TEST(HardCases, CameraStraightUpOrDownWithAParallelUpHintKeepsAnOrthonormalFrame) {
+  for (double y : {1.0, -1.0}) {
+    Pose p;
+    p.set_direction({0, y, 0}, {0, 1, 0});  // up hint parallel to the direction
+    const Eigen::Matrix3d R = p.rotation();
+    EXPECT_TRUE(R.allFinite());
+    EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+    EXPECT_LT((p.forward() - Eigen::Vector3d(0, y, 0)).norm(), 1e-12);
+    // Rolling there turns right and up about the vertical, forward stays.
+    const Eigen::Vector3d right = p.right();
+    p.roll(30);
+    EXPECT_LT((p.forward() - Eigen::Vector3d(0, y, 0)).norm(), 1e-12);
+    EXPECT_NEAR(p.right().dot(right), std::cos(30 * M_PI / 180), 1e-12);
+  }
+}
+
+TEST(HardCases, LookAtTheCameraPositionIsAClearError) {
+  Pose p;
+  p.set_position({1, 2, 3});
+  try {
+    p.look_at({1, 2, 3});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "look_at: target equals the camera position");
+  }
+}
+
+TEST(HardCases, NonFinitePoseInputIsAClearErrorAndLeavesThePose) {
+  Pose p;
+  p.set_position({1, 2, 3});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(p.set_position({nan, 0, 0}), InputError);
+  EXPECT_THROW(p.look_at({0, std::numeric_limits<double>::infinity(), 0}), InputError);
+  EXPECT_THROW(p.yaw(nan), InputError);
+  EXPECT_EQ(p.position(), Eigen::Vector3d(1, 2, 3));
+  EXPECT_TRUE(p.rotation().allFinite());
+}
+
+TEST(HardCases, UvOutsideTheUnitSquareRepeatsOrClampsToTheEdgeTexel) {
+  // 4 x 1 texels: red, green, blue, white.
+  const Texture t(4, 1, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255});
+  auto at = [&](float u, TextureWrap w) { return t.sample(u, 0.5f, TextureFilter::Nearest, w); };
+  EXPECT_EQ(at(1.375f, TextureWrap::Repeat).g, 1.0f);   // = u 0.375: green
+  EXPECT_EQ(at(-2.875f, TextureWrap::Repeat).r, 1.0f);  // = u 0.125: red
+  EXPECT_EQ(at(1.375f, TextureWrap::Clamp).b, 1.0f);    // clamped to u 1: white
+  EXPECT_EQ(at(1.375f, TextureWrap::Clamp).r, 1.0f);
+  EXPECT_EQ(at(-5.0f, TextureWrap::Clamp).r, 1.0f);     // clamped to u 0: red
+  EXPECT_EQ(at(-5.0f, TextureWrap::Clamp).g, 0.0f);
+  // The last texel is read, and u exactly 1 clamps to it.
+  EXPECT_EQ(at(0.999f, TextureWrap::Clamp).g, 1.0f);
+  EXPECT_EQ(at(1.0f, TextureWrap::Clamp).b, 1.0f);
+}
+
+TEST(HardCases, OneByOneTextureIsItsColourEverywhereWithEveryFilter) {
+  const Texture t(1, 1, {10, 200, 30});
+  for (TextureFilter f : {TextureFilter::Nearest, TextureFilter::Bilinear})
+    for (TextureWrap w : {TextureWrap::Repeat, TextureWrap::Clamp})
+      for (float u : {-3.2f, 0.0f, 0.5f, 1.0f, 7.9f}) {
+        const Rgb c = t.sample(u, 1 - u, f, w);
+        EXPECT_FLOAT_EQ(c.r, 10 / 255.0f);
+        EXPECT_FLOAT_EQ(c.g, 200 / 255.0f);
+        EXPECT_FLOAT_EQ(c.b, 30 / 255.0f);
+      }
+}
+
+TEST(HardCases, AHugeAspectTextureReadsTheRightTexelAtBothEnds) {
+  // 8192 x 1: texel i has red = i mod 256, green = i / 256.
+  const int w = 8192;
+  std::vector<std::uint8_t> rgb(3 * w);
+  for (int i = 0; i < w; ++i) rgb[3 * i] = static_cast<std::uint8_t>(i % 256), rgb[3 * i + 1] = static_cast<std::uint8_t>(i / 256);
+  const Texture t(w, 1, std::move(rgb));
+  for (int i : {0, 1, 4095, 8190, 8191}) {
+    const Rgb c = t.sample((i + 0.5f) / w, 0.5f, TextureFilter::Nearest, TextureWrap::Clamp);
+    EXPECT_FLOAT_EQ(c.r, (i % 256) / 255.0f) << i;
+    EXPECT_FLOAT_EQ(c.g, (i / 256) / 255.0f) << i;
+  }
+}
+
+TEST(HardCases, DegenerateTrianglesAreNeverHitAndGrazingRaysMissAPlane) {
+  SceneBuilder sb;
+  const int m = sb.add_material({"plain", {0.5, 0.5, 0.5}, -1, TextureWrap::Repeat});
+  // A zero-area triangle (three collinear corners) above a real one at z = -5.
+  sb.add_mesh({-1, 0, -2, 0, 0, -2, 1, 0, -2, -10, -10, -5, 10, -10, -5, 0, 10, -5}, {}, {0, 1, 2, 3, 4, 5}, {}, m);
+  const Scene scene = std::move(sb).build(TextureFilter::Bilinear);
+  const auto d = scene.distance({0, 0, 0}, {0, 0, -1});  // through the degenerate one
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(*d, 5.0, 1e-5);
+  // Parallel to the real triangle's plane, 1 mm in front of it: no hit.
+  EXPECT_FALSE(scene.distance({-20, 0, -4.999}, {1, 0, 0}).has_value());
+  // Non-finite or zero input: no distance, no NaN.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(scene.distance({nan, 0, 0}, {0, 0, -1}).has_value());
+  EXPECT_FALSE(scene.distance({0, 0, 0}, {0, 0, 0}).has_value());
+  EXPECT_FALSE(scene.distance({0, 0, 0}, {0, std::numeric_limits<double>::infinity(), 0}).has_value());
+}
+
+TEST(HardCases, OnePixelPinholeImageIsTheCentreRaysColour) {
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(128, 64, swirl),
+                                                   TextureFilter::Bilinear);
+  Renderer r(scene);
+  PinholeCamera cam;
+  cam.width = 1, cam.height = 1;
+  const Image img = r.render(cam, Pose());
+  ASSERT_EQ(img.width(), 1);
+  ASSERT_EQ(img.height(), 1);
+  // The centre ray is the camera's forward axis: the bee eye's (0, 0) ommatidium with one sample.
+  const auto axis = r.render(CompoundEye({{0, 0}}, 2.6), Sampler(SamplerKind::Disk, 1), Pose());
+  EXPECT_NEAR(img.at(0, 0, 0), axis[0].r, 1e-5);
+  EXPECT_NEAR(img.at(0, 0, 1), axis[0].g, 1e-5);
+  EXPECT_NEAR(img.at(0, 0, 2), axis[0].b, 1e-5);
+}
