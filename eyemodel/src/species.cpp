@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "beeview/input_error.h"
+#include "beeview/json_keys.h"
 
 namespace beeview::eye {
 
@@ -154,19 +155,12 @@ Species parse_species_json(const std::string& text, const std::string& label) {
   // Unknown keys are errors (a misspelt "acceptence_deg" must not silently
   // leave the default); keys starting with '_' are comments, "fit" is the
   // record written by eye fit-species.
-  auto check_keys = [&](const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      if (!it.key().empty() && it.key()[0] == '_') continue;
-      bool known = false;
-      for (const char* k : keys) known = known || it.key() == k;
-      if (!known) throw InputError(label, 0, where + it.key(), "unknown key");
-    }
-  };
-  check_keys(doc, {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "fit"}, "");
+  check_json_keys(doc, {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "fit"},
+                  label, "");
   if (auto it = doc.find("interommatidial_deg"); it != doc.end() && it->is_object())
-    check_keys(*it, {"h_min", "h_mid", "h_max", "v_min", "v_max"}, "interommatidial_deg.");
+    check_json_keys(*it, {"h_min", "h_mid", "h_max", "v_min", "v_max"}, label, "interommatidial_deg.");
   if (auto it = doc.find("border"); it != doc.end() && it->is_object())
-    check_keys(*it, {"lateral", "frontal", "lateral_outside_deg", "frontal_outside_deg"}, "border.");
+    check_json_keys(*it, {"lateral", "frontal", "lateral_outside_deg", "frontal_outside_deg"}, label, "border.");
 
   Species s;
   s.name = get_string(doc, "name", label, true);

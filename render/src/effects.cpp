@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "beeview/input_error.h"
+#include "beeview/json_keys.h"
 #include "json_file.h"
 
 namespace beeview::render {
@@ -66,15 +67,7 @@ EffectsDeclaration load_effects(const std::string& path, const Eigen::Vector3d& 
     if (!std::isfinite(v)) throw InputError(path, 0, field, "must be finite");
     return v;
   };
-  auto check_keys = [&](const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      if (!it.key().empty() && it.key()[0] == '_') continue;
-      bool known = false;
-      for (const char* k : keys) known = known || it.key() == k;
-      if (!known) throw InputError(path, 0, where + it.key(), "unknown key");
-    }
-  };
-  check_keys(doc, {"texture_filter", "skydome", "sun", "haze"}, "");
+  check_json_keys(doc, {"texture_filter", "skydome", "sun", "haze"}, path, "");
   EffectsDeclaration out;
   if (auto it = doc.find("texture_filter"); it != doc.end()) {
     if (!it->is_string()) throw InputError(path, 0, "texture_filter", "must be \"nearest\", \"bilinear\" or \"filtered\"");
@@ -90,7 +83,7 @@ EffectsDeclaration load_effects(const std::string& path, const Eigen::Vector3d& 
   }
   if (auto it = doc.find("sun"); it != doc.end()) {
     if (!it->is_object()) throw InputError(path, 0, "sun", "must be an object");
-    check_keys(*it, {"heading_deg", "elevation_deg", "ambient", "shadows"}, "sun.");
+    check_json_keys(*it, {"heading_deg", "elevation_deg", "ambient", "shadows"}, path, "sun.");
     if (!it->contains("elevation_deg")) throw InputError(path, 0, "sun.elevation_deg", "is required");
     const double heading = number(*it, "heading_deg", "sun.heading_deg", 180);
     const double elevation = number(*it, "elevation_deg", "sun.elevation_deg", 0);
@@ -106,7 +99,7 @@ EffectsDeclaration load_effects(const std::string& path, const Eigen::Vector3d& 
   }
   if (auto it = doc.find("haze"); it != doc.end()) {
     if (!it->is_object()) throw InputError(path, 0, "haze", "must be an object");
-    check_keys(*it, {"distance_m", "colour"}, "haze.");
+    check_json_keys(*it, {"distance_m", "colour"}, path, "haze.");
     if (!it->contains("distance_m")) throw InputError(path, 0, "haze.distance_m", "is required");
     Haze haze;
     haze.distance_m = number(*it, "distance_m", "haze.distance_m", haze.distance_m);
