@@ -8,8 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
-#include <cstdlib>
+#include <string_view>
 #include <stdexcept>
 
 #ifndef TINYOBJLOADER_USE_DOUBLE
@@ -418,30 +417,42 @@ struct ForwardRef {  // the largest positive reference beyond what was defined s
 };
 void check_face(const std::string& path, int line_no, const std::string& line, long v_count, long vt_count,
                 ForwardRef forward[2]) {
-  std::istringstream corners(line.substr(1));
-  std::string corner;
+  // Scanned in place (a scene has a face line per triangle or quad: no
+  // streams or temporary strings here).
+  static const char* const kWhat[2] = {"vertex", "texture coordinate"};
+  static const char* const kWhats[2] = {"vertices", "texture coordinates"};
+  const char* c = line.c_str() + 1;
   int k = 0;
-  while (corners >> corner) {
-    if (corner[0] == '#') break;
+  auto blank = [](char ch) { return ch == ' ' || ch == '\t' || ch == '\r'; };
+  while (true) {
+    while (blank(*c)) ++c;
+    if (*c == '\0' || *c == '#') break;
+    const char* token = c;
+    while (*c != '\0' && !blank(*c)) ++c;
+    const std::string_view corner(token, static_cast<std::size_t>(c - token));
     ++k;
-    std::size_t at = 0;
-    for (int part = 0; part < 2 && at <= corner.size(); ++part) {
-      const std::size_t slash = corner.find('/', at);
-      const std::string ref = corner.substr(at, slash == std::string::npos ? std::string::npos : slash - at);
-      at = slash == std::string::npos ? corner.size() + 1 : slash + 1;
-      if (part == 1 && ref.empty()) continue;  // v//vn: no texture coordinate
+    const char* p = token;
+    for (int part = 0; part < 2 && p < c; ++part) {
+      if (part == 1 && *p == '/') {  // v//vn: no texture coordinate
+        ++p;
+        continue;
+      }
+      const bool negative = *p == '-';
+      if (*p == '-' || *p == '+') ++p;
+      long i = 0;
+      int digits = 0;
+      for (; p < c && *p >= '0' && *p <= '9' && digits < 18; ++p, ++digits) i = 10 * i + (*p - '0');
+      if (digits == 0 || (p < c && *p != '/'))
+        throw InputError(path, line_no, "f",
+                         "corner " + std::to_string(k) + ": '" + std::string(corner) + "' is not v[/vt[/vn]]");
+      if (p < c) ++p;  // the '/'
+      if (negative) i = -i;
       const long count = part == 0 ? v_count : vt_count;
-      const char* what = part == 0 ? "vertex" : "texture coordinate";
-      static const std::string plural[2] = {"vertices", "texture coordinates"};
-      char* end = nullptr;
-      const long i = std::strtol(ref.c_str(), &end, 10);
-      if (ref.empty() || *end != '\0')
-        throw InputError(path, line_no, "f", "corner " + std::to_string(k) + ": '" + corner + "' is not v[/vt[/vn]]");
       if (i == 0 || (i < 0 && -i > count))
         throw InputError(path, line_no, "f",
-                         "corner " + std::to_string(k) + " refers to " + what + " " + std::to_string(i) + ", but " +
-                             std::to_string(count) + " " + (count == 1 ? what + std::string(" is") : plural[part] + " are") +
-                             " defined before it");
+                         "corner " + std::to_string(k) + " refers to " + kWhat[part] + " " + std::to_string(i) +
+                             ", but " + std::to_string(count) + " " + (count == 1 ? kWhat[part] : kWhats[part]) +
+                             (count == 1 ? " is" : " are") + " defined before it");
       if (i > count && i > forward[part].index) forward[part] = {i, line_no, k};
     }
   }
