@@ -22,6 +22,18 @@ if(BEEVIEW_SANITIZE)
   add_link_options(-fsanitize=${BEEVIEW_SANITIZE})
 endif()
 
+# libFuzzer harnesses (tests/fuzz, scripts/fuzz.sh): clang only; instruments
+# the libraries for coverage with ASan + UBSan and builds only them and the
+# harnesses.
+option(BEEVIEW_FUZZ "Build the libFuzzer harnesses (clang) instead of apps and tests" OFF)
+if(BEEVIEW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BEEVIEW_FUZZ needs clang (e.g. CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BeeviewDependencies)
 
@@ -40,6 +52,10 @@ enable_testing()
 add_subdirectory(eyemodel)
 add_subdirectory(geo)
 add_subdirectory(render)
-add_subdirectory(apps)
-add_subdirectory(bench)
-add_subdirectory(tests)
+if(BEEVIEW_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(apps)
+  add_subdirectory(bench)
+  add_subdirectory(tests)
+endif()

@@ -1,10 +1,35 @@
 // beeview: the command line. Parses options, calls the libraries, reports.
 #include <malloc.h>
 
+#include <cmath>
+#include <functional>
 #include <iostream>
+#include <string>
 
 #include "beeview/input_error.h"
 #include "cli_common.h"
+
+namespace {
+// Every FLOAT option of every command must be finite: NaN or infinity given on
+// the command line is an error naming the option, raised while parsing, before
+// any work (one rule here instead of a check per option).
+void require_finite_floats(CLI::App& cmd) {
+  static const CLI::Validator finite(
+      [](std::string& v) {
+        try {
+          std::size_t used = 0;
+          const double x = std::stod(v, &used);
+          if (used == v.size() && std::isfinite(x)) return std::string();
+        } catch (const std::exception&) {
+        }
+        return std::string("must be a finite number, got '") + v + "'";
+      },
+      "", "FINITE");
+  for (CLI::Option* opt : cmd.get_options())
+    if (opt->get_type_name() == "FLOAT") opt->check(finite);
+  for (CLI::App* sub : cmd.get_subcommands([](CLI::App*) { return true; })) require_finite_floats(*sub);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   // Loading a large scene grows many big vectors; letting the heap grow in
@@ -28,6 +53,7 @@ int main(int argc, char** argv) {
   beeview::app::add_render(app);
   beeview::app::add_bench(app);
   beeview::app::add_flight(app);
+  require_finite_floats(app);
 
   try {
     app.parse(argc, argv);

@@ -124,6 +124,10 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
 }
 
 LoadedScene load_scene(const ViewOptions& o) {
+  // Options that need no scene are checked before it is loaded.
+  if (!o.direction.empty() && vec3(o.direction, "--direction").norm() == 0)
+    throw CLI::ValidationError("--direction", "must not be the zero vector");
+  if (vec3(o.up, "--up").norm() == 0) throw CLI::ValidationError("--up", "must not be the zero vector");
   LoadedScene out;
   out.demo = o.scene.empty();
   out.path = out.demo ? ensure_demo_scene(o.demo_triangles) : o.scene;

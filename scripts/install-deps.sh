@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package beeview needs to build, test and run.
 # Idempotent: when everything is already installed it does nothing (no apt call).
+# --fuzz also installs clang and libFuzzer (scripts/fuzz.sh).
 # Works as root or through sudo. Uses only Debian's archive.
 set -euo pipefail
 
@@ -15,6 +16,10 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-matplotlib
   ffmpeg libavcodec-dev libavformat-dev libswscale-dev
 )
+
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -2,9 +2,12 @@
 // valid eye or a clear error naming the field; none emits NaN.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
+#include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/eyemodel/zone_routine.h"
 #include "beeview/input_error.h"
 #include "species_builder.h"
@@ -252,4 +255,118 @@ TEST(HardCases, AbsurdlySmallAnglesAreRefusedNotLoopedOn) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "interommatidial_deg");
   }
+}
+
+// asin's domain edge: at e = 90 - h/2 the whole latitude circle is exactly h
+// wide, so the step is half a circle (2 asin(1) = 180 deg); just beyond, and at
+// the poles, no step exists (empty, never NaN).
+TEST(HardCases, AzimuthStepAtTheAsinDomainEdgeIsHalfACircleAndEmptyBeyond) {
+  constexpr double d2r = M_PI / 180;
+  for (double h : {0.5, 2.4, 3.7, 4.6, 30.0, 90.0}) {
+    // The last elevation where sin(h/2) <= cos(e) still holds in double.
+    double e = 90 - h / 2;
+    while (std::sin(h / 2 * d2r) > std::cos(e * d2r)) e = std::nextafter(e, 0.0);
+    const auto edge = azimuth_step_deg(h, e, d2r);
+    ASSERT_TRUE(edge.has_value()) << h;
+    EXPECT_NEAR(*edge, 180.0, 1e-4) << h;  // asin is steep at 1: one ulp of its argument is ~1e-5 deg
+    EXPECT_FALSE(azimuth_step_deg(h, 90 - h / 2 + 1e-9, d2r).has_value()) << h;
+    EXPECT_FALSE(azimuth_step_deg(h, 90, d2r).has_value()) << h;
+    EXPECT_FALSE(azimuth_step_deg(h, -90, d2r).has_value()) << h;
+    EXPECT_FALSE(azimuth_step_deg(h, 90.5, d2r).has_value()) << h;
+  }
+  EXPECT_FALSE(azimuth_step_deg(std::nan(""), 10, d2r).has_value());
+  EXPECT_FALSE(azimuth_step_deg(3, std::nan(""), d2r).has_value());
+  EXPECT_FALSE(azimuth_step_deg(3, 10, std::nan("")).has_value());
+  // At the equator the step is the angle itself.
+  EXPECT_NEAR(*azimuth_step_deg(3.7, 0, d2r), 3.7, 1e-12);
+}
+
+// Rows advance by v(e)/2 and stop at 90 for every allowed vertical angle, the
+// extremes (0.01 and 90 deg) included: increasing, finite, never past 90.
+TEST(HardCases, RowElevationsStayWithinNinetyForEveryVerticalAngle) {
+  for (double vmin : {0.01, 1.5, 45.0, 90.0})
+    for (double vmax : {vmin, 4.5, 90.0}) {
+      if (vmax < vmin) continue;
+      InterommatidialAngles g = honeybee().angles;
+      g.v_min_deg = vmin, g.v_max_deg = vmax;
+      const std::vector<double> rows = row_elevations_deg(g);
+      ASSERT_FALSE(rows.empty());
+      EXPECT_EQ(rows.front(), 0.0);
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(rows[i]));
+        ASSERT_LE(rows[i], 90.0) << vmin << " " << vmax;
+        if (i) {
+          ASSERT_GT(rows[i], rows[i - 1]);
+        }
+      }
+      // The next row would pass 90: the list is complete.
+      const double last = rows.back();
+      EXPECT_GT(last + (vmin + (vmax - vmin) * last / 90) / 2, 90.0) << vmin << " " << vmax;
+    }
+}
+
+// The seams of the four zones: on every even row the frontal column a = 0
+// holds exactly one ommatidium (zones 1/2 own it) and the frontal zones start
+// one rule step off it; odd rows straddle it symmetrically at +-(half a
+// h_mid spacing), or, as a polar cap, hold a single ommatidium at a = 0. The
+// equator row is walked once (no duplicate), its neighbours of a = 0 at +-h_mid.
+TEST(HardCases, ZoneSeamsHoldOneOmmatidiumPerEvenRowAndStraddleOddRowsSymmetrically) {
+  const Species& s = honeybee();
+  const Eye eye = generate_eye(s, BorderMethod::Linear, clean_profile());
+  std::map<int, std::vector<double>> rows;  // signed row index -> azimuths
+  std::map<int, double> row_elevation;
+  for (const auto& o : eye.ommatidia) {
+    rows[o.row].push_back(o.azimuth_deg);
+    row_elevation[o.row] = o.elevation_deg;
+  }
+  ASSERT_GT(rows.size(), 100u);
+  constexpr double d2r = M_PI / 180;
+  int odd_checked = 0;
+  for (auto& [r, az] : rows) {
+    std::sort(az.begin(), az.end());
+    ASSERT_EQ(std::adjacent_find(az.begin(), az.end()), az.end()) << "row " << r << " has a duplicate";
+    const long zeros = std::count(az.begin(), az.end(), 0.0);
+    if (r % 2 == 0) {
+      EXPECT_EQ(zeros, 1) << "row " << r;
+      continue;
+    }
+    if (zeros == 1) {
+      EXPECT_EQ(az.size(), 1u) << "odd row " << r << " with a = 0 must be a polar cap";
+      continue;
+    }
+    const auto pos = std::upper_bound(az.begin(), az.end(), 0.0);
+    if (pos == az.begin() || pos == az.end()) continue;  // a row with one side only (beyond the frontal border)
+    const double half = *azimuth_step_deg(s.angles.h_mid_deg / 2, row_elevation[r], d2r);
+    EXPECT_NEAR(*pos, half, 1e-12) << "row " << r;
+    EXPECT_NEAR(*(pos - 1), -half, 1e-12) << "row " << r;
+    ++odd_checked;
+  }
+  EXPECT_GT(odd_checked, 30);
+  const std::vector<double>& equator = rows.at(0);
+  const auto zero = std::find(equator.begin(), equator.end(), 0.0);
+  ASSERT_TRUE(zero != equator.begin() && zero + 1 != equator.end());
+  EXPECT_NEAR(*(zero + 1), s.angles.h_mid_deg, 1e-12);
+  EXPECT_NEAR(*(zero - 1), -s.angles.h_mid_deg, 1e-12);
+}
+
+// The ommatidia CSV takes the frame's edges (azimuth -180 and 360, elevation
+// +-90) and rejects anything beyond with the line and the column.
+TEST(HardCases, OmmatidiaCsvTakesTheFrameEdgesAndRejectsBeyondWithLineAndColumn) {
+  const auto dirs = parse_ommatidia_csv("-90,0\n270,0\n-180,90\n360,-90\n", "edges.csv");
+  ASSERT_EQ(dirs.size(), 4u);
+  EXPECT_EQ(dirs[0].azimuth_deg, -90.0);
+  EXPECT_EQ(dirs[1].azimuth_deg, 270.0);
+  EXPECT_EQ(dirs[2].elevation_deg, 90.0);
+  EXPECT_EQ(dirs[3].elevation_deg, -90.0);
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_ommatidia_csv(text, "bad.csv");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of("0,0\n10,90.000001\n"), "bad.csv:2: elevation: out of range [-90, 90]: 90.000001");
+  EXPECT_EQ(error_of("0,0\n1,1\n360.5,0\n"), "bad.csv:3: azimuth: out of range [-180, 360]: 360.5");
+  EXPECT_EQ(error_of("0,0\ninf,0\n"), "bad.csv:2: azimuth: not a finite number: 'inf'");
 }

@@ -6,12 +6,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "beeview/input_error.h"
+#include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
+#include "beeview/render/effects.h"
+#include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
+#include "beeview/render/sampler.h"
 #include "scene_util.h"
+#include "test_util.h"
 #include "texture_builder.h"
 
 using namespace beeview::render;
@@ -222,4 +228,138 @@ TEST(HardCases, OnePixelPinholeImageIsTheCentreRaysColour) {
   EXPECT_NEAR(img.at(0, 0, 0), axis[0].r, 1e-5);
   EXPECT_NEAR(img.at(0, 0, 1), axis[0].g, 1e-5);
   EXPECT_NEAR(img.at(0, 0, 2), axis[0].b, 1e-5);
+}
+
+// A scene at UTM-magnitude coordinates (easting 4.9e5 m, northing 5.6e6 m)
+// renders like the same scene at the origin: the BVH is kept relative to a
+// local origin, so float precision is that of a 10 m scene.
+TEST(HardCases, SceneAtUtmMagnitudeCoordinatesRendersLikeTheSameSceneAtTheOrigin) {
+  const Eigen::Vector3d far(491419.456, 250.25, -5629292.946);
+  const Texture tex = beeview::test::texture_from(128, 64, swirl);
+  const Scene at_origin = beeview::test::inside_sphere({0, 0, 0}, 5, tex, TextureFilter::Bilinear);
+  const Scene at_utm = beeview::test::inside_sphere(far, 5, tex, TextureFilter::Bilinear);
+  Pose near_pose, far_pose;
+  near_pose.set_position({0.3, -0.2, 0.1});
+  far_pose.set_position(far + Eigen::Vector3d(0.3, -0.2, 0.1));
+  const auto a = Renderer(at_origin).render(three_ommatidia(2.6), Sampler(SamplerKind::Disk, 441), near_pose);
+  const auto b = Renderer(at_utm).render(three_ommatidia(2.6), Sampler(SamplerKind::Disk, 441), far_pose);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_LT(max_abs_diff(a, b), 1e-4);  // texel colours agree to float rounding of the hit point
+  // Without the local origin, float positions 5.6e6 m away are 0.5 m apart: the
+  // same sphere would be a blur of wrong texels. Distances too are exact:
+  const auto d = at_utm.distance(far, {0, 0, -1});
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(*d, 5.0, 0.01);  // the chord of the 48 x 24 tessellation is within 1 cm of r there
+}
+
+// A million samples of weight ~1e-6 each, inside a uniformly coloured sphere:
+// the weighted sum is still the colour to 2e-6 (no weight lost to float
+// accumulation or underflow).
+TEST(HardCases, AMillionSamplesOfTinyWeightsStillSumToTheUniformColour) {
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
+                                                   TextureFilter::Bilinear);
+  const Sampler big(SamplerKind::Vogel, 1'000'000);
+  ASSERT_EQ(big.sample_count(), 1'000'000);
+  const double wmin = *std::min_element(big.weights().begin(), big.weights().end());
+  EXPECT_GT(wmin, 0.0);
+  EXPECT_LT(wmin, 1e-6);
+  const auto c = Renderer(scene).render(three_ommatidia(10), big, Pose());
+  for (const Rgb& p : c) {
+    EXPECT_NEAR(p.r, 51 / 255.0, 2e-6);
+    EXPECT_NEAR(p.g, 153 / 255.0, 2e-6);
+    EXPECT_NEAR(p.b, 102 / 255.0, 2e-6);
+  }
+}
+
+// Haze whose transmittance exp(-t/d) underflows (d = 1e-30 m) gives exactly
+// the haze colour, and a haze that never thickens (d = 1e12 m) leaves the
+// surface colour: no NaN from 0 x inf at either end.
+TEST(HardCases, HazeWhoseTransmittanceUnderflowsGivesExactlyTheHazeColour) {
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
+                                                   TextureFilter::Bilinear);
+  Renderer r(scene);
+  Effects fx;
+  fx.haze = Haze{1e-30, {0.9f, 0.8f, 0.7f}};
+  r.set_effects(fx);
+  for (const Rgb& p : r.render(three_ommatidia(2.6), Sampler(SamplerKind::Disk, 49), Pose())) {
+    EXPECT_NEAR(p.r, 0.9, 1e-6);
+    EXPECT_NEAR(p.g, 0.8, 1e-6);
+    EXPECT_NEAR(p.b, 0.7, 1e-6);
+  }
+  fx.haze = Haze{1e12, {0.9f, 0.8f, 0.7f}};
+  r.set_effects(fx);
+  for (const Rgb& p : r.render(three_ommatidia(2.6), Sampler(SamplerKind::Disk, 49), Pose())) {
+    EXPECT_NEAR(p.r, 51 / 255.0, 1e-6);
+    EXPECT_NEAR(p.g, 153 / 255.0, 1e-6);
+    EXPECT_NEAR(p.b, 102 / 255.0, 1e-6);
+  }
+}
+
+// Azimuth -90 and 270 are the same direction (the two ends of the frame):
+// their sample directions agree to 1e-12 and they see the same colours.
+TEST(HardCases, OmmatidiaAtAzimuthMinus90And270LookTheSameWay) {
+  const Sampler s(SamplerKind::Disk, 49);
+  for (double e : {-60.0, 0.0, 30.0, 89.0}) {
+    const auto a = sample_directions(s, -90, e, 2.6), b = sample_directions(s, 270, e, 2.6);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), 1e-12) << e;
+  }
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(128, 64, swirl),
+                                                   TextureFilter::Bilinear);
+  const auto c = Renderer(scene).render(CompoundEye({{-90, 0}, {270, 0}, {-90, 45}, {270, 45}}, 2.6), s, Pose());
+  ASSERT_EQ(c.size(), 8u);  // both eyes
+  std::vector<Rgb> first, second;
+  for (std::size_t i = 0; i < c.size(); i += 2) first.push_back(c[i]), second.push_back(c[i + 1]);
+  EXPECT_LT(max_abs_diff(first, second), 1e-6);
+}
+
+// At the poles of the eye's frame (e = +-90, any azimuth) the sample
+// directions are finite unit vectors within the cone's design radius.
+TEST(HardCases, SampleDirectionsAtThePolesAreUnitAndInsideTheCone) {
+  for (SamplerKind k : {SamplerKind::Disk, SamplerKind::Square, SamplerKind::Vogel}) {
+    const Sampler s(k, 100);
+    for (double e : {-90.0, 90.0})
+      for (double a : {-90.0, 0.0, 123.0, 270.0}) {
+        Eigen::Vector3d axis, ea, ee;
+        tangent_frame(a, e, axis, ea, ee);
+        ASSERT_TRUE(axis.allFinite() && ea.allFinite() && ee.allFinite());
+        EXPECT_NEAR(ea.dot(ee), 0.0, 1e-12);
+        for (const Eigen::Vector3d& d : sample_directions(s, a, e, 5.0)) {
+          ASSERT_TRUE(d.allFinite());
+          EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+          const double angle_deg = std::acos(std::min(1.0, d.dot(axis))) * 180 / M_PI;
+          EXPECT_LE(angle_deg, 5.0 * s.design_radius() + 1e-9) << a << "," << e;
+        }
+      }
+  }
+}
+
+// Zero-size images: cameras with 0 pixels are an exact error, an empty image
+// is never written (and leaves no file), a 0 x 0 texture is refused.
+TEST(HardCases, ZeroSizeImagesAndTexturesAreAClearError) {
+  auto message = [](auto f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  PinholeCamera pin;
+  pin.width = 0;
+  EXPECT_EQ(message([&] { pin.validate(); }), "width: must be at least 1 pixel");
+  pin.width = 10, pin.height = 0;
+  EXPECT_EQ(message([&] { pin.validate(); }), "height: must be at least 1 pixel");
+  PanoramicCamera pan;
+  pan.width = 0;
+  EXPECT_EQ(message([&] { pan.validate(); }), "width: must be at least 1 pixel");
+  pan.width = 1, pan.hfov_deg = 360, pan.vfov_deg = 1;  // round(1 x 1/360) = 0 rows
+  EXPECT_EQ(message([&] { pan.validate(); }), "width: gives an image less than 1 pixel high");
+  beeview::test::TempDir dir;
+  const std::string path = dir.path() + "/empty.png";
+  EXPECT_EQ(message([&] { write_image(Image(0, 0), path); }), path + ": cannot write an empty image");
+  EXPECT_EQ(message([&] { write_image(Image(5, 0), path); }), path + ": cannot write an empty image");
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  EXPECT_EQ(message([&] { Texture(0, 0, {}); }), "Texture: size does not match the data");
+  EXPECT_EQ(message([&] { Image(-1, 3); }), "Image: negative size");
 }

@@ -51,7 +51,7 @@ double LinearBorder::azimuth_deg(double e) const {
 
 // ------------------------------------------------------- Fritsch–Carlson
 
-MonotoneCubic::MonotoneCubic(std::vector<double> x, std::vector<double> y)
+MonotoneCubic::MonotoneCubic(std::vector<double> x, std::vector<double> y, Extrema extrema)
     : x_(std::move(x)), y_(std::move(y)) {
   const std::size_t n = x_.size();
   if (n < 2 || y_.size() != n) throw std::invalid_argument("MonotoneCubic: needs >= 2 points");
@@ -66,6 +66,9 @@ MonotoneCubic::MonotoneCubic(std::vector<double> x, std::vector<double> y)
   m_[0] = secant[0];
   m_[n - 1] = secant[n - 2];
   for (std::size_t k = 1; k + 1 < n; ++k) m_[k] = (secant[k - 1] + secant[k]) / 2;
+  if (extrema == Extrema::Flat)
+    for (std::size_t k = 1; k + 1 < n; ++k)
+      if (!(secant[k - 1] * secant[k] > 0)) m_[k] = 0.0;
 
   // Serial pass from left to right: each interval may change the slope that
   // the next interval then sees (R's order).

@@ -29,7 +29,9 @@ double parse_value(const std::string& cell, const std::string& label, int line, 
   const double x = parse_number(cell, label, line, field);
   if (x < lo || x > hi) {
     std::ostringstream s;
-    s << "out of range [" << lo << ", " << hi << "]: " << x;
+    // The value as written (a rounded x could read as in range: 90.000001 -> "90").
+    const auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
+    s << "out of range [" << lo << ", " << hi << "]: " << cell.substr(b, e - b + 1);
     throw InputError(label, line, field, s.str());
   }
   return x;

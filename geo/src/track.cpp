@@ -157,7 +157,7 @@ FlightPath::FlightPath(std::vector<TrackFix> fixes, const Eigen::Vector3d& up, c
     for (int c = 0; c < 3; ++c) {
       std::vector<double> v;
       for (const auto& f : fixes_) v.push_back(f.scene_m[c]);
-      axis_.emplace_back(t, v);
+      axis_.emplace_back(t, v, eye::MonotoneCubic::Extrema::Flat);
     }
   }
 }

@@ -55,11 +55,18 @@ class LinearBorder final : public BorderFunction {
 //     a(2a+b-3 + a+2b-3) < (2a+b-3)^2, both slopes are scaled by 3/sqrt(a²+b²);
 //  4. cubic Hermite evaluation per interval; linear extrapolation with the end
 //     slopes outside [x_0, x_{n-1}] (see evaluate()).
+// Extrema::Flat adds the textbook step between 2 and 3: m_k = 0 where S_{k-1}
+// and S_k differ in sign or one is 0, so that every interval stays within its
+// two knot values (no overshoot at local extrema; used for flight paths).
 class MonotoneCubic {
  public:
+  enum class Extrema {
+    AsR,   // R's splinefun: may overshoot next to a local extremum of the data
+    Flat,  // zero slope at local extrema: each piece is monotone between its knots
+  };
   // x strictly increasing, same length as y, at least 2 points (checked by
   // BorderTable); throws std::invalid_argument otherwise.
-  MonotoneCubic(std::vector<double> x, std::vector<double> y);
+  MonotoneCubic(std::vector<double> x, std::vector<double> y, Extrema extrema = Extrema::AsR);
 
   // Value at x; outside the knot range linear extrapolation (as R does).
   double evaluate(double x) const;

@@ -3,7 +3,8 @@
 //
 // Path model (docs/flights.md): each scene coordinate is a C1 monotone cubic
 // Hermite spline in time through the fixes (Fritsch–Carlson, the border
-// interpolation of the eye model), so a gap (no fix for several radar
+// interpolation of the eye model, with zero slopes at local extrema so that
+// the path never overshoots a fix where the bee turns back), so a gap (no fix for several radar
 // intervals) is bridged by a curve that keeps the flight's direction at both
 // ends, and a bee that stops is not made to overshoot and fly back. The
 // heading is the direction of the path's velocity, smoothed by a centred

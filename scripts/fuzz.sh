@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (tests/fuzz) with clang, ASan and UBSan in
+# ./build-fuzz and runs each for SECONDS seconds (default 60) from the
+# committed seed corpus. New inputs go to build-fuzz/corpus/<name>, crashes to
+# build-fuzz/crashes/<name>. Any crash fails the script.
+#   bash scripts/fuzz.sh [SECONDS] [NAME ...]
+# Prints one summary line per fuzzer: executions, coverage, corpus size.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_EACH=${1:-60}
+shift || true
+bash scripts/install-deps.sh --fuzz
+BUILD_DIR=${BEEVIEW_FUZZ_BUILD_DIR:-build-fuzz}
+if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+  CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEEVIEW_FUZZ=ON
+fi
+cmake --build "$BUILD_DIR" -j "$(nproc)"
+NAMES=("$@")
+if [ ${#NAMES[@]} -eq 0 ]; then
+  NAMES=($(cd tests/fuzz/corpus && ls))
+fi
+export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+status=0
+for name in "${NAMES[@]}"; do
+  bin="$BUILD_DIR/tests/fuzz/fuzz_$name"
+  work="$BUILD_DIR/corpus/$name"
+  crashes="$BUILD_DIR/crashes/$name"
+  log="$BUILD_DIR/fuzz_$name.log"
+  mkdir -p "$work" "$crashes"
+  if "$bin" -max_total_time="$SECONDS_EACH" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+      -print_final_stats=1 -artifact_prefix="$crashes/" "$work" "tests/fuzz/corpus/$name" >"$log" 2>&1; then
+    result=ok
+  else
+    result=CRASH
+    status=1
+  fi
+  cov=$(grep -E '^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE|INITED)' "$log" | tail -1 |
+        grep -oE 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' || true)
+  execs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}' || true)
+  echo "fuzz $name: $result, ${execs:-?} executions in ${SECONDS_EACH} s, ${cov:-no coverage line} (log: $log)"
+  if [ "$result" != ok ]; then
+    grep -E 'ERROR|SUMMARY|fuzz:|Test unit written' "$log" | head -20 || true
+  fi
+done
+exit $status

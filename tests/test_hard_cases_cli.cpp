@@ -1,0 +1,115 @@
+// Hard cases of the command line (issue 7): NaN and infinity in every numeric
+// option of every command, and vectors that cannot define a direction. Each
+// must be an error naming the option, exit 2, before any work, with no file
+// written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_util.h"
+#include "test_util.h"
+
+using beeview::test::data_path;
+using beeview::test::files_in;
+using beeview::test::out_of;
+using beeview::test::run_cli;
+using beeview::test::TempDir;
+
+namespace {
+// The FLOAT options (name, number of values) listed by `beeview CMD --help`.
+struct FloatOption {
+  std::string name;
+  int values;
+};
+std::vector<FloatOption> float_options(const std::string& command) {
+  TempDir dir;
+  const auto r = run_cli(command + " --help", dir.path());
+  EXPECT_EQ(r.exit_code, 0);
+  std::vector<FloatOption> out;
+  // "  --position FLOAT x 3   ...", "  --hfov FLOAT   ...", "  --distances FLOAT ...   ..."
+  static const std::regex line(R"(^\s+(?:-\w,)?(--[a-z0-9-]+) FLOAT(?:=\S*)?(?: x (\d+))?)");
+  std::istringstream help(out_of(dir.path()));
+  for (std::string l; std::getline(help, l);) {
+    std::smatch m;
+    if (std::regex_search(l, m, line)) out.push_back({m[1], m[2].matched ? std::stoi(m[2]) : 1});
+  }
+  return out;
+}
+
+class EveryFloatOption : public ::testing::TestWithParam<const char*> {};
+}  // namespace
+
+// Every FLOAT option of the command, given NaN, +inf, -inf or an overflowing
+// literal (cycled over the options), gives exactly
+// "--option: must be a finite number, got 'VALUE'" (or, for options with a
+// range check of their own, that check's message), exit 2, no scene loaded and
+// no file written. The view options shared with `render` are run once there;
+// the other commands run their own options and the first shared one.
+TEST_P(EveryFloatOption, NanOrInfinityIsAnErrorNamingTheOptionBeforeAnyWork) {
+  const std::string command = GetParam();
+  std::vector<FloatOption> options = float_options(command);
+  ASSERT_GE(options.size(), command == "render" ? 20u : 1u) << "the --help parse found too few FLOAT options";
+  if (command != "render") {
+    std::vector<std::string> shared;
+    for (const auto& o : float_options("render")) shared.push_back(o.name);
+    bool first_shared = true;
+    std::vector<FloatOption> own;
+    for (const auto& o : options) {
+      const bool is_shared = std::find(shared.begin(), shared.end(), o.name) != shared.end();
+      if (!is_shared || first_shared) own.push_back(o);
+      if (is_shared) first_shared = false;
+    }
+    options = own;
+  }
+  // Options whose own range check reports first (the rule still holds: exit 2, named).
+  const std::map<std::string, std::string> own_message = {
+      {"--height-above-ground", "must be a finite number of metres >= 0"},
+      {"--sun-ambient", "must be a number in [0, 1]"},
+      {"--haze", "must be a finite distance > 0 m"}};
+  static const char* bad[] = {"nan", "inf", "-inf", "1e999"};
+  for (std::size_t i = 0; i < options.size(); ++i) {
+    TempDir dir;
+    const std::string v = bad[i % 4];
+    std::string value = v;
+    for (int k = 1; k < options[i].values; ++k) value += ",1";  // the bad value first, the rest valid
+    const auto r = run_cli(command + " " + options[i].name + " " + value, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << options[i].name << " " << value << ": " << r.err;
+    const auto special = own_message.find(options[i].name);
+    const std::string expected = options[i].name + ": " +
+                                 (special != own_message.end() ? special->second
+                                                               : "must be a finite number, got '" + v + "'");
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n')), expected) << options[i].name << " " << value;
+    EXPECT_EQ(r.err.find("loaded"), std::string::npos) << options[i].name << ": the scene was loaded first";
+    EXPECT_TRUE(files_in(dir.path()).empty()) << options[i].name << ": wrote a file";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(HardCases, EveryFloatOption,
+                         ::testing::Values("eye border", "eye export", "eye fit-border", "render", "bench render",
+                                           "bench accuracy", "bench effects", "flight"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == ' ' || c == '-') c = '_';
+                           return n;
+                         });
+
+// A zero up hint or viewing direction defines no orientation: an exact error
+// before the scene is loaded (the up hint used to be ignored silently).
+TEST(HardCases, ZeroUpHintOrDirectionIsAnErrorBeforeTheSceneIsLoaded) {
+  TempDir dir;
+  const std::string scene = "--scene '" + data_path("data/test_canvas/test_scene.obj") + "' --out v.png ";
+  auto r = run_cli("render " + scene + "--up 0,0,0", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--up: must not be the zero vector"), std::string::npos) << r.err;
+  r = run_cli("render " + scene + "--direction 0,0,0", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--direction: must not be the zero vector"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("loaded"), std::string::npos) << r.err;
+  EXPECT_TRUE(files_in(dir.path()).empty());
+}
