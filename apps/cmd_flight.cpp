@@ -39,20 +39,6 @@ std::string frame_name(std::size_t k) {
   return buf;
 }
 
-// Removes "<name>.tmp-<host>-<pid>" files left by processes of this host that
-// no longer run (other hosts' files are theirs: they may be writing them).
-void remove_stale_temporaries(const fs::path& dir) {
-  const std::string mine = ".tmp-" + temporary_host_tag() + "-";
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    const auto at = n.find(mine);
-    if (at == std::string::npos) continue;
-    const long pid = std::atol(n.c_str() + at + mine.size());
-    if (pid > 0 && pid != static_cast<long>(::getpid()) && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
-      fs::remove(e.path());
-  }
-}
-
 class Progress {
  public:
   Progress(std::size_t total) : total_(total), tty_(::isatty(2)), t0_(std::chrono::steady_clock::now()) {}
@@ -149,8 +135,8 @@ void add_flight(CLI::App& app) {
 
     const fs::path out_dir(o->out), frames_dir = out_dir / "frames";
     fs::create_directories(frames_dir);
-    remove_stale_temporaries(frames_dir);
-    remove_stale_temporaries(out_dir);
+    remove_stale_temporaries(frames_dir.string());
+    remove_stale_temporaries(out_dir.string());
 
     // The sidecar: every setting, the track's checksum, every frame's pose.
     nlohmann::json frames = nlohmann::json::array();

@@ -1,12 +1,12 @@
 #include "demo_cache.h"
 
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#include "beeview/atomic_file.h"
 #include "beeview/render/demo_scene.h"
 
 namespace beeview::app {
@@ -32,13 +32,16 @@ std::string ensure_demo_scene(long triangles) {
   if (fs::exists(obj)) return obj;
   std::cerr << "beeview: generating the demo scene (" << triangles << " triangles) in " << dir << " ...\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string tmp = dir + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  // Built in "<dir>.tmp-<host>-<pid>" and renamed into place; a build killed
+  // half-way leaves that folder, which the next build removes.
+  fs::create_directories(fs::path(dir).parent_path());
+  remove_stale_temporaries(fs::path(dir).parent_path().string());
+  const std::string tmp = temporary_path_for(dir);
   fs::remove_all(tmp);
   render::DemoSceneOptions opt;
   opt.triangles = triangles;
   try {
     render::write_demo_scene(tmp, opt);
-    fs::create_directories(fs::path(dir).parent_path());
     std::error_code ec;
     fs::rename(tmp, dir, ec);
     if (ec && !fs::exists(obj)) throw fs::filesystem_error("cannot move the demo scene into place", tmp, dir, ec);

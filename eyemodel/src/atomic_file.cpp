@@ -1,13 +1,16 @@
 #include "beeview/atomic_file.h"
 
-#include <filesystem>
-
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 
 namespace beeview {
@@ -26,7 +29,39 @@ std::string temporary_path_for(const std::string& path) {
   return path + ".tmp-" + tag + "-" + std::to_string(static_cast<long>(::getpid()));
 }
 
+std::size_t remove_stale_temporaries(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const std::string mine = ".tmp-" + temporary_host_tag() + "-";
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir.empty() ? "." : dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto at = name.rfind(mine);
+    if (at == std::string::npos) continue;
+    const char* digits = name.c_str() + at + mine.size();
+    char* stop = nullptr;
+    const long pid = std::strtol(digits, &stop, 10);
+    if (stop == digits || *stop != '\0' || pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to probe)
+    std::error_code rm;
+    if (fs::remove_all(it->path(), rm) > 0 && !rm) ++removed;
+  }
+  return removed;
+}
+
 namespace {
+// Each folder is swept once per process, before the first write into it.
+void sweep_folder_once(const std::string& path) {
+  static std::mutex m;
+  static std::set<std::string> swept;
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  {
+    std::lock_guard<std::mutex> lock(m);
+    if (!swept.insert(dir).second) return;
+  }
+  remove_stale_temporaries(dir);
+}
+
 [[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
   throw std::runtime_error(path + ": " + what + ": " + std::strerror(err));
 }
@@ -58,6 +93,7 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 
 void write_via_temporary(const std::string& path,
                          const std::function<void(const std::string& tmp_path)>& write) {
+  sweep_folder_once(path);
   const std::string tmp = temporary_path_for(path);
   try {
     write(tmp);
@@ -75,6 +111,7 @@ void write_via_temporary(const std::string& path,
 void write_files_atomic(const std::vector<OutputFile>& files) {
   namespace fs = std::filesystem;
   std::vector<std::string> temps;
+  for (const OutputFile& f : files) sweep_folder_once(f.path);
   try {
     for (const OutputFile& f : files) {
       temps.push_back(temporary_path_for(f.path));

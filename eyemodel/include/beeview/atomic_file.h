@@ -2,6 +2,10 @@
 // complete new content, never a half-written file, even if the process is
 // killed mid-write. Data go to a temporary file in the same folder
 // ("<name>.tmp-<host>-<pid>"), are flushed to disk, and then renamed over the target.
+// A process killed while writing (SIGKILL, power loss) leaves its temporary
+// behind; the first atomic write of a later process into the same folder
+// removes such leftovers (remove_stale_temporaries), so a killed command
+// followed by a rerun leaves the new file and no temporary.
 #pragma once
 
 #include <functional>
@@ -33,6 +37,13 @@ struct OutputFile {
   std::string source;  // an existing file to copy instead of content
 };
 void write_files_atomic(const std::vector<OutputFile>& files);
+
+// Removes the temporaries ("<name>.tmp-<host>-<pid>", files or folders) in
+// folder `dir` that processes of this host left behind: those whose process
+// no longer runs. Other hosts' temporaries are left alone (they may be
+// writing them over a shared file system). Returns how many were removed;
+// never throws (a folder that cannot be read is skipped).
+std::size_t remove_stale_temporaries(const std::string& dir);
 
 // The temporary name used for `path` by this process.
 std::string temporary_path_for(const std::string& path);
