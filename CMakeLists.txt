@@ -18,7 +18,8 @@ endif()
 # (scripts/test-sanitizers.sh): every error aborts the test that hit it.
 set(BEEVIEW_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
 if(BEEVIEW_SANITIZE)
-  add_compile_options(-fsanitize=${BEEVIEW_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # -g1: line tables for the reports' stack traces (full -g doubles the build time).
+  add_compile_options(-fsanitize=${BEEVIEW_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${BEEVIEW_SANITIZE})
 endif()
 

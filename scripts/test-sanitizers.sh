@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds beeview with AddressSanitizer + UndefinedBehaviorSanitizer in
-# ./build-asan (RelWithDebInfo) and runs the whole test suite there. Any
+# ./build-asan (Release, -g1) and runs the whole test suite there. Any
 # sanitizer report fails the test that triggered it (-fno-sanitize-recover,
 # halt_on_error). Installs what is missing first, like scripts/test.sh.
 set -euo pipefail
@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 BUILD_DIR=${BEEVIEW_ASAN_BUILD_DIR:-build-asan}
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEEVIEW_SANITIZE=address,undefined
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBEEVIEW_SANITIZE=address,undefined
 fi
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 # fast_unwind_on_malloc=0: allocation stacks through libraries without frame

@@ -37,3 +37,6 @@ add_executable(render_tests test_render.cpp test_sampler.cpp test_camera.cpp tes
 target_link_libraries(render_tests PRIVATE beeview_render OpenImageIO::OpenImageIO GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
+
+# docs/hard-cases.md lists every HardCases test with the property its comment states.
+add_test(NAME HardCases.DocsListEveryCase COMMAND ${BEEVIEW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/list-hard-cases.py --check)

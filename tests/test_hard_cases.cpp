@@ -62,6 +62,9 @@ std::size_t bee_count() {
 
 }  // namespace
 
+// All five constants halved: a valid eye (finite, no duplicates, inside guard,
+// borders and quadrants, neighbours one rule angle apart) with 3.6-4.4x the
+// bee's ommatidia, for the linear and the Fritsch-Carlson border.
 TEST(HardCases, ConstantsHalvedGiveAValidEyeWithAboutFourTimesTheOmmatidia) {
   const Species s = species_from(test::species_json(test::scaled(0.5)));
   for (BorderMethod m : {BorderMethod::Linear, BorderMethod::FritschCarlson}) {
@@ -100,6 +103,7 @@ TEST(HardCases, ConstantsTimesOneAndAHalfEndPolarRowsCleanly) {
   EXPECT_EQ(bottom, 1u);
 }
 
+// All five constants tripled: a valid eye with 1/11-1/7 of the bee's ommatidia.
 TEST(HardCases, ConstantsTripledGiveAValidEyeWithAboutANinth) {
   const Species s = species_from(test::species_json(test::scaled(3)));
   const Eye eye = generate_eye(s, BorderMethod::FritschCarlson, clean_profile());
@@ -132,6 +136,8 @@ TEST(HardCases, PoleGuardAt89_9And90AdmitsOnlyTheTwoPolarOmmatidia) {
   }
 }
 
+// A border of two points (150 deg lateral, -20 deg frontal at every
+// elevation): a valid eye whose rows end within one step (4.6 deg) of the border.
 TEST(HardCases, TwoPointBorderBoundsEveryRow) {
   const std::vector<BorderPoint> lat = {{-90, 150}, {90, 150}}, fr = {{-90, -20}, {90, -20}};
   const Species s = species_from(test::species_json(honeybee().angles, 88.9, &lat, &fr));
@@ -147,6 +153,8 @@ TEST(HardCases, TwoPointBorderBoundsEveryRow) {
   }
 }
 
+// A flat run of the border (150 deg from -60 to 60): the monotone cubic is
+// exactly 150 on the whole run (no overshoot) and the eye is valid.
 TEST(HardCases, FlatBorderGivesTheSameBoundOnEveryRowOfTheFlatRun) {
   const std::vector<BorderPoint> lat = {{-74.5, 270}, {-60, 150}, {60, 150}, {69, 270}};
   const Species s = species_from(test::species_json(honeybee().angles, 88.9, &lat));
@@ -156,6 +164,7 @@ TEST(HardCases, FlatBorderGivesTheSameBoundOnEveryRowOfTheFlatRun) {
   for (double e = -60; e <= 60; e += 0.5) EXPECT_DOUBLE_EQ(b.azimuth_deg(e), 150.0);
 }
 
+// A border table in shuffled order gives bit-identical ommatidia to the sorted one.
 TEST(HardCases, UnsortedBorderTableGivesTheSameEyeAsSorted) {
   std::vector<BorderPoint> lat = honeybee().lateral.points;
   std::reverse(lat.begin(), lat.end());
@@ -170,6 +179,8 @@ TEST(HardCases, UnsortedBorderTableGivesTheSameEyeAsSorted) {
   }
 }
 
+// Two border points at the same elevation: the exact error naming the file,
+// the field and the elevation.
 TEST(HardCases, DuplicateElevationsAreAClearError) {
   std::vector<BorderPoint> fr = honeybee().frontal.points;
   fr.push_back({9.9, -15.0});
@@ -186,7 +197,10 @@ TEST(HardCases, DuplicateElevationsAreAClearError) {
 
 // SPEC §1.10 "NULL": the published rules have no angle for zone 3 at a < -45,
 // -50 < e <= 0 and zone 4 at a <= -45, 0 <= e < 50. A frontal border at -80
-// there reaches both regions.
+// there reaches both regions. Clean profile: a valid eye whose rows run on to
+// the border (> 20 ommatidia beyond -75 deg in each region), the extended
+// angle continuous to 1e-8 at a = -45 and e = -50. Thesis profile: each such
+// row ends after its first point in the region, no NaN.
 TEST(HardCases, BorderCrossingNullRegionsIsExtendedInCleanAndEndsRowsInThesis) {
   const std::vector<BorderPoint> fr = {{-74.5, -90}, {-45, -80}, {45, -80}, {69, -90}};
   const Species s = species_from(test::species_json(honeybee().angles, 88.9, nullptr, &fr));
@@ -231,6 +245,8 @@ TEST(HardCases, BorderCrossingNullRegionsIsExtendedInCleanAndEndsRowsInThesis) {
   }
 }
 
+// NaN in a species file (not JSON): an "invalid JSON" error naming the file
+// and line 5, where it is.
 TEST(HardCases, NaNInSpeciesJsonIsAClearError) {
   std::string text = test::species_json(honeybee().angles);
   const auto pos = text.find("\"pole_guard_deg\": ");
@@ -245,6 +261,8 @@ TEST(HardCases, NaNInSpeciesJsonIsAClearError) {
   }
 }
 
+// Constants x0.001 (billions of ommatidia): refused up front with the field
+// interommatidial_deg, instead of running out of memory.
 TEST(HardCases, AbsurdlySmallAnglesAreRefusedNotLoopedOn) {
   const Species s = species_from(test::species_json(test::scaled(0.001)));
   ZoneRoutineOptions opt = clean_profile();
@@ -253,7 +271,9 @@ TEST(HardCases, AbsurdlySmallAnglesAreRefusedNotLoopedOn) {
     generate_eye(s, BorderMethod::Linear, opt);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "interommatidial_deg");
+    EXPECT_EQ(std::string(e.what()),
+              "interommatidial_deg: constants this small would give far more than 1000000 ommatidia; angles this "
+              "small are not supported");
   }
 }
 

@@ -17,13 +17,13 @@ using beeview::InputError;
 namespace {
 double lon_diff(double a, double b) { return std::remainder(a - b, 360.0); }
 
-// The field of the InputError thrown by f, or "no error".
+// The message of the InputError thrown by f, or "no error".
 template <class F>
-std::string error_field(F f) {
+std::string error_of(F f) {
   try {
     f();
   } catch (const InputError& e) {
-    return e.field();
+    return e.what();
   }
   return "no error";
 }
@@ -180,19 +180,20 @@ TEST(HardCases, TrackWhoseFixesSitAroundOneLongGapIsBridgedWithoutOvershoot) {
   }
 }
 
-// NaN, infinity and out-of-range latitudes in geodetic input are errors
-// naming the value, never a NaN position.
+// NaN, infinity and out-of-range latitudes in geodetic input (scene <-> WGS84,
+// UTM, the georeference's origin, radar positions) are the exact error naming
+// the field, never a NaN position.
 TEST(HardCases, NonFiniteOrOutOfRangeGeodeticInputIsAClearError) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const GeoReference g({50.8153, 8.8782, 200}, GeoReference::default_axes());
-  EXPECT_NE(error_field([&] { g.scene_from_lla({nan, 8.8, 200}); }), "no error");
-  EXPECT_NE(error_field([&] { g.scene_from_lla({50.8, inf, 200}); }), "no error");
-  EXPECT_NE(error_field([&] { g.scene_from_lla({90.5, 8.8, 200}); }), "no error");
-  EXPECT_NE(error_field([&] { g.lla_from_scene({nan, 0, 0}); }), "no error");
-  EXPECT_NE(error_field([&] { utm_from_lla(nan, 8.8); }), "no error");
-  EXPECT_NE(error_field([&] { utm_from_lla(-90.01, 8.8); }), "no error");
-  EXPECT_NE(error_field([&] { lla_from_utm({32, true, inf, 5.6e6}, 0); }), "no error");
-  EXPECT_NE(error_field([&] { GeoReference({nan, 8.8, 0}, GeoReference::default_axes()); }), "no error");
+  EXPECT_EQ(error_of([&] { g.scene_from_lla({nan, 8.8, 200}); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(error_of([&] { g.scene_from_lla({50.8, inf, 200}); }), "point.lon_deg: must be a finite longitude in [-540, 540)");
+  EXPECT_EQ(error_of([&] { g.scene_from_lla({90.5, 8.8, 200}); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(error_of([&] { g.lla_from_scene({nan, 0, 0}); }), "position: scene coordinates must be finite");
+  EXPECT_EQ(error_of([&] { utm_from_lla(nan, 8.8); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(error_of([&] { utm_from_lla(-90.01, 8.8); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(error_of([&] { lla_from_utm({32, true, inf, 5.6e6}, 0); }), "utm: easting, northing and height must be finite");
+  EXPECT_EQ(error_of([&] { GeoReference({nan, 8.8, 0}, GeoReference::default_axes()); }), "origin.lat_deg: must be a finite latitude in [-90, 90]");
   const GeoReference with_radar({50.8153, 8.8782, 200}, GeoReference::default_axes(), LatLonHeight{50.8, 8.9, 210});
-  EXPECT_NE(error_field([&] { with_radar.scene_from_radar(nan, 0, 0); }), "no error");
+  EXPECT_EQ(error_of([&] { with_radar.scene_from_radar(nan, 0, 0); }), "radar position: must be finite");
 }

@@ -44,6 +44,7 @@ double max_abs_diff(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
 }
 }  // namespace
 
+// One sample, for every pattern: the axis itself (offset 0) with weight 1.
 TEST(HardCases, OneSampleIsTheAxisWithWeightOneForEveryPattern) {
   for (SamplerKind k : {SamplerKind::Disk, SamplerKind::Square, SamplerKind::Vogel}) {
     const Sampler s(k, 1);
@@ -53,17 +54,19 @@ TEST(HardCases, OneSampleIsTheAxisWithWeightOneForEveryPattern) {
   }
 }
 
+// 0 or -3 samples: the exact error for the sample count.
 TEST(HardCases, ZeroOrNegativeSampleCountsAreAClearError) {
   for (int n : {0, -3}) {
     try {
       Sampler(SamplerKind::Disk, n);
       FAIL() << n;
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("sample"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()), "samples: must be in [1, 1000000], got " + std::to_string(n));
     }
   }
 }
 
+// An acceptance angle of 1e-6 deg: 441 samples give the axis ray's colour to 1e-5.
 TEST(HardCases, AcceptanceOf1e6DegreesSeesExactlyWhatTheAxisRaySees) {
   const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(128, 64, swirl),
                                                    TextureFilter::Bilinear);
@@ -75,6 +78,8 @@ TEST(HardCases, AcceptanceOf1e6DegreesSeesExactlyWhatTheAxisRaySees) {
   EXPECT_LT(max_abs_diff(axis, cone), 1e-5);
 }
 
+// Cones of 90 and 179 deg inside a uniform sphere: the colour to 2e-6 (weights
+// sum to 1, none underflows into NaN).
 TEST(HardCases, WideConesOf90And179DegreesGiveTheUniformColourExactly) {
   // Inside a uniformly coloured sphere every ray sees (0.2, 0.6, 0.4) (8-bit:
   // 51/255, 153/255, 102/255), so any weighting must too: weights sum to 1 and
@@ -94,6 +99,8 @@ TEST(HardCases, WideConesOf90And179DegreesGiveTheUniformColourExactly) {
   }
 }
 
+// Regression: rays exactly through shared vertices and edges of a closed mesh
+// see the mesh, never the background (Embree robust mode).
 TEST(HardCases, RaysThroughSharedVerticesAndEdgesDoNotLeakThroughAClosedMesh) {
   // Regression (found by the wide-cone case below): without Embree's robust
   // (watertight) mode, a ray through a vertex or along an edge shared by
@@ -117,6 +124,8 @@ TEST(HardCases, RaysThroughSharedVerticesAndEdgesDoNotLeakThroughAClosedMesh) {
   }
 }
 
+// Looking straight up or down with an up hint parallel to the view: an
+// orthonormal right-handed frame (1e-12), and rolling there keeps the forward axis.
 TEST(HardCases, CameraStraightUpOrDownWithAParallelUpHintKeepsAnOrthonormalFrame) {
   for (double y : {1.0, -1.0}) {
     Pose p;
@@ -134,6 +143,7 @@ TEST(HardCases, CameraStraightUpOrDownWithAParallelUpHintKeepsAnOrthonormalFrame
   }
 }
 
+// look_at the camera's own position: the exact error.
 TEST(HardCases, LookAtTheCameraPositionIsAClearError) {
   Pose p;
   p.set_position({1, 2, 3});
@@ -145,17 +155,30 @@ TEST(HardCases, LookAtTheCameraPositionIsAClearError) {
   }
 }
 
+// NaN or inf positions, targets and angles: the exact error, and the pose is unchanged.
 TEST(HardCases, NonFinitePoseInputIsAClearErrorAndLeavesThePose) {
   Pose p;
   p.set_position({1, 2, 3});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(p.set_position({nan, 0, 0}), InputError);
-  EXPECT_THROW(p.look_at({0, std::numeric_limits<double>::infinity(), 0}), InputError);
-  EXPECT_THROW(p.yaw(nan), InputError);
+  auto message = [](auto f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message([&] { p.set_position({nan, 0, 0}); }), "position: must be three finite numbers");
+  EXPECT_EQ(message([&] { p.look_at({0, std::numeric_limits<double>::infinity(), 0}); }),
+            "look_at: must be three finite numbers");
+  EXPECT_EQ(message([&] { p.yaw(nan); }), "yaw: must be a finite number");
+  EXPECT_EQ(message([&] { p.set_direction({0, 0, 0}); }), "direction: must not be the zero vector");
   EXPECT_EQ(p.position(), Eigen::Vector3d(1, 2, 3));
   EXPECT_TRUE(p.rotation().allFinite());
 }
 
+// uv outside [0, 1]: Repeat reads the wrapped texel, Clamp the edge texel; u = 1
+// and 0.999 read the last texel.
 TEST(HardCases, UvOutsideTheUnitSquareRepeatsOrClampsToTheEdgeTexel) {
   // 4 x 1 texels: red, green, blue, white.
   const Texture t(4, 1, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255});
@@ -171,6 +194,7 @@ TEST(HardCases, UvOutsideTheUnitSquareRepeatsOrClampsToTheEdgeTexel) {
   EXPECT_EQ(at(1.0f, TextureWrap::Clamp).b, 1.0f);
 }
 
+// A 1x1 texture is its colour at every uv, for every filter and wrap.
 TEST(HardCases, OneByOneTextureIsItsColourEverywhereWithEveryFilter) {
   const Texture t(1, 1, {10, 200, 30});
   for (TextureFilter f : {TextureFilter::Nearest, TextureFilter::Bilinear})
@@ -183,6 +207,7 @@ TEST(HardCases, OneByOneTextureIsItsColourEverywhereWithEveryFilter) {
       }
 }
 
+// An 8192x1 texture reads the right texel at both ends and in the middle.
 TEST(HardCases, AHugeAspectTextureReadsTheRightTexelAtBothEnds) {
   // 8192 x 1: texel i has red = i mod 256, green = i / 256.
   const int w = 8192;
@@ -196,6 +221,8 @@ TEST(HardCases, AHugeAspectTextureReadsTheRightTexelAtBothEnds) {
   }
 }
 
+// A zero-area triangle is never hit; a ray parallel to a plane 1 mm in front of
+// it misses; NaN, zero or infinite rays give no distance (no NaN).
 TEST(HardCases, DegenerateTrianglesAreNeverHitAndGrazingRaysMissAPlane) {
   SceneBuilder sb;
   const int m = sb.add_material({"plain", {0.5, 0.5, 0.5}, -1, TextureWrap::Repeat});
@@ -214,6 +241,7 @@ TEST(HardCases, DegenerateTrianglesAreNeverHitAndGrazingRaysMissAPlane) {
   EXPECT_FALSE(scene.distance({0, 0, 0}, {0, std::numeric_limits<double>::infinity(), 0}).has_value());
 }
 
+// A 1x1 pinhole image is the colour of the forward axis ray (1e-5).
 TEST(HardCases, OnePixelPinholeImageIsTheCentreRaysColour) {
   const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(128, 64, swirl),
                                                    TextureFilter::Bilinear);

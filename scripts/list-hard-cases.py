@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Writes docs/hard-cases.md: every HardCases test and the property it asserts.
+
+The property is the comment block right above each TEST(HardCases, Name) in
+tests/test_hard_cases*.cpp (and the parameterised cases' instances), so the
+page cannot drift from the suite:
+
+    python3 scripts/list-hard-cases.py          # rewrite docs/hard-cases.md
+    python3 scripts/list-hard-cases.py --check  # exit 1 if it is out of date
+                                                # or a case has no comment
+"""
+import pathlib
+import re
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DOC = ROOT / "docs" / "hard-cases.md"
+AREAS = [
+    ("test_hard_cases.cpp", "Eye model (zone routine, borders, species and ommatidia files)"),
+    ("test_hard_cases_render.cpp", "Renderer (sampler, cameras, textures, geometry, effects)"),
+    ("test_hard_cases_geo.cpp", "Geo (UTM/UPS, georeference, tracks and flight paths)"),
+    ("test_hard_cases_cli.cpp", "Command line (every numeric option)"),
+]
+MIN_CASES = 40
+
+
+def comment_above(lines, i):
+    """The // comment lines directly above line i, joined into one paragraph."""
+    block = []
+    j = i - 1
+    while j >= 0 and lines[j].lstrip().startswith("//"):
+        block.append(lines[j].lstrip()[2:].strip())
+        j -= 1
+    return " ".join(reversed(block)).strip()
+
+
+def cases_of(path):
+    lines = path.read_text().splitlines()
+    out = []
+    text = "\n".join(lines)
+    for i, line in enumerate(lines):
+        m = re.match(r"TEST\(HardCases, (\w+)\)", line)
+        if m:
+            out.append((m.group(1), comment_above(lines, i)))
+            continue
+        m = re.match(r"TEST_P\((\w+), (\w+)\)", line)
+        if m:
+            fixture, name = m.groups()
+            inst = re.search(r"INSTANTIATE_TEST_SUITE_P\(HardCases, " + fixture + r",\s*::testing::Values\(([^)]*)\)",
+                             text, re.S)
+            if not inst:
+                continue
+            params = re.findall(r'"([^"]+)"', inst.group(1))
+            prop = comment_above(lines, i)
+            for k, p in enumerate(params):
+                pname = re.sub(r"[ -]", "_", p)
+                out.append((f"{fixture}.{name}/{pname}",
+                            f"`beeview {p}`: {prop}" if k == 0 else f"As above, for `beeview {p}`." if prop else ""))
+    return out
+
+
+def render():
+    all_cases = []
+    parts = [
+        "# Hard cases: what the suite covers",
+        "",
+        "Every `HardCases` test (issue 7) and the property it asserts: a value, a bound or an exact",
+        "error. Generated from the tests' own comments by `scripts/list-hard-cases.py`; the test",
+        "`HardCases.DocsListEveryCase` fails when this page is out of date. Run them with",
+        "`ctest -R HardCases` in the build folder.",
+        "",
+        "Related suites: the bad-input corpus (`tests/bad_inputs/`, one malformed file per case,",
+        "run through the CLI: exact message, exit 2, no file written), the libFuzzer harnesses",
+        "(`tests/fuzz/`, `scripts/fuzz.sh`), the ASan + UBSan run of the whole suite",
+        "(`scripts/test-sanitizers.sh`) and the SIGKILL tests of atomic outputs (`AtomicWrites.*`).",
+        "",
+    ]
+    for fname, title in AREAS:
+        cases = cases_of(ROOT / "tests" / fname)
+        all_cases += cases
+        parts += [f"## {title}", "", f"`tests/{fname}`, {len(cases)} cases.", "", "| Case | Property |", "|---|---|"]
+        for name, prop in cases:
+            parts.append(f"| `{name}` | {prop.replace('|', chr(92) + '|')} |")
+        parts.append("")
+    parts.insert(7, f"**{len(all_cases)} cases.**")
+    parts.insert(8, "")
+    return "\n".join(parts), all_cases
+
+
+def main():
+    text, cases = render()
+    missing = [n for n, p in cases if not p]
+    if "--check" in sys.argv:
+        ok = True
+        if missing:
+            print("hard cases without a comment stating their property: " + ", ".join(missing))
+            ok = False
+        if len(cases) < MIN_CASES:
+            print(f"only {len(cases)} hard cases, at least {MIN_CASES} expected")
+            ok = False
+        if not DOC.exists() or DOC.read_text() != text:
+            print(f"{DOC.relative_to(ROOT)} is out of date: run python3 scripts/list-hard-cases.py")
+            ok = False
+        if ok:
+            print(f"{len(cases)} hard cases, all listed in {DOC.relative_to(ROOT)}")
+        sys.exit(0 if ok else 1)
+    DOC.write_text(text)
+    print(f"wrote {DOC.relative_to(ROOT)}: {len(cases)} cases" + (f" ({len(missing)} without comment)" if missing else ""))
+
+
+if __name__ == "__main__":
+    main()
