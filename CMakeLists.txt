@@ -31,7 +31,9 @@ if(BEEVIEW_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "BEEVIEW_FUZZ needs clang (e.g. CXX=clang++-14)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # -UNDEBUG: Eigen's and nlohmann's assertions stay on (RelWithDebInfo defines NDEBUG).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
+                      -UNDEBUG)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

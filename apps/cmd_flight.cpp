@@ -135,6 +135,8 @@ void add_flight(CLI::App& app) {
 
     const fs::path out_dir(o->out), frames_dir = out_dir / "frames";
     fs::create_directories(frames_dir);
+    // Before the frames on disk are counted for resuming (atomic writes sweep
+    // each folder too, but only at their first write).
     remove_stale_temporaries(frames_dir.string());
     remove_stale_temporaries(out_dir.string());
 

@@ -1,7 +1,6 @@
 // beeview: the command line. Parses options, calls the libraries, reports.
 #include <malloc.h>
 
-#include <cmath>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -17,16 +16,16 @@ void require_finite_floats(CLI::App& cmd) {
   static const CLI::Validator finite(
       [](std::string& v) {
         try {
-          std::size_t used = 0;
-          const double x = std::stod(v, &used);
-          if (used == v.size() && std::isfinite(x)) return std::string();
-        } catch (const std::exception&) {
+          beeview::parse_number(v, "", 0, "");
+          return std::string();
+        } catch (const beeview::InputError&) {
+          return std::string("must be a finite number, got '") + v + "'";
         }
-        return std::string("must be a finite number, got '") + v + "'";
       },
       "", "FINITE");
+  // The type name is "FLOAT", or "FLOAT:..." once an option has described validators.
   for (CLI::Option* opt : cmd.get_options())
-    if (opt->get_type_name() == "FLOAT") opt->check(finite);
+    if (opt->get_type_name().rfind("FLOAT", 0) == 0) opt->check(finite);
   for (CLI::App* sub : cmd.get_subcommands([](CLI::App*) { return true; })) require_finite_floats(*sub);
 }
 }  // namespace

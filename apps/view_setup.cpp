@@ -16,6 +16,27 @@
 
 namespace beeview::app {
 
+namespace {
+// "ZONE,EASTING,NORTHING,H" (e.g. 32n,491419,5629293,250); throws
+// CLI::ValidationError naming --at-utm (checked while parsing, and used later).
+geo::UtmPosition parse_at_utm(const std::string& text, double& height_m) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (parts.size() != 4) throw CLI::ValidationError("--at-utm", "expects ZONE,EASTING,NORTHING,H");
+  geo::UtmPosition u{};
+  try {
+    geo::parse_utm_zone(parts[0], u.zone, u.north);
+    u.easting_m = parse_number(parts[1], "", 0, "easting");
+    u.northing_m = parse_number(parts[2], "", 0, "northing");
+    height_m = parse_number(parts[3], "", 0, "height");
+  } catch (const InputError& e) {
+    throw CLI::ValidationError("--at-utm", e.what());
+  }
+  return u;
+}
+}  // namespace
+
 void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--scene", o.scene, "Wavefront OBJ scene (default: the demo terrain, built once and cached)")
       ->check(CLI::ExistingFile);
@@ -52,7 +73,16 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--at-lla", o.at_lla, "camera at lat,lon,h (degrees, ellipsoidal metres; georeferenced scenes)")
       ->delimiter(',')
       ->expected(3);
-  cmd->add_option("--at-utm", o.at_utm, "camera at ZONE,EASTING,NORTHING,H (e.g. 32n,491419,5629293,250)");
+  cmd->add_option("--at-utm", o.at_utm, "camera at ZONE,EASTING,NORTHING,H (e.g. 32n,491419,5629293,250)")
+      ->check([](const std::string& v) {
+        try {
+          double h = 0;
+          parse_at_utm(v, h);
+        } catch (const CLI::ValidationError& e) {
+          return std::string(e.what()).substr(std::string("--at-utm: ").size());
+        }
+        return std::string();
+      });
   cmd->add_option("--at-radar", o.at_radar, "camera at x,y[,h]: metres east, north (and up) of the radar")
       ->delimiter(',')
       ->expected(2, 3);
@@ -285,22 +315,10 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
     const Eigen::Vector3d v = vec3(o.at_lla, "--at-lla");
     p = need_georef("--at-lla")->scene_from_lla({v.x(), v.y(), v.z()});
   } else if (!o.at_utm.empty()) {
-    std::vector<std::string> parts;
-    std::stringstream ss(o.at_utm);
-    for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
-    if (parts.size() != 4) throw CLI::ValidationError("--at-utm", "expects ZONE,EASTING,NORTHING,H");
-    geo::UtmPosition u{};
-    geo::parse_utm_zone(parts[0], u.zone, u.north);
     double h = 0;
-    try {
-      u.easting_m = std::stod(parts[1]), u.northing_m = std::stod(parts[2]), h = std::stod(parts[3]);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--at-utm", "easting, northing and height must be numbers");
-    }
+    const geo::UtmPosition u = parse_at_utm(o.at_utm, h);
     p = need_georef("--at-utm")->scene_from_lla(geo::lla_from_utm(u, h));
   } else if (!o.at_radar.empty()) {
-    for (double v : o.at_radar)
-      if (!std::isfinite(v)) throw CLI::ValidationError("--at-radar", "must be finite numbers");
     p = need_georef("--at-radar")->scene_from_radar(o.at_radar[0], o.at_radar[1], o.at_radar.size() > 2 ? o.at_radar[2] : 0);
     if (o.at_radar.size() == 2 && hag < 0) hag = 5.0;  // no height given: above the ground
   } else {

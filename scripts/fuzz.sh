@@ -8,7 +8,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-60}
+if ! [[ "$SECONDS_EACH" =~ ^[0-9]+$ ]] || [ "$SECONDS_EACH" -lt 1 ]; then
+  echo "fuzz.sh: the first argument is the seconds per fuzzer (a whole number >= 1), got '$SECONDS_EACH'" >&2
+  exit 2
+fi
 shift || true
+# FUZZ_SEED=N makes a run repeatable (CI); default: libFuzzer picks one.
+SEED_ARG=()
+if [ -n "${FUZZ_SEED:-}" ]; then SEED_ARG=(-seed="$FUZZ_SEED"); fi
 bash scripts/install-deps.sh --fuzz
 BUILD_DIR=${BEEVIEW_FUZZ_BUILD_DIR:-build-fuzz}
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
@@ -30,7 +37,7 @@ for name in "${NAMES[@]}"; do
   log="$BUILD_DIR/fuzz_$name.log"
   mkdir -p "$work" "$crashes"
   if "$bin" -max_total_time="$SECONDS_EACH" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-      -print_final_stats=1 -artifact_prefix="$crashes/" "$work" "tests/fuzz/corpus/$name" >"$log" 2>&1; then
+      -print_final_stats=1 "${SEED_ARG[@]}" -artifact_prefix="$crashes/" "$work" "tests/fuzz/corpus/$name" >"$log" 2>&1; then
     result=ok
   else
     result=CRASH

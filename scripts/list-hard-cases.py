@@ -6,11 +6,13 @@ tests/test_hard_cases*.cpp (and the parameterised cases' instances), so the
 page cannot drift from the suite:
 
     python3 scripts/list-hard-cases.py          # rewrite docs/hard-cases.md
-    python3 scripts/list-hard-cases.py --check  # exit 1 if it is out of date
-                                                # or a case has no comment
+    python3 scripts/list-hard-cases.py --check [TEST_BINARY ...]
+        # exit 1 if the page is out of date, a case has no comment, or the
+        # test binaries' HardCases tests (--gtest_list_tests) differ from it
 """
 import pathlib
 import re
+import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -19,7 +21,7 @@ AREAS = [
     ("test_hard_cases.cpp", "Eye model (zone routine, borders, species and ommatidia files)"),
     ("test_hard_cases_render.cpp", "Renderer (sampler, cameras, textures, geometry, effects)"),
     ("test_hard_cases_geo.cpp", "Geo (UTM/UPS, georeference, tracks and flight paths)"),
-    ("test_hard_cases_cli.cpp", "Command line (every numeric option)"),
+    ("test_hard_cases_cli.cpp", "Command line (NaN/inf in every FLOAT option and in --at-utm, zero vectors)"),
 ]
 MIN_CASES = 40
 
@@ -46,11 +48,15 @@ def cases_of(path):
         m = re.match(r"TEST_P\((\w+), (\w+)\)", line)
         if m:
             fixture, name = m.groups()
-            inst = re.search(r"INSTANTIATE_TEST_SUITE_P\(HardCases, " + fixture + r",\s*::testing::Values\(([^)]*)\)",
-                             text, re.S)
+            inst = re.search(r"INSTANTIATE_TEST_SUITE_P\(HardCases, " + fixture +
+                             r",\s*::testing::(Values|ValuesIn)\(([^)]*)\)", text, re.S)
             if not inst:
                 continue
-            params = re.findall(r'"([^"]+)"', inst.group(1))
+            values = inst.group(2)
+            if inst.group(1) == "ValuesIn":
+                array = re.search(re.escape(values.strip()) + r"\[\]\s*=\s*\{([^}]*)\}", text, re.S)
+                values = array.group(1) if array else ""
+            params = re.findall(r'"([^"]+)"', values)
             prop = comment_above(lines, i)
             for k, p in enumerate(params):
                 pname = re.sub(r"[ -]", "_", p)
@@ -72,7 +78,7 @@ def render():
         "Related suites: the bad-input corpus (`tests/bad_inputs/`, one malformed file per case,",
         "run through the CLI: exact message, exit 2, no file written), the libFuzzer harnesses",
         "(`tests/fuzz/`, `scripts/fuzz.sh`), the ASan + UBSan run of the whole suite",
-        "(`scripts/test-sanitizers.sh`) and the SIGKILL tests of atomic outputs (`AtomicWrites.*`).",
+        "(`scripts/test-sanitizers.sh`) and the SIGKILL test of atomic outputs (`AtomicWrites.*`).",
         "",
     ]
     for fname, title in AREAS:
@@ -87,11 +93,34 @@ def render():
     return "\n".join(parts), all_cases
 
 
+def registered(binaries):
+    """HardCases test names of the binaries, in the page's form."""
+    names = set()
+    for b in binaries:
+        out = subprocess.run([b, "--gtest_list_tests", "--gtest_filter=HardCases*"], capture_output=True,
+                             text=True, check=True).stdout
+        suite = None
+        for line in out.splitlines():
+            if not line.startswith(" "):
+                suite = line.strip().rstrip(".")
+            elif suite is not None:
+                test = line.split("#")[0].strip()
+                names.add(test if suite == "HardCases" else suite.split("/", 1)[1] + "." + test)
+    return names
+
+
 def main():
     text, cases = render()
     missing = [n for n, p in cases if not p]
     if "--check" in sys.argv:
         ok = True
+        binaries = [a for a in sys.argv[1:] if a != "--check"]
+        if binaries:
+            listed, actual = {n for n, _ in cases}, registered(binaries)
+            if listed != actual:
+                print("docs/hard-cases.md and the test binaries disagree: only in the page: "
+                      f"{sorted(listed - actual)}; only in the binaries: {sorted(actual - listed)}")
+                ok = False
         if missing:
             print("hard cases without a comment stating their property: " + ", ".join(missing))
             ok = False

@@ -39,4 +39,5 @@ target_compile_definitions(render_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 
 # docs/hard-cases.md lists every HardCases test with the property its comment states.
-add_test(NAME HardCases.DocsListEveryCase COMMAND ${BEEVIEW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/list-hard-cases.py --check)
+add_test(NAME HardCases.DocsListEveryCase COMMAND ${BEEVIEW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/list-hard-cases.py --check
+  $<TARGET_FILE:eyemodel_tests> $<TARGET_FILE:render_tests> $<TARGET_FILE:geo_tests> $<TARGET_FILE:cli_tests>)

@@ -43,12 +43,12 @@ std::vector<std::string> temporaries_in(const std::string& dir) {
 }  // namespace
 
 // Only this host's temporaries of processes that no longer run are removed:
-// not a live process's (this one's), not another host's, not other files.
+// not a live process's (the parent's), not another host's, not other files.
 TEST(AtomicWrites, StaleTemporariesOfDeadProcessesOfThisHostAreRemovedAndNothingElse) {
   TempDir dir;
   const std::string host = beeview::temporary_host_tag();
   const std::string dead = "view.png.tmp-" + host + "-" + std::to_string(dead_pid());
-  const std::string live = "view.png.tmp-" + host + "-" + std::to_string(getpid());
+  const std::string live = "view.png.tmp-" + host + "-" + std::to_string(getppid());  // a running process
   const std::string other_host = "view.png.tmp-otherhost-" + std::to_string(dead_pid());
   const std::string not_a_pid = "notes.tmp-" + host + "-12ab";
   for (const std::string& n : {dead, live, other_host, not_a_pid, std::string("view.png")}) write_text(dir.file(n), "x");
@@ -79,18 +79,26 @@ TEST(AtomicWrites, SigkillWhileAnImageIsWrittenKeepsTheOldFileAndTheRerunLeavesN
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  // Wait for the temporary, stop the process, and kill it only if it is still
+  // writing (the rename may have happened in between on a busy machine: retry).
   bool writing = false;
-  for (int i = 0; i < 60000 && !writing; ++i) {  // up to 60 s (a busy machine)
+  for (int i = 0; i < 300000 && !writing; ++i) {  // up to 300 s (a busy machine, sanitizers)
+    if (temporaries_in(dir.path()).empty()) {
+      usleep(1000);
+      continue;
+    }
+    kill(pid, SIGSTOP);
     writing = !temporaries_in(dir.path()).empty();
-    if (!writing) usleep(1000);
+    if (!writing) kill(pid, SIGCONT);
   }
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(writing) << "the image's temporary never appeared";
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the render ended before it was killed";
+  const std::vector<std::string> left = temporaries_in(dir.path());
+  ASSERT_EQ(left.size(), 1u);
   EXPECT_EQ(read_text(dir.file("view.png")), old_bytes) << "the old image was changed";
-  EXPECT_EQ(temporaries_in(dir.path()).size(), 1u) << "killed mid-write: its temporary is left";
 
   ASSERT_EQ(run_cli("render " + scene + " --width 80 --height 60", dir.path()).exit_code, 0);
   EXPECT_EQ(png_size(read_text(dir.file("view.png"))), std::make_pair(80, 60));

@@ -1,7 +1,9 @@
 // Border interpolation: linear and Fritsch–Carlson (R's monoH.FC).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "beeview/eyemodel/border.h"
 #include "beeview/eyemodel/species.h"
@@ -174,4 +176,30 @@ TEST(BorderMethod, ParsesNamesAndRejectsOthers) {
   EXPECT_EQ(parse_border_method("linear"), BorderMethod::Linear);
   EXPECT_EQ(parse_border_method("fritsch-carlson"), BorderMethod::FritschCarlson);
   EXPECT_THROW(parse_border_method("cubic"), std::invalid_argument);
+}
+
+// Flight paths (Extrema::Flat): zero slope where the data turn back, so every
+// piece stays between its two knot values. R's variant (AsR, the eye border)
+// overshoots there: on the gap track of HardCases.TrackWhoseFixesSitAroundOne
+// LongGapIsBridgedWithoutOvershoot it dips 0.19 m below both fixes of the gap.
+TEST(FritschCarlson, FlatExtremaKeepEveryPieceBetweenItsKnotsWhereRsVariantOvershoots) {
+  const std::vector<double> t = {0, 1, 2, 62, 63, 64}, y = {0, 0.1, 0, 0.2, 0, 0.1};
+  const MonotoneCubic flat(t, y, MonotoneCubic::Extrema::Flat), as_r(t, y);
+  double r_min = 0;
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+    const double lo = std::min(y[k], y[k + 1]), hi = std::max(y[k], y[k + 1]);
+    for (int i = 0; i <= 200; ++i) {
+      const double x = t[k] + (t[k + 1] - t[k]) * i / 200;
+      EXPECT_GE(flat.evaluate(x), lo - 1e-12) << x;
+      EXPECT_LE(flat.evaluate(x), hi + 1e-12) << x;
+      if (k == 2) r_min = std::min(r_min, as_r.evaluate(x));
+    }
+    EXPECT_EQ(flat.evaluate(t[k]), y[k]);  // still through every knot
+  }
+  EXPECT_NEAR(r_min, -0.19, 0.01);  // R's spline: below both fixes of the gap
+  // Slopes are zero exactly at the local extrema t = 1, 2, 62, 63.
+  for (int k : {1, 2, 3, 4}) EXPECT_EQ(flat.slopes()[k], 0.0) << k;
+  // Monotone data are unaffected: the same slopes as R's.
+  const std::vector<double> ym = {0, 1, 1.5, 4, 4.2, 9};
+  EXPECT_EQ(MonotoneCubic(t, ym, MonotoneCubic::Extrema::Flat).slopes(), MonotoneCubic(t, ym).slopes());
 }

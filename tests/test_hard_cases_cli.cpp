@@ -1,5 +1,6 @@
-// Hard cases of the command line (issue 7): NaN and infinity in every numeric
-// option of every command, and vectors that cannot define a direction. Each
+// Hard cases of the command line (issue 7): NaN and infinity in every FLOAT
+// option of every command and in --at-utm, and vectors that cannot define a
+// direction. Each
 // must be an error naming the option, exit 2, before any work, with no file
 // written.
 #include <gtest/gtest.h>
@@ -41,8 +42,49 @@ std::vector<FloatOption> float_options(const std::string& command) {
   return out;
 }
 
+// The commands with FLOAT options (HardCases.CommandListCoversEveryCommandWithFloatOptions checks this list).
+const char* const kCommandsWithFloats[] = {"eye border",     "eye export",    "eye fit-border", "render",
+                                           "bench render",   "bench accuracy", "bench effects",  "flight"};
+
+// Every leaf command of `beeview --help` ("eye border", "render", ...).
+std::vector<std::string> leaf_commands(const std::string& prefix) {
+  TempDir dir;
+  EXPECT_EQ(run_cli(prefix + " --help", dir.path()).exit_code, 0) << prefix;
+  std::istringstream help(out_of(dir.path()));
+  std::vector<std::string> subs;
+  bool in_list = false;
+  for (std::string l; std::getline(help, l);) {
+    if (l.rfind("Subcommands:", 0) == 0) {
+      in_list = true;
+      continue;
+    }
+    std::smatch m;
+    static const std::regex sub(R"(^  ([a-z][a-z-]*)\s)");
+    if (in_list && std::regex_search(l, m, sub)) subs.push_back(m[1]);
+  }
+  if (subs.empty()) return {prefix};
+  std::vector<std::string> out;
+  for (const std::string& s : subs)
+    for (const std::string& leaf : leaf_commands(prefix.empty() ? s : prefix + " " + s)) out.push_back(leaf);
+  return out;
+}
+
 class EveryFloatOption : public ::testing::TestWithParam<const char*> {};
 }  // namespace
+
+// The list of commands the NaN/inf case runs is exactly the set of commands
+// whose --help lists a FLOAT option (13 leaf commands walked from `beeview --help`).
+TEST(HardCases, CommandListCoversEveryCommandWithFloatOptions) {
+  const std::vector<std::string> leaves = leaf_commands("");
+  EXPECT_GE(leaves.size(), 13u);
+  std::vector<std::string> with_floats;
+  for (const std::string& c : leaves)
+    if (!float_options(c).empty()) with_floats.push_back(c);
+  std::vector<std::string> listed(std::begin(kCommandsWithFloats), std::end(kCommandsWithFloats));
+  std::sort(with_floats.begin(), with_floats.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(with_floats, listed);
+}
 
 // Every FLOAT option of the command, given NaN, +inf, -inf or an overflowing
 // literal (cycled over the options), gives exactly
@@ -90,8 +132,7 @@ TEST_P(EveryFloatOption, NanOrInfinityIsAnErrorNamingTheOptionBeforeAnyWork) {
 }
 
 INSTANTIATE_TEST_SUITE_P(HardCases, EveryFloatOption,
-                         ::testing::Values("eye border", "eye export", "eye fit-border", "render", "bench render",
-                                           "bench accuracy", "bench effects", "flight"),
+                         ::testing::ValuesIn(kCommandsWithFloats),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
@@ -111,5 +152,19 @@ TEST(HardCases, ZeroUpHintOrDirectionIsAnErrorBeforeTheSceneIsLoaded) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--direction: must not be the zero vector"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("loaded"), std::string::npos) << r.err;
+  EXPECT_TRUE(files_in(dir.path()).empty());
+}
+
+// --at-utm is one string option (ZONE,EASTING,NORTHING,H): its numbers are
+// checked while parsing too, with the exact error, before the scene is loaded.
+TEST(HardCases, AtUtmWithNanOrAMissingPartIsAnErrorBeforeTheSceneIsLoaded) {
+  TempDir dir;
+  const std::string scene = "--scene '" + data_path("data/test_canvas/test_scene.obj") + "' --out v.png ";
+  auto r = run_cli("render " + scene + "--at-utm 32n,nan,5629293,250", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "--at-utm: easting: not a finite number: 'nan'");
+  r = run_cli("render " + scene + "--at-utm 32n,491419,5629293", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "--at-utm: expects ZONE,EASTING,NORTHING,H");
   EXPECT_TRUE(files_in(dir.path()).empty());
 }

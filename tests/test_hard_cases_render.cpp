@@ -299,9 +299,9 @@ TEST(HardCases, AMillionSamplesOfTinyWeightsStillSumToTheUniformColour) {
   }
 }
 
-// Haze whose transmittance exp(-t/d) underflows (d = 1e-30 m) gives exactly
-// the haze colour, and a haze that never thickens (d = 1e12 m) leaves the
-// surface colour: no NaN from 0 x inf at either end.
+// Haze whose transmittance exp(-t/d) underflows (d = 1e-30 m: t/d overflows
+// float to inf, exp(-inf) = 0) gives exactly the haze colour, with no NaN; at the
+// other extreme (d = 1e12 m) the surface colour is kept.
 TEST(HardCases, HazeWhoseTransmittanceUnderflowsGivesExactlyTheHazeColour) {
   const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
                                                    TextureFilter::Bilinear);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,10 +18,14 @@ namespace beeview {
 
 std::string temporary_host_tag() {
   char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0 || !host[0]) return "host";
-  std::string tag(host);
+  std::string tag = ::gethostname(host, sizeof host - 1) == 0 && host[0] ? std::string(host) : std::string("host");
   for (char& c : tag)
     if (c == '-' || c == '/' || c == '.') c = '_';
+  // The PID namespace too: containers sharing a host name (docker --network
+  // host) number their processes apart, so a pid is only "dead" within its
+  // own namespace, and another namespace's temporaries are never touched.
+  struct stat ns {};
+  if (::stat("/proc/self/ns/pid", &ns) == 0) tag += "_ns" + std::to_string(static_cast<unsigned long long>(ns.st_ino));
   return tag;
 }
 

@@ -1,5 +1,6 @@
 #include "beeview/eyemodel/eye_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -31,7 +32,11 @@ std::vector<EyeFileOmmatidium> parse_eye_file(const std::string& text, const std
                                          std::to_string(tokens.size()));
     double v[8];
     for (int i = 0; i < 8; ++i) v[i] = parse_number(tokens[i], label, n, kFields[i]);
-    const double len = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+    // Scaled by the largest component first: squares of 1e200 overflow to inf.
+    const double big = std::max({std::fabs(v[3]), std::fabs(v[4]), std::fabs(v[5])});
+    const double len = big > 0 ? big * std::sqrt((v[3] / big) * (v[3] / big) + (v[4] / big) * (v[4] / big) +
+                                                 (v[5] / big) * (v[5] / big))
+                               : 0.0;
     if (!(len > 1e-9)) throw InputError(label, n, "axis", "zero-length axis direction");
     if (!(v[6] > 0 && v[6] < kPi)) throw InputError(label, n, "acceptance_rad", "must be in (0, pi) radians");
     if (v[7] < 0) throw InputError(label, n, "focal_offset", "must be >= 0");

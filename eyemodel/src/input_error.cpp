@@ -1,6 +1,8 @@
 #include "beeview/input_error.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -26,6 +28,10 @@ InputError::InputError(std::string file, int line, std::string field, const std:
       reason_(message) {}
 
 std::string read_text_file(const std::string& path) {
+  // A folder, FIFO or device (/dev/zero) is not a text file, and reading one may never end.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, 0, "", "not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open file for reading");
   std::ostringstream s;
@@ -38,13 +44,11 @@ double parse_number(const std::string& cell, const std::string& file, int line, 
   const auto b = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
   const std::string v = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
   if (v.empty()) throw InputError(file, line, field, "missing value");
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  // strtod, not stod: stod throws on values that underflow to subnormals
+  // (1e-320 is a valid, tiny number); overflow gives inf and is refused below.
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  const std::size_t used = static_cast<std::size_t>(end - v.c_str());
   if (used != v.size() || !std::isfinite(x)) throw InputError(file, line, field, "not a finite number: '" + v + "'");
   return x;
 }

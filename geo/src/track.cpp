@@ -186,7 +186,8 @@ double FlightPath::raw_heading(double t, bool& defined) const {
   defined = sum.norm() > 1e-6;
   if (!defined) return 0;
   double deg = std::atan2(sum.x(), sum.y()) * 180 / kPi;
-  return deg < 0 ? deg + 360 : deg;
+  if (deg < 0) deg += 360;
+  return deg >= 360 ? 0.0 : deg;  // -1e-15 + 360 rounds to 360
 }
 
 std::vector<PathPoint> FlightPath::poses(const std::vector<double>& times) const {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "beeview/input_error.h"
@@ -32,6 +33,10 @@ Texture::Texture(int width, int height, std::vector<std::uint8_t> rgb) : width_(
 }
 
 Texture Texture::load(const std::string& path) {
+  // A folder, FIFO or device (/dev/zero) is no image, and reading one may never end.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, 0, "", "cannot read texture image: not a regular file");
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path, 0, "", "cannot read texture image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
@@ -38,12 +39,17 @@ inline void require_labelled(const InputError& e, const std::string& label) {
 }
 
 // A private directory for harnesses whose parser reads files (created once
-// per process, removed by the OS tmp cleaner; files are overwritten per input).
+// per process and removed when it exits normally, e.g. at -max_total_time;
+// files are overwritten per input).
 inline const std::string& scratch_dir() {
   static const std::string dir = [] {
     char tmpl[] = "/tmp/beeview-fuzz-XXXXXX";
     const char* d = mkdtemp(tmpl);
     if (!d) std::abort();
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(scratch_dir(), ec);
+    });
     return std::string(d);
   }();
   return dir;

@@ -1,7 +1,7 @@
 // Atomic file output: the destination holds either its old content or the
 // complete new content, never a half-written file, even if the process is
 // killed mid-write. Data go to a temporary file in the same folder
-// ("<name>.tmp-<host>-<pid>"), are flushed to disk, and then renamed over the target.
+// ("<name>.tmp-<host>-<pid>", <host> = host name and PID namespace), are flushed to disk, and then renamed over the target.
 // A process killed while writing (SIGKILL, power loss) leaves its temporary
 // behind; the first atomic write of a later process into the same folder
 // removes such leftovers (remove_stale_temporaries), so a killed command
@@ -39,15 +39,17 @@ struct OutputFile {
 void write_files_atomic(const std::vector<OutputFile>& files);
 
 // Removes the temporaries ("<name>.tmp-<host>-<pid>", files or folders) in
-// folder `dir` that processes of this host left behind: those whose process
-// no longer runs. Other hosts' temporaries are left alone (they may be
-// writing them over a shared file system). Returns how many were removed;
+// folder `dir` that processes of this host and PID namespace left behind:
+// those whose process no longer runs. Other hosts' and containers'
+// temporaries are left alone (they may be writing them over a shared file
+// system). Returns how many were removed;
 // never throws (a folder that cannot be read is skipped).
 std::size_t remove_stale_temporaries(const std::string& dir);
 
 // The temporary name used for `path` by this process.
 std::string temporary_path_for(const std::string& path);
-// This host's name as used in temporary names (no '-' or '/').
+// This host's name and PID namespace as used in temporary names (no '-' or
+// '/'), e.g. "node1_ns4026531836".
 std::string temporary_host_tag();
 
 }  // namespace beeview
