@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "beeview/eyemodel/eye_file.h"
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/eyemodel/zone_routine.h"
 #include "beeview/input_error.h"
@@ -389,4 +390,39 @@ TEST(HardCases, OmmatidiaCsvTakesTheFrameEdgesAndRejectsBeyondWithLineAndColumn)
   EXPECT_EQ(error_of("0,0\n10,90.000001\n"), "bad.csv:2: elevation: out of range [-90, 90]: 90.000001");
   EXPECT_EQ(error_of("0,0\n1,1\n360.5,0\n"), "bad.csv:3: azimuth: out of range [-180, 360]: 360.5");
   EXPECT_EQ(error_of("0,0\ninf,0\n"), "bad.csv:2: azimuth: not a finite number: 'inf'");
+}
+
+// Regression (review): values that underflow to subnormal numbers (1e-320)
+// were "not a finite number" in every file (std::stod throws on them); they
+// are numbers. Overflow (1e999) stays an error.
+TEST(HardCases, SubnormalNumbersAreNumbersAndOverflowIsAnError) {
+  const auto dirs = parse_ommatidia_csv("1e-320,-4.9e-324\n", "tiny.csv");
+  ASSERT_EQ(dirs.size(), 1u);
+  EXPECT_EQ(dirs[0].azimuth_deg, 1e-320);
+  EXPECT_EQ(dirs[0].elevation_deg, -4.9e-324);
+  try {
+    parse_ommatidia_csv("1e999,0\n", "huge.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "huge.csv:1: azimuth: not a finite number: '1e999'");
+  }
+}
+
+// Regression (review): an .eye axis with components of 1e200 overflowed
+// x² + y² + z² to inf, and the "normalised" axis came out (0, 0, 0). It is the
+// unit vector now. Axes shorter than 1e-9 stay the documented error.
+TEST(HardCases, EyeFileAxesWithHugeComponentsNormaliseToUnitVectors) {
+  const auto eyes = parse_eye_file("0 0 0 1e200 2e200 -2e200 0.04 0.2\n0 0 0 3e300 0 -4e300 0.04 0.2\n", "big.eye");
+  ASSERT_EQ(eyes.size(), 2u);
+  EXPECT_NEAR(eyes[0].direction[0], 1.0 / 3, 1e-15);
+  EXPECT_NEAR(eyes[0].direction[1], 2.0 / 3, 1e-15);
+  EXPECT_NEAR(eyes[0].direction[2], -2.0 / 3, 1e-15);
+  EXPECT_NEAR(eyes[1].direction[0], 0.6, 1e-15);
+  EXPECT_NEAR(eyes[1].direction[2], -0.8, 1e-15);
+  try {
+    parse_eye_file("0 0 0 3e-200 0 4e-200 0.04 0.2\n", "tiny.eye");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "tiny.eye:1: axis: zero-length axis direction");
+  }
 }

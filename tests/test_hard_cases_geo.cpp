@@ -197,3 +197,20 @@ TEST(HardCases, NonFiniteOrOutOfRangeGeodeticInputIsAClearError) {
   const GeoReference with_radar({50.8153, 8.8782, 200}, GeoReference::default_axes(), LatLonHeight{50.8, 8.9, 210});
   EXPECT_EQ(error_of([&] { with_radar.scene_from_radar(nan, 0, 0); }), "radar position: must be finite");
 }
+
+// Regression (review of the fuzz harnesses): a course a hair west of north,
+// atan2 = -1e-16 rad, gave the heading -5.7e-15 + 360, which rounds to exactly
+// 360; headings are in [0, 360), so it is 0.
+TEST(HardCases, HeadingAHairWestOfNorthIsZeroNot360) {
+  const GeoReference g({50.8153, 8.8782, 200}, GeoReference::default_axes());
+  // Scene axes: x east, z south; the bee flies north with a 1e-15 m westward drift.
+  const auto fixes =
+      parse_track_csv("time_s,x_m,y_m,z_m\n0,0,0,0\n1,-1e-15,0,-10\n2,-2e-15,0,-20\n", "north.csv", TrackFormat::Scene, &g);
+  const FlightPath path(fixes, g.up(), g.direction_from_heading(0));
+  for (double t : {0.0, 1.0, 2.0}) {
+    const double h = path.at(t).heading_deg;
+    EXPECT_GE(h, 0.0) << t;
+    EXPECT_LT(h, 360.0) << t;
+    EXPECT_EQ(h, 0.0) << t;
+  }
+}
