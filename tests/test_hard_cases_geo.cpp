@@ -214,3 +214,20 @@ TEST(HardCases, HeadingAHairWestOfNorthIsZeroNot360) {
     EXPECT_EQ(h, 0.0) << t;
   }
 }
+
+// Regression, found by fuzz_track_csv in its 10-minute run (input
+// tests/fuzz/corpus/track_csv/regression_heading_360): a fix 2.2e33 m south
+// makes the path's velocity almost exactly north-south, and the heading came
+// out as exactly 360 (atan2 = -tiny, + 360 rounds up). Every heading is in [0, 360).
+TEST(HardCases, FuzzedTrackWithAHugeCoordinateHasHeadingsBelow360) {
+  const GeoReference g({50.8153, 8.8782, 200}, GeoReference::default_axes());
+  const auto fixes = parse_track_csv("time_s,x_m,y_m,z_m\n0,9,2,2222222222222222222222222222222223\n1.2,.5,1,3.",
+                                     "fuzzed.csv", TrackFormat::Scene, &g);
+  const FlightPath path(fixes, g.up(), g.direction_from_heading(0));
+  std::vector<double> times;
+  for (int k = 0; k <= 16; ++k) times.push_back(1.2 * k / 16);
+  for (const PathPoint& p : path.poses(times)) {
+    EXPECT_GE(p.heading_deg, 0.0) << p.time_s;
+    EXPECT_LT(p.heading_deg, 360.0) << p.time_s;
+  }
+}
