@@ -6,6 +6,8 @@
 // that no file appeared (no output, no temporary left behind).
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
@@ -63,6 +65,12 @@ TEST_P(Corpus, GivesItsExactErrorAndWritesNothing) {
   const std::string expect = first_line(read_text(src + "/expect"));
   ASSERT_FALSE(command.empty());
   ASSERT_FALSE(expect.empty());
+  // Under the sanitizers (scripts/test-sanitizers.sh): slow unwinding at every
+  // malloc, so that tests/lsan.supp sees the OpenImageIO frame of the one
+  // third-party leak (reading a truncated PNG). Only for these small inputs: it
+  // makes allocation-heavy tests (scene loading) several times slower.
+  if (const char* asan = std::getenv("ASAN_OPTIONS"))
+    setenv("ASAN_OPTIONS", (std::string(asan) + ":fast_unwind_on_malloc=0").c_str(), 1);
   const auto run = run_cli(command, dir.path());
   EXPECT_EQ(run.exit_code, 2) << run.err;
   std::istringstream lines(run.err);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -40,19 +41,20 @@ inline void require_labelled(const InputError& e, const std::string& label) {
 
 // A private directory for harnesses whose parser reads files (created once
 // per process and removed when it exits normally, e.g. at -max_total_time;
-// files are overwritten per input).
+// files are overwritten per input). The path lives in a static char array and
+// a never-destroyed string: the exit handler runs after static destructors.
 inline const std::string& scratch_dir() {
-  static const std::string dir = [] {
-    char tmpl[] = "/tmp/beeview-fuzz-XXXXXX";
-    const char* d = mkdtemp(tmpl);
-    if (!d) std::abort();
+  static char made[32] = {};
+  static const std::string* const dir = [] {
+    std::strcpy(made, "/tmp/beeview-fuzz-XXXXXX");
+    if (!mkdtemp(made)) std::abort();
     std::atexit([] {
       std::error_code ec;
-      std::filesystem::remove_all(scratch_dir(), ec);
+      std::filesystem::remove_all(made, ec);
     });
-    return std::string(d);
+    return new std::string(made);
   }();
-  return dir;
+  return *dir;
 }
 
 inline std::string write_scratch(const std::string& name, const std::string& content) {
