@@ -10,6 +10,7 @@
 #include "beeview/geo/georeference.h"
 #include "beeview/geo/track.h"
 #include "beeview/input_error.h"
+#include "test_util.h"
 
 using namespace beeview::geo;
 using beeview::InputError;
@@ -17,16 +18,6 @@ using beeview::InputError;
 namespace {
 double lon_diff(double a, double b) { return std::remainder(a - b, 360.0); }
 
-// The message of the InputError thrown by f, or "no error".
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
 }  // namespace
 
 // At +-180 deg the UTM zone is 60 or 1 as GeographicLib's standard zone
@@ -186,16 +177,16 @@ TEST(HardCases, TrackWhoseFixesSitAroundOneLongGapIsBridgedWithoutOvershoot) {
 TEST(HardCases, NonFiniteOrOutOfRangeGeodeticInputIsAClearError) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const GeoReference g({50.8153, 8.8782, 200}, GeoReference::default_axes());
-  EXPECT_EQ(error_of([&] { g.scene_from_lla({nan, 8.8, 200}); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
-  EXPECT_EQ(error_of([&] { g.scene_from_lla({50.8, inf, 200}); }), "point.lon_deg: must be a finite longitude in [-540, 540)");
-  EXPECT_EQ(error_of([&] { g.scene_from_lla({90.5, 8.8, 200}); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
-  EXPECT_EQ(error_of([&] { g.lla_from_scene({nan, 0, 0}); }), "position: scene coordinates must be finite");
-  EXPECT_EQ(error_of([&] { utm_from_lla(nan, 8.8); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
-  EXPECT_EQ(error_of([&] { utm_from_lla(-90.01, 8.8); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
-  EXPECT_EQ(error_of([&] { lla_from_utm({32, true, inf, 5.6e6}, 0); }), "utm: easting, northing and height must be finite");
-  EXPECT_EQ(error_of([&] { GeoReference({nan, 8.8, 0}, GeoReference::default_axes()); }), "origin.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(beeview::test::error_message([&] { g.scene_from_lla({nan, 8.8, 200}); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(beeview::test::error_message([&] { g.scene_from_lla({50.8, inf, 200}); }), "point.lon_deg: must be a finite longitude in [-540, 540)");
+  EXPECT_EQ(beeview::test::error_message([&] { g.scene_from_lla({90.5, 8.8, 200}); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(beeview::test::error_message([&] { g.lla_from_scene({nan, 0, 0}); }), "position: scene coordinates must be finite");
+  EXPECT_EQ(beeview::test::error_message([&] { utm_from_lla(nan, 8.8); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(beeview::test::error_message([&] { utm_from_lla(-90.01, 8.8); }), "point.lat_deg: must be a finite latitude in [-90, 90]");
+  EXPECT_EQ(beeview::test::error_message([&] { lla_from_utm({32, true, inf, 5.6e6}, 0); }), "utm: easting, northing and height must be finite");
+  EXPECT_EQ(beeview::test::error_message([&] { GeoReference({nan, 8.8, 0}, GeoReference::default_axes()); }), "origin.lat_deg: must be a finite latitude in [-90, 90]");
   const GeoReference with_radar({50.8153, 8.8782, 200}, GeoReference::default_axes(), LatLonHeight{50.8, 8.9, 210});
-  EXPECT_EQ(error_of([&] { with_radar.scene_from_radar(nan, 0, 0); }), "radar position: must be finite");
+  EXPECT_EQ(beeview::test::error_message([&] { with_radar.scene_from_radar(nan, 0, 0); }), "radar position: must be finite");
 }
 
 // Regression (review of the fuzz harnesses): a course a hair west of north,

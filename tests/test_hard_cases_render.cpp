@@ -160,14 +160,7 @@ TEST(HardCases, NonFinitePoseInputIsAClearErrorAndLeavesThePose) {
   Pose p;
   p.set_position({1, 2, 3});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  auto message = [](auto f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [](auto f) { return beeview::test::error_message(f); };
   EXPECT_EQ(message([&] { p.set_position({nan, 0, 0}); }), "position: must be three finite numbers");
   EXPECT_EQ(message([&] { p.look_at({0, std::numeric_limits<double>::infinity(), 0}); }),
             "look_at: must be three finite numbers");
@@ -365,14 +358,7 @@ TEST(HardCases, SampleDirectionsAtThePolesAreUnitAndInsideTheCone) {
 // Zero-size images: cameras with 0 pixels are an exact error, an empty image
 // is never written (and leaves no file), a 0 x 0 texture is refused.
 TEST(HardCases, ZeroSizeImagesAndTexturesAreAClearError) {
-  auto message = [](auto f) {
-    try {
-      f();
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [](auto f) { return beeview::test::error_message(f); };
   PinholeCamera pin;
   pin.width = 0;
   EXPECT_EQ(message([&] { pin.validate(); }), "width: must be at least 1 pixel");
