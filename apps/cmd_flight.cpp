@@ -1,7 +1,6 @@
 // beeview flight: a bee-view movie along a tracked flight. Frames are written
 // one by one, atomically, so an interrupted run resumes where it stopped;
 // --shard i/n renders every n-th frame so that n processes share the work.
-#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
