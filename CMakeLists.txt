@@ -37,6 +37,19 @@ if(BEEVIEW_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The Python package (python/, pybind11): its module links the static
+# libraries, so they are built position-independent. Off under sanitizers
+# and fuzzing (an instrumented module cannot load into Debian's python3).
+if(BEEVIEW_SANITIZE OR BEEVIEW_FUZZ)
+  set(BEEVIEW_PYTHON_DEFAULT OFF)
+else()
+  set(BEEVIEW_PYTHON_DEFAULT ON)
+endif()
+option(BEEVIEW_PYTHON_PACKAGE "Build the beeview Python package (pybind11, numpy)" ${BEEVIEW_PYTHON_DEFAULT})
+if(BEEVIEW_PYTHON_PACKAGE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BeeviewDependencies)
 
@@ -61,4 +74,7 @@ else()
   add_subdirectory(apps)
   add_subdirectory(bench)
   add_subdirectory(tests)
+  if(BEEVIEW_PYTHON_PACKAGE)
+    add_subdirectory(python)
+  endif()
 endif()

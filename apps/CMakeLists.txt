@@ -17,9 +17,15 @@ beeview_embed_text(kPlotBorderScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_border.py)
 beeview_embed_text(kPlotAccuracyScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy.py)
 beeview_embed_text(kDemoTrackCsv ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
 
+# What the command line and the Python package share: options, the view set-up
+# (scene, sidecars, eye, sampler, pose) and the demo scene cache.
+add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp)
+target_include_directories(beeview_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(beeview_app_support PUBLIC beeview_eyemodel beeview_render beeview_geo CLI11::CLI11)
+target_precompile_headers(beeview_app_support PRIVATE <CLI/CLI.hpp>)
+
 add_executable(beeview
   main.cpp
-  cli_common.cpp
   cmd_eye_generate.cpp
   cmd_eye_border.cpp
   cmd_eye_plot.cpp
@@ -33,12 +39,10 @@ add_executable(beeview
   cmd_bench_accuracy.cpp
   cmd_bench_effects.cpp
   cmd_flight.cpp
-  view_setup.cpp
-  demo_cache.cpp
   subprocess.cpp
   ${BEEVIEW_EMBEDDED})
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(beeview PRIVATE beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(beeview PRIVATE beeview_app_support beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")
 # CLI11 is header-only and heavy (~7 s per translation unit): precompile it once.
 target_precompile_headers(beeview PRIVATE <CLI/CLI.hpp>)

@@ -170,8 +170,8 @@ LoadedScene load_scene(const ViewOptions& o) {
   out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
   // Sidecars next to the scene: <stem>.georef.json and <stem>.skydome.json.
   const std::filesystem::path stem = std::filesystem::path(out.path).replace_extension("");
-  const std::string georef = stem.string() + ".georef.json";
-  if (std::filesystem::exists(georef)) out.georef = std::make_unique<geo::GeoReference>(geo::GeoReference::load(georef));
+  const std::string georef = o.georef_file.empty() ? stem.string() + ".georef.json" : o.georef_file;
+  if (!o.georef_file.empty() || std::filesystem::exists(georef)) out.georef = std::make_unique<geo::GeoReference>(geo::GeoReference::load(georef));
   const Eigen::Vector3d up = out.georef ? out.georef->up() : Eigen::Vector3d(0, 1, 0);
   const Eigen::Vector3d north = out.georef ? out.georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
   std::string sky = o.skydome.empty() ? stem.string() + ".skydome.json" : o.skydome;
@@ -299,6 +299,20 @@ double highest_along(const render::Scene& scene, const Eigen::Vector3d& up) {
   return top;
 }
 
+Eigen::Vector3d above_ground(const render::Scene& scene, const geo::GeoReference* georef,
+                             const Eigen::Vector3d& p, double height_m, const std::string& field) {
+  if (!std::isfinite(height_m) || height_m < 0) throw InputError("", 0, field, "must be a finite height >= 0 m");
+  // A ray down the scene's up axis (from the georeference; default +y).
+  const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
+  const auto d = scene.distance(above, -up);
+  if (!d)
+    throw InputError("", 0, field,
+                     std::string("no ground below the camera position") +
+                         (field.rfind("--", 0) == 0 ? " (give --position x,y,z for scenes without ground)" : ""));
+  return above - (*d - height_m) * up;
+}
+
 render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const geo::GeoReference* georef) {
   render::Pose pose;
   Eigen::Vector3d p;
@@ -328,14 +342,7 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
   }
   if (hag >= 0) {
     if (!std::isfinite(hag)) throw CLI::ValidationError("--height-above-ground", "must be finite");
-    // A ray down the scene's up axis (from the georeference; default +y).
-    const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
-    const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
-    const auto d = scene.distance(above, -up);
-    if (!d)
-      throw InputError("", 0, "--height-above-ground",
-                       "no ground below the camera position (give --position x,y,z for scenes without ground)");
-    p = above - (*d - hag) * up;
+    p = above_ground(scene, georef, p, hag, "--height-above-ground");
   }
   pose.set_position(p);
   if (!o.look_at.empty())

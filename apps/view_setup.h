@@ -43,6 +43,7 @@ struct ViewOptions {
   std::vector<double> at_lla, at_radar;  // georeferenced positions (need <scene>.georef.json)
   std::string at_utm;                     // "ZONE,EASTING,NORTHING[,H]"
   double heading_deg = std::nan("");      // view heading, degrees clockwise from north
+  std::string georef_file;    // georeference JSON; empty: <scene>.georef.json if present (Python's georef=)
   std::string skydome;        // skydome JSON; empty: <scene>.skydome.json if present
   bool no_skydome = false;
   // Effects: <scene>.effects.json (or --effects), then these overrides.
@@ -84,6 +85,13 @@ render::Sampler make_sampler(const ViewOptions& o);
 // --yaw, --pitch, --roll about the camera's own axes.
 // The highest point of the scene's bounding box along `up` (scene metres).
 double highest_along(const render::Scene& scene, const Eigen::Vector3d& up);
+
+// The point above (or below) `position_m` that is `height_m` (>= 0, finite)
+// above the ground, measured with a ray down the scene's up axis (the
+// georeference's, else +y). Throws InputError (field `field`) when there is
+// no ground below.
+Eigen::Vector3d above_ground(const render::Scene& scene, const geo::GeoReference* georef,
+                             const Eigen::Vector3d& position_m, double height_m, const std::string& field);
 
 render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const geo::GeoReference* georef);
 

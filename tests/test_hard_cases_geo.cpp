@@ -222,3 +222,16 @@ TEST(HardCases, FuzzedTrackWithAHugeCoordinateHasHeadingsBelow360) {
     EXPECT_LT(p.heading_deg, 360.0) << p.time_s;
   }
 }
+
+// Found by the Python tests: the default view along scene -z is due north
+// with an east component of -0, and atan2(-0, 1) is -0: the heading printed
+// as "-0.0". Due north is +0 (no sign bit), also exactly north-west of it.
+TEST(HardCases, DueNorthHeadingIsPositiveZeroNotMinusZero) {
+  const GeoReference g({50.8153, 8.8782, 200}, GeoReference::default_axes());
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(-0.0, 0, -1), g.direction_from_heading(0)}) {
+    const double h = g.heading_deg(d);
+    EXPECT_EQ(h, 0.0);
+    EXPECT_FALSE(std::signbit(h)) << d.transpose();
+  }
+  EXPECT_NEAR(g.heading_deg(Eigen::Vector3d(-1, 0, -1)), 315.0, 1e-12);
+}

@@ -194,7 +194,7 @@ double GeoReference::heading_deg(const Eigen::Vector3d& d) const {
   if (!enu.allFinite() || std::hypot(enu.x(), enu.y()) < 1e-12) return std::nan("");
   double h = std::atan2(enu.x(), enu.y()) / kDegToRad;
   if (h < 0) h += 360;
-  return h >= 360 ? 0.0 : h;
+  return h >= 360 ? 0.0 : h + 0.0;  // + 0.0: due north is 0, not -0 (atan2(-0, y))
 }
 
 }  // namespace beeview::geo

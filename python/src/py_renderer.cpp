@@ -1,0 +1,555 @@
+// beeview.Renderer: a scene, an eye, three cameras and their settings.
+//
+// Built with the command line's own set-up (apps/view_setup: scene, sidecars,
+// effects, eye, sampler, default pose), so the same view gives the same
+// pixels as `beeview render`. Rendering releases the GIL; a mutex serialises
+// calls on one renderer (use one renderer per thread for parallel work).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "beeview/eyemodel/ommatidia_csv.h"
+#include "beeview/geo/georeference.h"
+#include "beeview/input_error.h"
+#include "beeview/render/image.h"
+#include "bindings.h"
+#include "numpy_util.h"
+#include "view_setup.h"
+
+namespace beeview::python {
+namespace {
+
+enum class Mode { Bee, Panoramic, Pinhole };
+
+Mode parse_mode(const std::string& s) {
+  if (s == "bee") return Mode::Bee;
+  if (s == "panoramic") return Mode::Panoramic;
+  if (s == "pinhole") return Mode::Pinhole;
+  throw py::value_error("mode: must be 'bee', 'panoramic' or 'pinhole', not '" + s + "'");
+}
+const char* mode_name(Mode m) { return m == Mode::Bee ? "bee" : m == Mode::Panoramic ? "panoramic" : "pinhole"; }
+
+// The preset sample counts of app::make_sampler (for the num_samples getter).
+int preset_samples(const std::string& quality) {
+  return quality == "fast" ? 49 : quality == "accurate" ? 1024 : 462;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// What the constructor takes besides scene / eye / species / georef.
+struct LoadArgs {
+  std::string axes = "y-up", border = "linear", profile = "clean";
+  std::string effects, skydome, texture_filter, acceptance_rule;
+  bool no_effects = false, no_skydome = false;
+  long demo_triangles = 1'000'000;
+  double eye_scale_m_per_mm = 1e-3;
+};
+
+class PyRenderer {
+ public:
+  PyRenderer(std::optional<std::string> scene, std::optional<std::string> eye_path, const py::object& eye_directions,
+             std::optional<std::string> species, std::optional<std::string> georef, const LoadArgs& a) {
+    app::ViewOptions& o = opts_;
+    o.scene = scene.value_or("");
+    if (a.demo_triangles < 2 || a.demo_triangles > 100'000'000)
+      throw py::value_error("demo_triangles: must be in [2, 100000000]");
+    o.demo_triangles = a.demo_triangles;
+    if (a.axes != "y-up" && a.axes != "z-up" && a.axes != "left-handed")
+      throw py::value_error("axes: must be 'y-up', 'z-up' or 'left-handed', not '" + a.axes + "'");
+    o.axes = a.axes;
+    eye::parse_border_method(a.border);  // InputError for an unknown name
+    o.eye.border = a.border;
+    if (a.profile != "clean" && a.profile != "thesis")
+      throw py::value_error("profile: must be 'clean' or 'thesis', not '" + a.profile + "'");
+    o.eye.profile = a.profile;
+    o.eye.species_file = species.value_or("");
+    o.georef_file = georef.value_or("");
+    o.effects_file = a.effects;
+    o.no_effects = a.no_effects;
+    o.skydome = a.skydome;
+    o.no_skydome = a.no_skydome;
+    if (!a.texture_filter.empty()) render::parse_texture_filter(a.texture_filter);
+    o.texture_filter = a.texture_filter;
+    if (!a.acceptance_rule.empty() && a.acceptance_rule != "constant" && a.acceptance_rule != "local")
+      throw py::value_error("acceptance_rule: must be 'constant' or 'local', not '" + a.acceptance_rule + "'");
+    o.acceptance_rule = a.acceptance_rule;
+    if (!std::isfinite(a.eye_scale_m_per_mm) || !(a.eye_scale_m_per_mm > 0))
+      throw py::value_error("eye_scale_m_per_mm: must be a finite number > 0");
+    o.eye_scale_m_per_mm = a.eye_scale_m_per_mm;
+    if (eye_path) (ends_with(*eye_path, ".eye") ? o.eye_file : o.eye_csv) = *eye_path;
+    std::optional<std::vector<eye::Direction>> directions;
+    if (!eye_directions.is_none()) {
+      directions.emplace();
+      for (const auto& p : pairs_arg(eye_directions, "eye")) directions->push_back({p[0], p[1]});
+    }
+    sampler_ = std::make_unique<render::Sampler>(app::make_sampler(o));
+    {
+      py::gil_scoped_release nogil;  // loading takes seconds: let other threads run
+      if (directions) {
+        eye_ = std::make_unique<render::CompoundEye>(*directions, app::load_species(o.eye).acceptance_deg);
+      } else {
+        eye_ = std::make_unique<render::CompoundEye>(app::make_eye(o));
+      }
+      scene_ = app::load_scene(o);
+      try {
+        pose_ = app::make_pose(o, *scene_.scene, scene_.georef.get());
+      } catch (const InputError& e) {
+        // No ground below the scene's centre (e.g. a vertical canvas): start
+        // at the centre of its bounding box instead; set the position.
+        if (e.field() != "--height-above-ground") throw;
+        pose_ = render::Pose();
+        pose_.set_position((scene_.scene->bounds_min() + scene_.scene->bounds_max()) / 2);
+      }
+    }
+    renderer_ = std::make_unique<render::Renderer>(*scene_.scene);
+    app::configure_renderer(*renderer_, scene_);
+    renderer_->set_background(background_);
+    up_hint_ = scene_.georef ? scene_.georef->up() : Eigen::Vector3d(0, 1, 0);
+  }
+
+  // --- mode and pose -------------------------------------------------------
+  std::string mode() const { return mode_name(mode_); }
+  void set_mode(const std::string& m) {
+    const Mode parsed = parse_mode(m);
+    std::lock_guard<std::mutex> lock(mutex_);
+    mode_ = parsed;
+  }
+  py::array_t<double> position() const { return to_numpy(pose_.position()); }
+  void set_position(const py::handle& p) {
+    const Eigen::Vector3d v = vec3_arg(p, "position");
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_position(v);
+  }
+  py::array_t<double> direction() const { return to_numpy(pose_.forward()); }
+  void set_direction(const py::handle& d) {
+    const Eigen::Vector3d v = vec3_arg(d, "direction");
+    if (v.norm() == 0) throw py::value_error("direction: must not be the zero vector");
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_direction(v, up_hint_);
+  }
+  py::array_t<double> up() const { return to_numpy(pose_.up()); }
+  void set_up(const py::handle& u) {
+    const Eigen::Vector3d v = vec3_arg(u, "up");
+    if (v.norm() == 0) throw py::value_error("up: must not be the zero vector");
+    std::lock_guard<std::mutex> lock(mutex_);
+    up_hint_ = v.normalized();
+    pose_.set_direction(pose_.forward(), up_hint_);
+  }
+  void look_at(const py::handle& target) {
+    const Eigen::Vector3d t = vec3_arg(target, "target");
+    std::lock_guard<std::mutex> lock(mutex_);
+    if ((t - pose_.position()).norm() == 0) throw py::value_error("look_at: the target is the camera position");
+    pose_.look_at(t, up_hint_);
+  }
+  void turn(void (render::Pose::*axis)(double), double degrees, double sign, const char* name) {
+    finite_arg(degrees, name);
+    std::lock_guard<std::mutex> lock(mutex_);
+    (pose_.*axis)(sign * degrees);
+  }
+
+  // --- geo -----------------------------------------------------------------
+  const geo::GeoReference& georef(const char* what) const {
+    if (!scene_.georef)
+      throw py::value_error(std::string(what) + ": needs a georeferenced scene (<scene>.georef.json or georef=)");
+    return *scene_.georef;
+  }
+  void set_position_lla(double lat_deg, double lon_deg, double height_m) {
+    const geo::GeoReference& g = georef("set_position_lla");
+    const Eigen::Vector3d p = g.scene_from_lla({lat_deg, lon_deg, height_m});
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_position(p);
+  }
+  py::tuple position_lla() const {
+    const geo::LatLonHeight p = georef("position_lla").lla_from_scene(pose_.position());
+    return py::make_tuple(p.lat_deg, p.lon_deg, p.height_m);
+  }
+  void set_position_utm(const std::string& zone, double easting_m, double northing_m, double height_m) {
+    const geo::GeoReference& g = georef("set_position_utm");
+    geo::UtmPosition u{};
+    geo::parse_utm_zone(zone, u.zone, u.north);
+    u.easting_m = finite_arg(easting_m, "easting_m");
+    u.northing_m = finite_arg(northing_m, "northing_m");
+    const Eigen::Vector3d p = g.scene_from_lla(geo::lla_from_utm(u, finite_arg(height_m, "height_m")));
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_position(p);
+  }
+  void set_position_radar(double x_m, double y_m, std::optional<double> height_m) {
+    const geo::GeoReference& g = georef("set_position_radar");
+    if (!g.radar()) throw py::value_error("set_position_radar: the georeference has no radar position");
+    Eigen::Vector3d p = g.scene_from_radar(finite_arg(x_m, "x_m"), finite_arg(y_m, "y_m"),
+                                           height_m ? finite_arg(*height_m, "height_m") : 0.0);
+    // Without a height: 5 m above the ground, as `beeview render --at-radar x,y`.
+    if (!height_m) p = app::above_ground(*scene_.scene, scene_.georef.get(), p, 5.0, "height_m");
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_position(p);
+  }
+  void place_above_ground(double height_m) {
+    const Eigen::Vector3d p =
+        app::above_ground(*scene_.scene, scene_.georef.get(), pose_.position(), finite_arg(height_m, "height_m"), "height_m");
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_position(p);
+  }
+  double heading() const {
+    const double h = georef("heading").heading_deg(pose_.forward());
+    if (std::isnan(h)) throw py::value_error("heading: the camera looks straight up or down");
+    return h;
+  }
+  void set_heading(double heading_deg) {
+    const geo::GeoReference& g = georef("heading");
+    const Eigen::Vector3d d = g.direction_from_heading(finite_arg(heading_deg, "heading"));
+    std::lock_guard<std::mutex> lock(mutex_);
+    pose_.set_direction(d, g.up());
+  }
+
+  std::optional<geo::GeoReference> georef_copy() const {
+    if (!scene_.georef) return std::nullopt;
+    const geo::GeoReference& g = *scene_.georef;
+    return geo::GeoReference(g.origin(), g.scene_to_enu(), g.radar());
+  }
+
+  // --- settings ------------------------------------------------------------
+  std::string quality() const { return opts_.quality; }
+  void set_quality(const std::string& q) {
+    if (q != "fast" && q != "balanced" && q != "accurate")
+      throw py::value_error("quality: must be 'fast', 'balanced' or 'accurate', not '" + q + "'");
+    app::ViewOptions o = opts_;
+    o.quality = q;
+    o.samples = 0;  // the preset's count
+    rebuild_sampler(o);
+  }
+  int num_samples() const { return opts_.samples > 0 ? opts_.samples : preset_samples(opts_.quality); }
+  void set_num_samples(int n) {
+    if (n < 1 || n > 100'000) throw py::value_error("num_samples: must be in [1, 100000]");
+    app::ViewOptions o = opts_;
+    o.samples = n;
+    rebuild_sampler(o);
+  }
+  std::string sampler() const { return render::to_string(sampler_->kind()); }
+  void set_sampler(const std::string& kind) {
+    if (kind != "disk" && kind != "square" && kind != "vogel")
+      throw py::value_error("sampler: must be 'disk', 'square' or 'vogel', not '" + kind + "'");
+    app::ViewOptions o = opts_;
+    o.sampler = kind;
+    rebuild_sampler(o);
+  }
+  int samples_traced() const { return sampler_->sample_count(); }
+  // The common acceptance angle, or None when the ommatidia differ (local rule, .eye files).
+  std::optional<double> acceptance_angle() const {
+    const double a0 = eye_->ommatidia(0).front().acceptance_deg;
+    for (int e = 0; e < 2; ++e)
+      for (const auto& om : eye_->ommatidia(e))
+        if (om.acceptance_deg != a0) return std::nullopt;
+    return a0;
+  }
+  void set_acceptance_angle(double deg) {
+    if (!std::isfinite(deg) || !(deg > 0) || !(deg < 180))
+      throw py::value_error("acceptance_angle: must be in (0, 180) degrees");
+    std::lock_guard<std::mutex> lock(mutex_);
+    eye_->set_acceptance_deg(deg);
+    opts_.acceptance_deg = deg;
+  }
+  int ommatidium_size() const { return ommatidium_px_; }
+  void set_ommatidium_size(int s) {
+    if (s < 1 || s > 64) throw py::value_error("ommatidium_size: must be in [1, 64] pixels");
+    std::lock_guard<std::mutex> lock(mutex_);
+    ommatidium_px_ = s;
+  }
+  template <class Camera, class Value>
+  void set_camera(Camera& camera, Value Camera::*field, Value v, const char* name) {
+    Camera c = camera;
+    c.*field = v;
+    try {
+      c.validate();
+    } catch (const InputError& e) {
+      throw py::value_error(std::string(name) + ": " + e.reason());
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    camera = c;
+  }
+  py::tuple background() const { return py::make_tuple(background_.r, background_.g, background_.b); }
+  void set_background(const py::handle& c) {
+    const Eigen::Vector3d v = vec3_arg(c, "background");
+    if (v.minCoeff() < 0 || v.maxCoeff() > 1) throw py::value_error("background: components must be in [0, 1]");
+    std::lock_guard<std::mutex> lock(mutex_);
+    background_ = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+    renderer_->set_background(background_);
+  }
+  std::string texture_filter() const { return render::to_string(scene_.scene->filter()); }
+  void set_texture_filter(const std::string& f) {
+    const render::TextureFilter parsed = render::parse_texture_filter(f);
+    std::lock_guard<std::mutex> lock(mutex_);
+    scene_.scene->set_filter(parsed);
+  }
+
+  // (height, width) of the current mode's image.
+  py::tuple image_size() const {
+    switch (mode_) {
+      case Mode::Pinhole: return py::make_tuple(pinhole_.height, pinhole_.width);
+      case Mode::Panoramic: return py::make_tuple(panoramic_.height(), panoramic_.width);
+      default: return py::make_tuple(eye_->image_height(ommatidium_px_), eye_->image_width(ommatidium_px_));
+    }
+  }
+
+  py::dict settings() const {
+    py::dict d;
+    d["mode"] = mode();
+    d["position"] = position();
+    d["direction"] = direction();
+    d["up"] = up();
+    d["quality"] = opts_.quality;
+    d["num_samples"] = num_samples();
+    d["samples_traced"] = samples_traced();
+    d["sampler"] = sampler();
+    d["acceptance_angle"] = acceptance_angle();
+    d["ommatidium_size"] = ommatidium_px_;
+    d["ommatidia"] = eye_->size();
+    d["bee_width"] = eye_->image_width(ommatidium_px_);
+    d["bee_height"] = eye_->image_height(ommatidium_px_);
+    d["pinhole_width"] = pinhole_.width;
+    d["pinhole_height"] = pinhole_.height;
+    d["pinhole_fov"] = pinhole_.vfov_deg;
+    d["panoramic_width"] = panoramic_.width;
+    d["panoramic_height"] = panoramic_.height();
+    d["panoramic_hfov"] = panoramic_.hfov_deg;
+    d["panoramic_vfov"] = panoramic_.vfov_deg;
+    d["background"] = background();
+    d["texture_filter"] = texture_filter();
+    d["scene"] = scene_.path;
+    d["georeferenced"] = static_cast<bool>(scene_.georef);
+    d["effects_file"] = scene_.effects_source;
+    d["kernel"] = renderer_->kernel_name();
+    return d;
+  }
+
+  py::tuple scene_bounds() const {
+    return py::make_tuple(to_numpy(scene_.scene->bounds_min()), to_numpy(scene_.scene->bounds_max()));
+  }
+
+  std::optional<double> measure_distance(const py::handle& pos, const py::handle& dir) const {
+    const Eigen::Vector3d p = vec3_arg(pos, "pos"), d = vec3_arg(dir, "dir");
+    if (d.norm() == 0) throw py::value_error("dir: must not be the zero vector");
+    py::gil_scoped_release nogil;
+    return renderer_->measure_distance(p, d.normalized());
+  }
+
+  // --- rendering -----------------------------------------------------------
+  py::array render(const py::object& dtype) {
+    const py::dtype want = py::dtype::from_args(dtype);
+    const bool as_float = want.is(py::dtype::of<float>());
+    if (!as_float && !want.is(py::dtype::of<std::uint8_t>()))
+      throw py::value_error("dtype: must be numpy.uint8 or numpy.float32");
+    render::Image image;
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (mode_ == Mode::Pinhole)
+        image = renderer_->render(pinhole_, pose_);
+      else if (mode_ == Mode::Panoramic)
+        image = renderer_->render(panoramic_, pose_);
+      else
+        image = eye_->paint(renderer_->render(*eye_, *sampler_, pose_), ommatidium_px_);
+    }
+    if (as_float) return image_float32(std::move(image));
+    return image_uint8(image);
+  }
+
+  // Per-ommatidium colours of the bee eye (whatever the mode): left eye, then right.
+  py::dict render_agent() {
+    std::vector<render::Rgb> colours;
+    {
+      py::gil_scoped_release nogil;
+      std::lock_guard<std::mutex> lock(mutex_);
+      colours = renderer_->render(*eye_, *sampler_, pose_);
+    }
+    if (!agent_built_) build_agent_arrays();
+    py::dict d;
+    d["eye"] = agent_eye_;
+    d["index"] = agent_index_;
+    d["azimuth"] = agent_azimuth_;
+    d["elevation"] = agent_elevation_;
+    d["color"] = adopt_colours(std::move(colours));
+    return d;
+  }
+
+  // Seconds for `count` bee-eye renders in C++ alone (no Python between them):
+  // the baseline of the Python overhead benchmark (bench/python_agent_overhead.py).
+  double time_agent_renders_cpp(int count) {
+    if (count < 1) throw py::value_error("count: must be at least 1");
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < count; ++i) {
+      std::vector<render::Rgb> colours = renderer_->render(*eye_, *sampler_, pose_);
+      if (colours.size() != eye_->size()) throw std::logic_error("one colour per ommatidium expected");
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  render::PinholeCamera pinhole_;
+  render::PanoramicCamera panoramic_;
+
+ private:
+  void rebuild_sampler(const app::ViewOptions& o) {
+    auto s = std::make_unique<render::Sampler>(app::make_sampler(o));
+    std::lock_guard<std::mutex> lock(mutex_);
+    sampler_ = std::move(s);
+    opts_.quality = o.quality;
+    opts_.samples = o.samples;
+    opts_.sampler = o.sampler;
+  }
+  void build_agent_arrays() {
+    const std::size_t n = eye_->size();
+    std::vector<std::uint8_t> which(n);
+    std::vector<std::int32_t> index(n);
+    std::vector<double> az(n), el(n);
+    std::size_t k = 0;
+    for (int e = 0; e < 2; ++e)
+      for (std::size_t i = 0; i < eye_->ommatidia(e).size(); ++i, ++k) {
+        which[k] = static_cast<std::uint8_t>(e);
+        index[k] = static_cast<std::int32_t>(i);
+        az[k] = eye_->ommatidia(e)[i].azimuth_deg;
+        el[k] = eye_->ommatidia(e)[i].elevation_deg;
+      }
+    const auto len = static_cast<py::ssize_t>(n);
+    agent_eye_ = read_only(adopt(std::move(which), {len}));
+    agent_index_ = read_only(adopt(std::move(index), {len}));
+    agent_azimuth_ = read_only(adopt(std::move(az), {len}));
+    agent_elevation_ = read_only(adopt(std::move(el), {len}));
+    agent_built_ = true;
+  }
+
+  app::ViewOptions opts_;
+  app::LoadedScene scene_;
+  std::unique_ptr<render::CompoundEye> eye_;
+  std::unique_ptr<render::Sampler> sampler_;
+  std::unique_ptr<render::Renderer> renderer_;
+  render::Pose pose_;
+  Eigen::Vector3d up_hint_{0, 1, 0};
+  Mode mode_ = Mode::Bee;
+  int ommatidium_px_ = 4;
+  render::Rgb background_{0.62f, 0.76f, 0.94f};  // `beeview render`'s default
+  std::mutex mutex_;
+  // The agent output's constant columns, shared (read-only) by every call.
+  bool agent_built_ = false;
+  py::array agent_eye_, agent_index_, agent_azimuth_, agent_elevation_;
+};
+
+}  // namespace
+
+void bind_renderer(py::module_& m) {
+  py::class_<PyRenderer> c(m, "Renderer", "Renderer core (use beeview.Renderer, which adds keyword settings).");
+  c.def(py::init([](std::optional<std::string> scene, std::optional<std::string> eye_path, py::object eye_directions,
+                    std::optional<std::string> species, std::optional<std::string> georef, std::string axes,
+                    std::string border, std::string profile, std::string effects, bool no_effects,
+                    std::string skydome, bool no_skydome, std::string texture_filter, std::string acceptance_rule,
+                    long demo_triangles, double eye_scale_m_per_mm) {
+          LoadArgs a;
+          a.axes = axes;
+          a.border = border;
+          a.profile = profile;
+          a.effects = effects;
+          a.no_effects = no_effects;
+          a.skydome = skydome;
+          a.no_skydome = no_skydome;
+          a.texture_filter = texture_filter;
+          a.acceptance_rule = acceptance_rule;
+          a.demo_triangles = demo_triangles;
+          a.eye_scale_m_per_mm = eye_scale_m_per_mm;
+          return std::make_unique<PyRenderer>(scene, eye_path, eye_directions, species, georef, a);
+        }),
+        py::arg("scene") = py::none(), py::arg("eye_path") = py::none(), py::arg("eye_directions") = py::none(),
+        py::arg("species") = py::none(), py::arg("georef") = py::none(), py::arg("axes") = "y-up",
+        py::arg("border") = "linear", py::arg("profile") = "clean", py::arg("effects") = "",
+        py::arg("no_effects") = false, py::arg("skydome") = "", py::arg("no_skydome") = false,
+        py::arg("texture_filter") = "", py::arg("acceptance_rule") = "", py::arg("demo_triangles") = 1'000'000,
+        py::arg("eye_scale_m_per_mm") = 1e-3);
+  c.def_property("mode", &PyRenderer::mode, &PyRenderer::set_mode, "'bee', 'panoramic' or 'pinhole'");
+  c.def_property("position", &PyRenderer::position, &PyRenderer::set_position, "camera position x, y, z (scene metres)");
+  c.def_property("direction", &PyRenderer::direction, &PyRenderer::set_direction,
+                 "unit viewing direction (set: any non-zero length; keeps the up hint)");
+  c.def_property("up", &PyRenderer::up, &PyRenderer::set_up,
+                 "camera up axis (set: the up hint, the camera keeps its direction)");
+  c.def("look_at", &PyRenderer::look_at, py::arg("target"), "look at a scene point (metres)");
+  c.def("rotate_left", [](PyRenderer& r, double d) { r.turn(&render::Pose::yaw, d, 1, "degrees"); }, py::arg("degrees"),
+        "turn left about the camera's up axis");
+  c.def("rotate_right", [](PyRenderer& r, double d) { r.turn(&render::Pose::yaw, d, -1, "degrees"); }, py::arg("degrees"),
+        "turn right about the camera's up axis");
+  c.def("rotate_up", [](PyRenderer& r, double d) { r.turn(&render::Pose::pitch, d, 1, "degrees"); }, py::arg("degrees"),
+        "look up about the camera's right axis");
+  c.def("rotate_down", [](PyRenderer& r, double d) { r.turn(&render::Pose::pitch, d, -1, "degrees"); }, py::arg("degrees"),
+        "look down about the camera's right axis");
+  c.def("roll_right", [](PyRenderer& r, double d) { r.turn(&render::Pose::roll, d, 1, "degrees"); }, py::arg("degrees"),
+        "roll clockwise (right side down) about the viewing direction");
+  c.def("roll_left", [](PyRenderer& r, double d) { r.turn(&render::Pose::roll, d, -1, "degrees"); }, py::arg("degrees"),
+        "roll anticlockwise (left side down) about the viewing direction");
+  c.def("set_position_lla", &PyRenderer::set_position_lla, py::arg("lat_deg"), py::arg("lon_deg"), py::arg("height_m"),
+        "camera at WGS84 latitude, longitude (degrees) and ellipsoidal height (metres)");
+  c.def_property_readonly("position_lla", &PyRenderer::position_lla, "(lat_deg, lon_deg, height_m) of the camera");
+  c.def("set_position_utm", &PyRenderer::set_position_utm, py::arg("zone"), py::arg("easting_m"), py::arg("northing_m"),
+        py::arg("height_m"), "camera at a UTM/UPS position, zone like '32n'");
+  c.def("set_position_radar", &PyRenderer::set_position_radar, py::arg("x_m"), py::arg("y_m"),
+        py::arg("height_m") = py::none(),
+        "camera x m east and y m north of the radar, height_m above it (None: 5 m above the ground)");
+  c.def("place_above_ground", &PyRenderer::place_above_ground, py::arg("height_m"),
+        "move the camera vertically to height_m (>= 0) above the ground below it");
+  c.def_property_readonly("georef", &PyRenderer::georef_copy, "the scene's beeview.geo.GeoReference, or None");
+  c.def_property("heading", &PyRenderer::heading, &PyRenderer::set_heading,
+                 "viewing heading, degrees clockwise from north in [0, 360) (set: level view)");
+  c.def_property("quality", &PyRenderer::quality, &PyRenderer::set_quality,
+                 "sampling preset 'fast' (49 rays), 'balanced' (462 -> 441), 'accurate' (1024); resets num_samples");
+  c.def_property("num_samples", &PyRenderer::num_samples, &PyRenderer::set_num_samples,
+                 "rays per ommatidium requested (the sampler traces samples_traced)");
+  c.def_property_readonly("samples_traced", &PyRenderer::samples_traced, "rays per ommatidium the sampler traces");
+  c.def_property("sampler", &PyRenderer::sampler, &PyRenderer::set_sampler, "'disk', 'square' or 'vogel'");
+  c.def_property("acceptance_angle", &PyRenderer::acceptance_angle, &PyRenderer::set_acceptance_angle,
+                 "acceptance angle of every ommatidium, degrees in (0, 180); None if they differ");
+  c.def_property("ommatidium_size", &PyRenderer::ommatidium_size, &PyRenderer::set_ommatidium_size,
+                 "pixels per ommatidium in the bee image, [1, 64]");
+  c.def_property(
+      "pinhole_width", [](const PyRenderer& r) { return r.pinhole_.width; },
+      [](PyRenderer& r, int v) { r.set_camera(r.pinhole_, &render::PinholeCamera::width, v, "pinhole_width"); });
+  c.def_property(
+      "pinhole_height", [](const PyRenderer& r) { return r.pinhole_.height; },
+      [](PyRenderer& r, int v) { r.set_camera(r.pinhole_, &render::PinholeCamera::height, v, "pinhole_height"); });
+  c.def_property(
+      "pinhole_fov", [](const PyRenderer& r) { return r.pinhole_.vfov_deg; },
+      [](PyRenderer& r, double v) { r.set_camera(r.pinhole_, &render::PinholeCamera::vfov_deg, v, "pinhole_fov"); },
+      "vertical field of view, degrees in (0, 180)");
+  c.def_property(
+      "panoramic_width", [](const PyRenderer& r) { return r.panoramic_.width; },
+      [](PyRenderer& r, int v) { r.set_camera(r.panoramic_, &render::PanoramicCamera::width, v, "panoramic_width"); });
+  c.def_property_readonly("panoramic_height", [](const PyRenderer& r) { return r.panoramic_.height(); });
+  c.def_property(
+      "panoramic_hfov", [](const PyRenderer& r) { return r.panoramic_.hfov_deg; },
+      [](PyRenderer& r, double v) { r.set_camera(r.panoramic_, &render::PanoramicCamera::hfov_deg, v, "panoramic_hfov"); },
+      "horizontal span, degrees in (0, 360]");
+  c.def_property(
+      "panoramic_vfov", [](const PyRenderer& r) { return r.panoramic_.vfov_deg; },
+      [](PyRenderer& r, double v) { r.set_camera(r.panoramic_, &render::PanoramicCamera::vfov_deg, v, "panoramic_vfov"); },
+      "vertical span, degrees in (0, 180]");
+  c.def_property("background", &PyRenderer::background, &PyRenderer::set_background,
+                 "colour of rays that hit nothing, r, g, b in [0, 1]");
+  c.def_property("texture_filter", &PyRenderer::texture_filter, &PyRenderer::set_texture_filter,
+                 "'bilinear', 'nearest' or 'filtered'");
+  c.def("image_size", &PyRenderer::image_size, "(height, width) of the current mode's image");
+  c.def("settings", &PyRenderer::settings, "every setting as a dict");
+  c.def("scene_bounds", &PyRenderer::scene_bounds, "(min, max) corners of the scene's bounding box (metres)");
+  c.def("measure_distance", &PyRenderer::measure_distance, py::arg("pos"), py::arg("dir"),
+        "distance (m) from pos along dir to the first surface, or None");
+  c.def("render", &PyRenderer::render, py::arg("dtype") = py::dtype::of<std::uint8_t>(),
+        "image of the current mode, (H, W, 3) uint8 (or float32 in [0, 1])");
+  c.def("render_agent", &PyRenderer::render_agent,
+        "per-ommatidium colours of the bee eye: dict of eye, index, azimuth, elevation, color (N x 3 float32)");
+  c.def("_time_agent_renders_cpp", &PyRenderer::time_agent_renders_cpp, py::arg("count"));
+}
+
+}  // namespace beeview::python
