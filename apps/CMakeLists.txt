@@ -46,3 +46,4 @@ target_link_libraries(beeview PRIVATE beeview_app_support beeview_eyemodel beevi
 target_compile_definitions(beeview PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")
 # CLI11 is header-only and heavy (~7 s per translation unit): precompile it once.
 target_precompile_headers(beeview PRIVATE <CLI/CLI.hpp>)
+install(TARGETS beeview RUNTIME DESTINATION bin)

@@ -48,7 +48,7 @@ set(BEEVIEW_PY_TEST_ENV
   MPLBACKEND=Agg)
 foreach(entry
     test_renderer:Construction test_renderer:Camera test_renderer:Settings test_renderer:Rendering
-    test_renderer:MatchesTheCommandLine test_renderer:RendererErrors test_renderer:Threads
+    test_renderer:MatchesTheCommandLine test_renderer:ApiCoverage test_renderer:RendererErrors test_renderer:Threads
     test_eye:Generate test_eye:SpeciesAndBorder test_eye:EyeErrors
     test_geo:GeoReference test_geo:RendererGeo test_geo:GeoErrors
     test_example:Example)

@@ -18,6 +18,12 @@ $B render --camera panoramic --width 1200 -o docs/demo_panorama.png
 # credit: G. Taylor, MorphoSource 00000C646, .eye conversion by the CompoundRay authors,
 # CC BY 4.0): panel layout, per-ommatidium axes, acceptance angles and focal points.
 $B render --eye-file data/eyes/AM_60185-real.eye -o docs/demo_bee_view_am60185.png --force
+# The Python walkthrough (docs/python.md): the thesis' section 6.2 snippet.
+T=$(mktemp -d)
+PYTHONPATH=build/python MPLBACKEND=Agg /usr/bin/python3 python/examples/thesis_snippet.py --out-dir "$T" --steps 1 > /dev/null
+cp "$T"/beeview.png docs/python_bee_view.png
+cp "$T"/pinhole.png docs/python_pinhole.png
+rm -rf "$T"
 # Five frames of the demo flight (0, 30, 50, 70 and 100 s).
 T=$(mktemp -d)
 $B flight --samples 132 --fps 1 --out "$T" --no-movie

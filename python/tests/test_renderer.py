@@ -278,6 +278,32 @@ class MatchesTheCommandLine(TempDirTest):
         np.testing.assert_array_equal(img, read_ppm(self.path("demo.ppm")))
         self.assertGreater(len(np.unique(img.reshape(-1, 3), axis=0)), 1000)  # a textured view, not a flat colour
 
+    def test_load_options_effects_skydome_axes_and_texture_filter(self):
+        effects = self.path("haze.effects.json")
+        with open(effects, "w") as f:
+            f.write('{"haze": {"distance_m": 2.0}}')
+        cli_ok("render", *self.VIEW, "--effects", effects, "--camera", "pinhole", "--width", "64", "--height", "48",
+               "-o", self.path("haze.ppm"))
+        cli_ok("render", *self.VIEW, "--axes", "z-up", "--texture-filter", "nearest", "--camera", "pinhole",
+               "--width", "64", "--height", "48", "-o", self.path("zup.ppm"))
+        hazy = self.python_view(effects=effects, mode="pinhole", pinhole_width=64, pinhole_height=48)
+        np.testing.assert_array_equal(hazy.render(), read_ppm(self.path("haze.ppm")))
+        plain = self.python_view(mode="pinhole", pinhole_width=64, pinhole_height=48)
+        self.assertGreater(np.abs(plain.render().astype(int) - hazy.render()).max(), 20)  # the haze shows
+        zup = beeview.Renderer(CANVAS, axes="z-up", num_samples=16, position=[0.3, 0.2, 2.5], texture_filter="nearest",
+                               mode="pinhole", pinhole_width=64, pinhole_height=48)
+        zup.look_at([0, 0.1, 0])
+        self.assertEqual(zup.texture_filter, "nearest")
+        np.testing.assert_array_equal(zup.render(), read_ppm(self.path("zup.ppm")))
+        zup.texture_filter = "bilinear"
+        self.assertEqual(zup.settings()["texture_filter"], "bilinear")
+        # The demo terrain's skydome sidecar: skydome=False shows the background instead.
+        with_sky = beeview.Renderer(demo_triangles=DEMO_TRIANGLES, num_samples=1, mode="panoramic", panoramic_width=90)
+        no_sky = beeview.Renderer(demo_triangles=DEMO_TRIANGLES, num_samples=1, skydome=False, mode="panoramic",
+                                  panoramic_width=90)
+        np.testing.assert_array_equal(no_sky.render()[0, 0], [158, 194, 240])  # round(0.62, 0.76, 0.94 x 255)
+        self.assertFalse(np.array_equal(with_sky.render()[0, 0], [158, 194, 240]))
+
     def test_write_image_writes_what_read_image_reads(self):
         r = self.python_view(mode="pinhole", pinhole_width=50, pinhole_height=40)
         img = r.render()
@@ -286,6 +312,55 @@ class MatchesTheCommandLine(TempDirTest):
         beeview.write_image(r.render(dtype="float32"), self.path("view_f.png"))
         np.testing.assert_array_equal(beeview.read_image(self.path("view_f.png")), img)
         self.assertEqual(sorted(os.listdir(self.tmp)), ["view.png", "view_f.png"])  # no temporaries left
+
+
+class ApiCoverage(unittest.TestCase):
+    def test_every_public_name_is_used_by_a_test(self):
+        here = os.path.dirname(os.path.abspath(__file__))
+        sources = ""
+        for f in sorted(os.listdir(here)):
+            if f.endswith(".py"):
+                with open(os.path.join(here, f)) as src:
+                    sources += src.read()
+        # (the set_<setting> methods are covered by test_every_setting_has_a_set_method)
+        names = [n for n in dir(beeview.Renderer) if not n.startswith("__") and n[4:] not in beeview.SETTINGS]
+        names += [n for n in beeview.__all__ if n not in ("eye", "geo")]
+        names += beeview.eye.__all__ + beeview.geo.__all__
+        names += [n for n in dir(beeview.geo.GeoReference) if not n.startswith("__")]
+        untested = sorted({n for n in names if n not in sources.replace("test_every_public_name", "")})
+        self.assertEqual(untested, [])
+
+    def test_every_setting_has_a_set_method(self):
+        r = canvas()
+        values = {"mode": "panoramic", "quality": "accurate", "sampler": "square", "num_samples": 36,
+                  "acceptance_angle": 3.5, "ommatidium_size": 6, "pinhole_width": 33, "pinhole_height": 22,
+                  "pinhole_fov": 44.0, "panoramic_width": 180, "panoramic_hfov": 200.0, "panoramic_vfov": 100.0,
+                  "background": (0.0, 0.5, 1.0), "texture_filter": "nearest", "position": [1.0, 2.0, 3.0],
+                  "up": [0.0, 0.0, 1.0], "direction": [0.0, 1.0, 0.0]}
+        self.assertEqual(sorted(values), sorted(beeview.SETTINGS))
+        for name, value in values.items():
+            getattr(r, "set_" + name)(value)
+        for name, value in values.items():
+            if name == "up":  # the up hint; the camera's up is orthogonal to its direction
+                np.testing.assert_allclose(r.up, [0, 0, 1], atol=1e-12)
+            elif name in ("position", "direction"):
+                np.testing.assert_allclose(getattr(r, name), value, atol=1e-12)
+            else:
+                self.assertEqual(getattr(r, name), value, name)
+
+    def test_mode_constants_of_the_thesis_api(self):
+        R = beeview.Renderer
+        self.assertEqual((R.BEE, R.BeeEye, R.PANORAMIC, R.Panoramic, R.PINHOLE, R.Pinhole),
+                         ("bee", "bee", "panoramic", "panoramic", "pinhole", "pinhole"))
+
+    def test_version_is_the_command_lines(self):
+        self.assertEqual(cli_ok("--version").strip(), "beeview " + beeview.__version__)
+
+    def test_cpp_timing_loop_of_the_overhead_benchmark(self):
+        r = canvas()
+        self.assertGreater(r._time_agent_renders_cpp(3), 0.0)
+        with self.assertRaisesRegex(ValueError, "^count: must be at least 1$"):
+            r._time_agent_renders_cpp(0)
 
 
 class RendererErrors(TempDirTest):
