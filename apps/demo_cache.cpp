@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 
 #include "beeview/atomic_file.h"
 #include "beeview/render/demo_scene.h"
@@ -30,9 +31,14 @@ std::string ensure_demo_scene(long triangles) {
   const std::string dir = demo_scene_dir(triangles);
   const std::string obj = dir + "/scene.obj";
   if (fs::exists(obj)) return obj;
+  // One build per process (Python threads may ask at once); processes race
+  // by renaming their finished folders into place (the first one wins).
+  static std::mutex building;
+  std::lock_guard<std::mutex> lock(building);
+  if (fs::exists(obj)) return obj;
   std::cerr << "beeview: generating the demo scene (" << triangles << " triangles) in " << dir << " ...\n";
   const auto t0 = std::chrono::steady_clock::now();
-  // Built in "<dir>.tmp-<host>-<pid>" and renamed into place; a build killed
+  // Built in "<dir>.tmp-<host>-<pid>.<n>" and renamed into place; a build killed
   // half-way leaves that folder, which the next build removes.
   fs::create_directories(fs::path(dir).parent_path());
   remove_stale_temporaries(fs::path(dir).parent_path().string());

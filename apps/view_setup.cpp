@@ -158,6 +158,9 @@ LoadedScene load_scene(const ViewOptions& o) {
   if (!o.direction.empty() && vec3(o.direction, "--direction").norm() == 0)
     throw CLI::ValidationError("--direction", "must not be the zero vector");
   if (vec3(o.up, "--up").norm() == 0) throw CLI::ValidationError("--up", "must not be the zero vector");
+  for (const auto& [v, name] : {std::pair{&o.position, "--position"}, std::pair{&o.look_at, "--look-at"}})
+    if (!v->empty() && vec3(*v, name).cwiseAbs().maxCoeff() > render::kMaxCoordinate_m)
+      throw CLI::ValidationError(name, "must be within 1e9 m of the scene origin on every axis");
   LoadedScene out;
   out.demo = o.scene.empty();
   out.path = out.demo ? ensure_demo_scene(o.demo_triangles) : o.scene;
@@ -239,7 +242,9 @@ render::CompoundEye make_eye(const ViewOptions& o) {
     if (o.acceptance_deg > 0 || o.acceptance_rule == "constant") made->set_acceptance_deg(acceptance);
   } else {
     std::vector<eye::Direction> dirs;
-    if (!o.eye_csv.empty()) {
+    if (!o.eye_directions.empty()) {
+      dirs = o.eye_directions;
+    } else if (!o.eye_csv.empty()) {
       dirs = eye::load_ommatidia_csv(o.eye_csv);
     } else {
       for (const auto& om : generate(o.eye, species).ommatidia) dirs.push_back({om.azimuth_deg, om.elevation_deg});
@@ -253,14 +258,18 @@ render::CompoundEye make_eye(const ViewOptions& o) {
   }
   render::CompoundEye& eye = *made;
   if (o.acceptance_rule == "local") {
-    const std::string label = o.eye_file.empty() ? std::string("<zone-model eye>") : o.eye_file;
+    const std::string label = !o.eye_file.empty()          ? o.eye_file
+                              : !o.eye_csv.empty()         ? o.eye_csv
+                              : !o.eye_directions.empty()  ? std::string("<eye array>")
+                                                           : std::string("<zone-model eye>");
     render::LocalAcceptance la;
     try {
       la = render::apply_local_acceptance(eye, acceptance);
     } catch (const InputError& e) {
       throw InputError(label, e.line(), e.field().empty() ? "--acceptance-rule" : e.field(), e.reason());
     }
-    std::fprintf(stderr,
+    if (o.report)
+      std::fprintf(stderr,
                  "beeview: local acceptance rule: acceptance = %.4g x interommatidial angle (frontal ommatidium: "
                  "%.4g deg -> %.4g deg); range %.3g..%.3g deg\n",
                  la.k, la.reference_spacing_deg, acceptance, la.min_acceptance_deg, la.max_acceptance_deg);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/geo/georeference.h"
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
@@ -27,6 +28,7 @@ struct ViewOptions {
   std::string texture_filter;  // empty: the scene's effects file, else bilinear
   std::string eye_csv;  // ommatidia CSV of the right eye; empty: generate from the species
   std::string eye_file;  // .eye file with both eyes (excludes eye_csv and eye_offset)
+  std::vector<eye::Direction> eye_directions;  // right-eye directions given directly (Python's eye=array); excludes eye_csv
   double eye_scale_m_per_mm = 1e-3;  // metres per .eye length unit
   std::string acceptance_rule;       // "" (zone model: constant; .eye: the file's), "constant" or "local"
   std::string eye_layout = "auto";   // "auto" (rows for zone-model eyes, panels for .eye eyes), "rows", "panels"
@@ -53,6 +55,7 @@ struct ViewOptions {
   bool no_shadows = false;
   double haze_m = 0;        // > 0: haze with this extinction distance
   bool no_effects = false;  // ignore the effects file
+  bool report = true;       // make_eye reports the local rule's calibration on stderr (the CLI; not Python)
 };
 
 void add_view_options(CLI::App* cmd, ViewOptions& o);

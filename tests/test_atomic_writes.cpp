@@ -1,4 +1,4 @@
-// Nothing lost (issue 7): every output is written to "<name>.tmp-<host>-<pid>"
+// Nothing lost (issue 7): every output is written to "<name>.tmp-<host>-<pid>.<n>"
 // and renamed into place, so a killed command leaves the old file or the new
 // one, never half a file; the next write into the folder removes what a
 // killed process left behind.
@@ -51,13 +51,30 @@ TEST(AtomicWrites, StaleTemporariesOfDeadProcessesOfThisHostAreRemovedAndNothing
   const std::string live = "view.png.tmp-" + host + "-" + std::to_string(getppid());  // a running process
   const std::string other_host = "view.png.tmp-otherhost-" + std::to_string(dead_pid());
   const std::string not_a_pid = "notes.tmp-" + host + "-12ab";
-  for (const std::string& n : {dead, live, other_host, not_a_pid, std::string("view.png")}) write_text(dir.file(n), "x");
+  // Current names carry a per-process sequence number: "<pid>.<n>".
+  const std::string dead_seq = "frame.png.tmp-" + host + "-" + std::to_string(dead_pid()) + ".17";
+  const std::string live_seq = "frame.png.tmp-" + host + "-" + std::to_string(getppid()) + ".3";
+  const std::string bad_seq = "frame.png.tmp-" + host + "-" + std::to_string(dead_pid()) + ".x1";
+  for (const std::string& n : {dead, live, other_host, not_a_pid, dead_seq, live_seq, bad_seq, std::string("view.png")})
+    write_text(dir.file(n), "x");
   fs::create_directories(dir.file("demo-scene-v3-10000.tmp-" + host + "-" + std::to_string(dead_pid())) + "/sub");
-  EXPECT_EQ(beeview::remove_stale_temporaries(dir.path()), 2u);  // the dead file and the dead folder
-  std::vector<std::string> expected = {live, not_a_pid, other_host, "view.png"};
+  EXPECT_EQ(beeview::remove_stale_temporaries(dir.path()), 3u);  // the dead files (old and new names) and the dead folder
+  std::vector<std::string> expected = {live, not_a_pid, other_host, live_seq, bad_seq, "view.png"};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(files_in(dir.path()), expected);
   EXPECT_EQ(beeview::remove_stale_temporaries(dir.file("no-such-folder")), 0u);  // never throws
+}
+
+// Found by the Python review: threads of one process got the same temporary
+// name for one path, so concurrent writes of a file (or two demo-scene
+// builds) collided. Each call now gives a new name of this process.
+TEST(AtomicWrites, EachTemporaryNameOfAProcessIsNew) {
+  const std::string a = beeview::temporary_path_for("/x/view.png"), b = beeview::temporary_path_for("/x/view.png");
+  EXPECT_NE(a, b);
+  const std::string prefix = "/x/view.png.tmp-" + beeview::temporary_host_tag() + "-" + std::to_string(getpid()) + ".";
+  EXPECT_EQ(a.rfind(prefix, 0), 0u) << a;
+  EXPECT_EQ(b.rfind(prefix, 0), 0u) << b;
+  EXPECT_EQ(std::stoul(b.substr(prefix.size())), std::stoul(a.substr(prefix.size())) + 1);
 }
 
 // SIGKILL while a 6000 x 5000 PNG is being written (its temporary exists):

@@ -168,3 +168,21 @@ TEST(HardCases, AtUtmWithNanOrAMissingPartIsAnErrorBeforeTheSceneIsLoaded) {
   EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "--at-utm: expects ZONE,EASTING,NORTHING,H");
   EXPECT_TRUE(files_in(dir.path()).empty());
 }
+
+// Found by the Python review: `render --position 1e20,0,0` aborted in Embree
+// (SIGABRT). It is now the exact error of a coordinate beyond 1e9 m, before
+// the scene is loaded, exit 2, and no image is written; --look-at likewise.
+TEST(HardCases, PositionBeyond1e9MetresIsAnErrorNotAnAbort) {
+  TempDir dir;
+  const auto r = run_cli("render --scene '" + data_path("data/test_canvas/test_scene.obj") +
+                             "' --position 1e20,0,0 --samples 4 --out v.png",
+                         dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.substr(0, r.err.find('\n')), "--position: must be within 1e9 m of the scene origin on every axis");
+  const auto l = run_cli("render --scene '" + data_path("data/test_canvas/test_scene.obj") +
+                             "' --position 0,0,3 --look-at 0,-2e9,0 --samples 4 --out v.png",
+                         dir.path());
+  EXPECT_EQ(l.exit_code, 2);
+  EXPECT_EQ(l.err.substr(0, l.err.find('\n')), "--look-at: must be within 1e9 m of the scene origin on every axis");
+  EXPECT_TRUE(files_in(dir.path()).empty());
+}

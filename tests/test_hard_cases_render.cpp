@@ -377,3 +377,61 @@ TEST(HardCases, ZeroSizeImagesAndTexturesAreAClearError) {
   EXPECT_EQ(message([&] { Texture(0, 0, {}); }), "Texture: size does not match the data");
   EXPECT_EQ(message([&] { Image(-1, 3); }), "Image: negative size");
 }
+
+// Found by the Python review: a camera at 1e20 m passed the finite check and
+// Embree aborted the process on the float ray origin (assert ray.valid(),
+// ~1.8e18). Positions, look-at targets and distance queries beyond 1e9 m on any
+// axis are an exact error; 1e9 m itself is accepted.
+TEST(HardCases, CoordinatesBeyond1e9MetresAreAnErrorNotAnEmbreeAbort) {
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
+                                                   TextureFilter::Bilinear);
+  const std::string beyond = "position: must be within 1e9 m of the scene origin on every axis";
+  Pose pose;
+  EXPECT_EQ(beeview::test::error_message([&] { pose.set_position({1e20, 0, 0}); }), beyond);
+  EXPECT_EQ(beeview::test::error_message([&] { pose.set_position({0, -1.000001e9, 0}); }), beyond);
+  EXPECT_EQ(pose.position(), Eigen::Vector3d::Zero());  // unchanged
+  pose.set_position({0, 0, 1e9});
+  EXPECT_EQ(pose.position().z(), 1e9);
+  EXPECT_EQ(beeview::test::error_message([&] { pose.look_at({0, 1e300, 0}); }),
+            "look_at: must be within 1e9 m of the scene origin on every axis");
+  EXPECT_EQ(beeview::test::error_message([&] { scene.distance({1e20, 0, 3}, {0, 0, -1}); }), beyond);
+  EXPECT_NEAR(*scene.distance({0, 0, 0}, {0, 0, -1}), 5.0, 1e-5);
+}
+
+// Found by the Python review: a direction or up hint with a component above
+// ~1.3e154 overflowed |v|^2, normalised to zero and was silently ignored
+// (the camera kept its old direction). Huge and tiny vectors now work as
+// their unit vectors, in Pose and in distance queries.
+TEST(HardCases, HugeAndTinyDirectionVectorsAreTheirUnitVectors) {
+  Pose pose;
+  pose.set_direction({1e200, 0, 0}, {0, 1e300, 0});
+  EXPECT_LT((pose.forward() - Eigen::Vector3d(1, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((pose.up() - Eigen::Vector3d(0, 1, 0)).norm(), 1e-15);
+  pose.set_direction({0, 0, -1e-310}, {0, -1e-300, 0});  // subnormal direction, tiny downward up hint
+  EXPECT_LT((pose.forward() - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+  EXPECT_LT((pose.up() - Eigen::Vector3d(0, -1, 0)).norm(), 1e-15);
+  EXPECT_EQ(unit_vector({3e300, 4e300, 0}), Eigen::Vector3d(0.6, 0.8, 0));
+  EXPECT_EQ(unit_vector(Eigen::Vector3d::Zero()), Eigen::Vector3d::Zero());
+  const Scene scene = beeview::test::inside_sphere({0, 0, 0}, 5, beeview::test::texture_from(16, 8, constant),
+                                                   TextureFilter::Bilinear);
+  EXPECT_NEAR(*scene.distance({0, 0, 0}, {0, 0, -1e200}), 5.0, 1e-5);
+  EXPECT_NEAR(*scene.distance({0, 0, 0}, {1e-310, 0, 0}), 5.0, 1e-5);
+}
+
+// Found by the Python review: a .eye file with a scale of 1e25 m per unit put
+// ray origins at 1e25 m (Embree abort); eye offsets likewise. Origins and
+// offsets more than 1000 m from the head are an exact error.
+TEST(HardCases, EyeRayOriginsFarFromTheHeadAreAnError) {
+  std::vector<beeview::eye::EyeFileOmmatidium> records(2);
+  records[0].position_mm = {-0.5, 0, 0};
+  records[1].position_mm = {0.5, 0, 0};
+  for (auto& r : records) r.direction = {0, 0, -1}, r.acceptance_rad = 0.05, r.focal_offset_mm = 0;
+  records[0].line = 1, records[1].line = 2;
+  EXPECT_EQ(beeview::test::error_message([&] { CompoundEye::from_eye_file(records, 1e25, "bee.eye"); }),
+            "bee.eye:1: position: ray origin more than 1000 m from the head (check the scale)");
+  const CompoundEye eye = CompoundEye::from_eye_file(records, 1e3, "bee.eye");  // 0.5 km: accepted
+  EXPECT_NEAR(eye.ommatidia(1)[0].origin_m.x(), 500.0, 1e-9);
+  CompoundEye zone({{0, 0}, {10, 0}}, 2.6);
+  EXPECT_EQ(beeview::test::error_message([&] { zone.set_offset_m(1, {0, 2000, 0}); }),
+            "eye_offset: must be within 1000 m of the head centre");
+}

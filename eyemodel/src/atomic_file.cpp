@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <atomic>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -31,7 +32,11 @@ std::string temporary_host_tag() {
 
 std::string temporary_path_for(const std::string& path) {
   static const std::string tag = temporary_host_tag();
-  return path + ".tmp-" + tag + "-" + std::to_string(static_cast<long>(::getpid()));
+  // A per-process sequence number keeps the threads of one process (e.g.
+  // Python threads writing the same file) from sharing a temporary.
+  static std::atomic<unsigned long> sequence{0};
+  return path + ".tmp-" + tag + "-" + std::to_string(static_cast<long>(::getpid())) + "." +
+         std::to_string(sequence.fetch_add(1));
 }
 
 std::size_t remove_stale_temporaries(const std::string& dir) {
@@ -46,6 +51,14 @@ std::size_t remove_stale_temporaries(const std::string& dir) {
     const char* digits = name.c_str() + at + mine.size();
     char* stop = nullptr;
     const long pid = std::strtol(digits, &stop, 10);
+    // "<pid>.<sequence>" (or a bare "<pid>" from older versions).
+    if (stop != digits && *stop == '.') {
+      const char* seq = stop + 1;
+      char* seq_end = nullptr;
+      std::strtoul(seq, &seq_end, 10);
+      if (seq_end == seq || *seq_end != '\0' || *seq == '-' || *seq == '+') continue;
+      stop = seq_end;
+    }
     if (stop == digits || *stop != '\0' || pid <= 0 || pid == static_cast<long>(::getpid())) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to probe)
     std::error_code rm;

@@ -35,6 +35,16 @@ SETTINGS = (
 )
 
 
+_SETTING_TYPES = {
+    "mode": "a str", "quality": "a str", "sampler": "a str", "texture_filter": "a str",
+    "num_samples": "an int in [1, 100000]", "ommatidium_size": "an int in [1, 64]",
+    "pinhole_width": "an int (pixels)", "pinhole_height": "an int (pixels)", "panoramic_width": "an int (pixels)",
+    "acceptance_angle": "a number of degrees", "pinhole_fov": "a number of degrees",
+    "panoramic_hfov": "a number of degrees", "panoramic_vfov": "a number of degrees",
+    "heading": "a number of degrees",
+}
+
+
 def _path(value, name):
     if value is None:
         return None
@@ -105,18 +115,34 @@ class Renderer(_core.Renderer):
                 eye_path = _path(eye, "eye")
             else:
                 eye_directions = eye
+        if not isinstance(demo_triangles, int) or isinstance(demo_triangles, bool):
+            raise TypeError(f"demo_triangles: expects an int, not {type(demo_triangles).__name__}")
+        if not (10_000 <= demo_triangles <= 50_000_000):
+            raise ValueError("demo_triangles: must be in [10000, 50000000]")
+        texture_filter = settings.pop("texture_filter", None)
+        if texture_filter is not None and not isinstance(texture_filter, str):
+            raise TypeError(f"texture_filter: expects a str, not {type(texture_filter).__name__}")
         effects_file, no_effects = _sidecar(effects, "effects")
         skydome_file, no_skydome = _sidecar(skydome, "skydome")
         super().__init__(scene=_path(scene, "scene"), eye_path=eye_path, eye_directions=eye_directions,
                          species=_path(species, "species"), georef=_path(georef, "georef"), axes=axes,
                          border=border, profile=profile, effects=effects_file, no_effects=no_effects,
                          skydome=skydome_file, no_skydome=no_skydome,
-                         texture_filter=settings.pop("texture_filter", None) or "",
+                         texture_filter=texture_filter or "",
                          acceptance_rule=acceptance_rule or "", demo_triangles=demo_triangles,
                          eye_scale_m_per_mm=eye_scale_m_per_mm)
         for name in SETTINGS:
             if name in settings:
                 setattr(self, name, settings[name])
+
+    def __setattr__(self, name, value):
+        try:
+            super().__setattr__(name, value)
+        except TypeError:
+            if name in _SETTING_TYPES:  # pybind11's message names only the C++ signature
+                raise TypeError(f"{name}: expects {_SETTING_TYPES[name]}, not {type(value).__name__} "
+                                f"({value!r:.40})") from None
+            raise
 
     def __repr__(self):
         s = self.settings()

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "beeview/input_error.h"
+#include "beeview/render/demo_scene.h"
 #include "beeview/render/image.h"
 #include "bindings.h"
 #include "demo_cache.h"
@@ -45,7 +46,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "demo_scene",
       [](long triangles) {
-        if (triangles < 2 || triangles > 100'000'000) throw py::value_error("triangles: must be in [2, 100000000]");
+        if (triangles < render::kMinDemoTriangles || triangles > render::kMaxDemoTriangles)
+          throw py::value_error("triangles: must be in [10000, 50000000]");
         py::gil_scoped_release nogil;
         return app::ensure_demo_scene(triangles);
       },

@@ -55,6 +55,8 @@ py::array_t<std::uint8_t> image_uint8(const render::Image& image) {
 render::Image image_from_array(const py::array& array) {
   if (array.ndim() != 3 || array.shape(2) != 3)
     throw py::value_error("image: expects an array of shape (height, width, 3)");
+  if (static_cast<double>(array.shape(0)) * static_cast<double>(array.shape(1)) > 1e8)
+    throw py::value_error("image: larger than 100 megapixels");
   const int h = static_cast<int>(array.shape(0)), w = static_cast<int>(array.shape(1));
   render::Image image(w, h);
   std::vector<float>& dst = image.data();

@@ -2,8 +2,13 @@
 //
 // Built with the command line's own set-up (apps/view_setup: scene, sidecars,
 // effects, eye, sampler, default pose), so the same view gives the same
-// pixels as `beeview render`. Rendering releases the GIL; a mutex serialises
-// calls on one renderer (use one renderer per thread for parallel work).
+// pixels as `beeview render`.
+//
+// Threads: every access to the C++ state goes through locked(), which
+// releases the GIL and then takes the renderer's mutex; so a call that waits
+// for another thread's render never holds the GIL (the interpreter keeps
+// running), and the GIL is never requested while the mutex is held (no
+// deadlock). Python objects are built only outside locked().
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -18,6 +23,7 @@
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/geo/georeference.h"
 #include "beeview/input_error.h"
+#include "beeview/render/demo_scene.h"
 #include "beeview/render/image.h"
 #include "bindings.h"
 #include "numpy_util.h"
@@ -60,8 +66,8 @@ class PyRenderer {
              std::optional<std::string> species, std::optional<std::string> georef, const LoadArgs& a) {
     app::ViewOptions& o = opts_;
     o.scene = scene.value_or("");
-    if (a.demo_triangles < 2 || a.demo_triangles > 100'000'000)
-      throw py::value_error("demo_triangles: must be in [2, 100000000]");
+    if (a.demo_triangles < render::kMinDemoTriangles || a.demo_triangles > render::kMaxDemoTriangles)
+      throw py::value_error("demo_triangles: must be in [10000, 50000000]");
     o.demo_triangles = a.demo_triangles;
     if (a.axes != "y-up" && a.axes != "z-up" && a.axes != "left-handed")
       throw py::value_error("axes: must be 'y-up', 'z-up' or 'left-handed', not '" + a.axes + "'");
@@ -85,20 +91,16 @@ class PyRenderer {
     if (!std::isfinite(a.eye_scale_m_per_mm) || !(a.eye_scale_m_per_mm > 0))
       throw py::value_error("eye_scale_m_per_mm: must be a finite number > 0");
     o.eye_scale_m_per_mm = a.eye_scale_m_per_mm;
+    o.report = false;  // a library does not print
     if (eye_path) (ends_with(*eye_path, ".eye") ? o.eye_file : o.eye_csv) = *eye_path;
-    std::optional<std::vector<eye::Direction>> directions;
     if (!eye_directions.is_none()) {
-      directions.emplace();
-      for (const auto& p : pairs_arg(eye_directions, "eye")) directions->push_back({p[0], p[1]});
+      for (const auto& p : pairs_arg(eye_directions, "eye")) o.eye_directions.push_back({p[0], p[1]});
+      if (o.eye_directions.empty()) throw py::value_error("eye: the array has no rows");
     }
     sampler_ = std::make_unique<render::Sampler>(app::make_sampler(o));
     {
       py::gil_scoped_release nogil;  // loading takes seconds: let other threads run
-      if (directions) {
-        eye_ = std::make_unique<render::CompoundEye>(*directions, app::load_species(o.eye).acceptance_deg);
-      } else {
-        eye_ = std::make_unique<render::CompoundEye>(app::make_eye(o));
-      }
+      eye_ = std::make_unique<render::CompoundEye>(app::make_eye(o));
       scene_ = app::load_scene(o);
       try {
         pose_ = app::make_pose(o, *scene_.scene, scene_.georef.get());
@@ -116,60 +118,83 @@ class PyRenderer {
     up_hint_ = scene_.georef ? scene_.georef->up() : Eigen::Vector3d(0, 1, 0);
   }
 
+  // Runs f on the C++ state: GIL released, mutex held (see the file comment).
+  // f must not touch Python objects.
+  template <class F>
+  void locked(F&& f) const {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(mutex_);
+    f();
+  }
+  // A copy of some C++ state, taken under locked().
+  template <class F>
+  auto snapshot(F&& f) const {
+    decltype(f()) value{};
+    locked([&] { value = f(); });
+    return value;
+  }
+
   // --- mode and pose -------------------------------------------------------
-  std::string mode() const { return mode_name(mode_); }
+  std::string mode() const { return mode_name(snapshot([&] { return mode_; })); }
   void set_mode(const std::string& m) {
     const Mode parsed = parse_mode(m);
-    std::lock_guard<std::mutex> lock(mutex_);
-    mode_ = parsed;
+    locked([&] { mode_ = parsed; });
   }
-  py::array_t<double> position() const { return to_numpy(pose_.position()); }
+  py::array_t<double> position() const { return to_numpy(snapshot([&] { return pose_.position(); })); }
   void set_position(const py::handle& p) {
     const Eigen::Vector3d v = vec3_arg(p, "position");
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_position(v);
+    locked([&] { pose_.set_position(v); });
   }
-  py::array_t<double> direction() const { return to_numpy(pose_.forward()); }
+  py::array_t<double> direction() const { return to_numpy(snapshot([&] { return Eigen::Vector3d(pose_.forward()); })); }
   void set_direction(const py::handle& d) {
     const Eigen::Vector3d v = vec3_arg(d, "direction");
-    if (v.norm() == 0) throw py::value_error("direction: must not be the zero vector");
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_direction(v, up_hint_);
+    if (v.cwiseAbs().maxCoeff() == 0) throw py::value_error("direction: must not be the zero vector");
+    locked([&] { pose_.set_direction(v, up_hint_); });
   }
-  py::array_t<double> up() const { return to_numpy(pose_.up()); }
+  py::array_t<double> up() const { return to_numpy(snapshot([&] { return Eigen::Vector3d(pose_.up()); })); }
+  py::array_t<double> up_hint() const { return to_numpy(snapshot([&] { return up_hint_; })); }
   void set_up(const py::handle& u) {
     const Eigen::Vector3d v = vec3_arg(u, "up");
-    if (v.norm() == 0) throw py::value_error("up: must not be the zero vector");
-    std::lock_guard<std::mutex> lock(mutex_);
-    up_hint_ = v.normalized();
-    pose_.set_direction(pose_.forward(), up_hint_);
+    if (v.cwiseAbs().maxCoeff() == 0) throw py::value_error("up: must not be the zero vector");
+    locked([&] {
+      up_hint_ = render::unit_vector(v);
+      pose_.set_direction(pose_.forward(), up_hint_);
+    });
   }
   void look_at(const py::handle& target) {
     const Eigen::Vector3d t = vec3_arg(target, "target");
-    std::lock_guard<std::mutex> lock(mutex_);
-    if ((t - pose_.position()).norm() == 0) throw py::value_error("look_at: the target is the camera position");
-    pose_.look_at(t, up_hint_);
+    bool same = false;
+    locked([&] {
+      same = (t - pose_.position()).cwiseAbs().maxCoeff() == 0;
+      if (!same) pose_.look_at(t, up_hint_);
+    });
+    if (same) throw py::value_error("look_at: the target is the camera position");
   }
   void turn(void (render::Pose::*axis)(double), double degrees, double sign, const char* name) {
     finite_arg(degrees, name);
-    std::lock_guard<std::mutex> lock(mutex_);
-    (pose_.*axis)(sign * degrees);
+    locked([&] { (pose_.*axis)(sign * degrees); });
   }
 
   // --- geo -----------------------------------------------------------------
+  // The georeference never changes after construction: no lock needed.
   const geo::GeoReference& georef(const char* what) const {
     if (!scene_.georef)
       throw py::value_error(std::string(what) + ": needs a georeferenced scene (<scene>.georef.json or georef=)");
     return *scene_.georef;
   }
+  std::optional<geo::GeoReference> georef_copy() const {
+    if (!scene_.georef) return std::nullopt;
+    const geo::GeoReference& g = *scene_.georef;
+    return geo::GeoReference(g.origin(), g.scene_to_enu(), g.radar());
+  }
   void set_position_lla(double lat_deg, double lon_deg, double height_m) {
     const geo::GeoReference& g = georef("set_position_lla");
     const Eigen::Vector3d p = g.scene_from_lla({lat_deg, lon_deg, height_m});
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_position(p);
+    locked([&] { pose_.set_position(p); });
   }
   py::tuple position_lla() const {
-    const geo::LatLonHeight p = georef("position_lla").lla_from_scene(pose_.position());
+    const geo::GeoReference& g = georef("position_lla");
+    const geo::LatLonHeight p = g.lla_from_scene(snapshot([&] { return pose_.position(); }));
     return py::make_tuple(p.lat_deg, p.lon_deg, p.height_m);
   }
   void set_position_utm(const std::string& zone, double easting_m, double northing_m, double height_m) {
@@ -179,148 +204,159 @@ class PyRenderer {
     u.easting_m = finite_arg(easting_m, "easting_m");
     u.northing_m = finite_arg(northing_m, "northing_m");
     const Eigen::Vector3d p = g.scene_from_lla(geo::lla_from_utm(u, finite_arg(height_m, "height_m")));
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_position(p);
+    locked([&] { pose_.set_position(p); });
   }
   void set_position_radar(double x_m, double y_m, std::optional<double> height_m) {
     const geo::GeoReference& g = georef("set_position_radar");
     if (!g.radar()) throw py::value_error("set_position_radar: the georeference has no radar position");
     Eigen::Vector3d p = g.scene_from_radar(finite_arg(x_m, "x_m"), finite_arg(y_m, "y_m"),
                                            height_m ? finite_arg(*height_m, "height_m") : 0.0);
-    // Without a height: 5 m above the ground, as `beeview render --at-radar x,y`.
-    if (!height_m) p = app::above_ground(*scene_.scene, scene_.georef.get(), p, 5.0, "height_m");
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_position(p);
+    // Without a height: 5 m above the ground, as `beeview render --at-radar x,y`
+    // (the scene itself is never modified: no lock needed for the ray).
+    if (!height_m) p = app::above_ground(*scene_.scene, scene_.georef.get(), p, 5.0, "set_position_radar");
+    locked([&] { pose_.set_position(p); });
   }
   void place_above_ground(double height_m) {
-    const Eigen::Vector3d p =
-        app::above_ground(*scene_.scene, scene_.georef.get(), pose_.position(), finite_arg(height_m, "height_m"), "height_m");
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_position(p);
+    finite_arg(height_m, "height_m");
+    const Eigen::Vector3d here = snapshot([&] { return pose_.position(); });
+    const Eigen::Vector3d p = app::above_ground(*scene_.scene, scene_.georef.get(), here, height_m, "height_m");
+    locked([&] { pose_.set_position(p); });
   }
   double heading() const {
-    const double h = georef("heading").heading_deg(pose_.forward());
+    const geo::GeoReference& g = georef("heading");
+    const double h = g.heading_deg(snapshot([&] { return Eigen::Vector3d(pose_.forward()); }));
     if (std::isnan(h)) throw py::value_error("heading: the camera looks straight up or down");
     return h;
   }
   void set_heading(double heading_deg) {
     const geo::GeoReference& g = georef("heading");
     const Eigen::Vector3d d = g.direction_from_heading(finite_arg(heading_deg, "heading"));
-    std::lock_guard<std::mutex> lock(mutex_);
-    pose_.set_direction(d, g.up());
-  }
-
-  std::optional<geo::GeoReference> georef_copy() const {
-    if (!scene_.georef) return std::nullopt;
-    const geo::GeoReference& g = *scene_.georef;
-    return geo::GeoReference(g.origin(), g.scene_to_enu(), g.radar());
+    locked([&] { pose_.set_direction(d, g.up()); });
   }
 
   // --- settings ------------------------------------------------------------
-  std::string quality() const { return opts_.quality; }
+  std::string quality() const { return snapshot([&] { return opts_.quality; }); }
   void set_quality(const std::string& q) {
     if (q != "fast" && q != "balanced" && q != "accurate")
       throw py::value_error("quality: must be 'fast', 'balanced' or 'accurate', not '" + q + "'");
-    app::ViewOptions o = opts_;
-    o.quality = q;
-    o.samples = 0;  // the preset's count
-    rebuild_sampler(o);
+    rebuild_sampler([&](app::ViewOptions& o) {
+      o.quality = q;
+      o.samples = 0;  // the preset's count
+    });
   }
-  int num_samples() const { return opts_.samples > 0 ? opts_.samples : preset_samples(opts_.quality); }
+  int num_samples() const {
+    return snapshot([&] { return opts_.samples > 0 ? opts_.samples : preset_samples(opts_.quality); });
+  }
   void set_num_samples(int n) {
     if (n < 1 || n > 100'000) throw py::value_error("num_samples: must be in [1, 100000]");
-    app::ViewOptions o = opts_;
-    o.samples = n;
-    rebuild_sampler(o);
+    rebuild_sampler([&](app::ViewOptions& o) { o.samples = n; });
   }
-  std::string sampler() const { return render::to_string(sampler_->kind()); }
+  std::string sampler() const { return render::to_string(snapshot([&] { return sampler_->kind(); })); }
   void set_sampler(const std::string& kind) {
     if (kind != "disk" && kind != "square" && kind != "vogel")
       throw py::value_error("sampler: must be 'disk', 'square' or 'vogel', not '" + kind + "'");
-    app::ViewOptions o = opts_;
-    o.sampler = kind;
-    rebuild_sampler(o);
+    rebuild_sampler([&](app::ViewOptions& o) { o.sampler = kind; });
   }
-  int samples_traced() const { return sampler_->sample_count(); }
+  int samples_traced() const { return snapshot([&] { return sampler_->sample_count(); }); }
   // The common acceptance angle, or None when the ommatidia differ (local rule, .eye files).
   std::optional<double> acceptance_angle() const {
-    const double a0 = eye_->ommatidia(0).front().acceptance_deg;
-    for (int e = 0; e < 2; ++e)
-      for (const auto& om : eye_->ommatidia(e))
-        if (om.acceptance_deg != a0) return std::nullopt;
-    return a0;
+    return snapshot([&]() -> std::optional<double> {
+      const double a0 = eye_->ommatidia(0).front().acceptance_deg;
+      for (int e = 0; e < 2; ++e)
+        for (const auto& om : eye_->ommatidia(e))
+          if (om.acceptance_deg != a0) return std::nullopt;
+      return a0;
+    });
   }
   void set_acceptance_angle(double deg) {
     if (!std::isfinite(deg) || !(deg > 0) || !(deg < 180))
       throw py::value_error("acceptance_angle: must be in (0, 180) degrees");
-    std::lock_guard<std::mutex> lock(mutex_);
-    eye_->set_acceptance_deg(deg);
-    opts_.acceptance_deg = deg;
+    locked([&] {
+      eye_->set_acceptance_deg(deg);
+      opts_.acceptance_deg = deg;
+    });
   }
-  int ommatidium_size() const { return ommatidium_px_; }
+  int ommatidium_size() const { return snapshot([&] { return ommatidium_px_; }); }
   void set_ommatidium_size(int s) {
     if (s < 1 || s > 64) throw py::value_error("ommatidium_size: must be in [1, 64] pixels");
-    std::lock_guard<std::mutex> lock(mutex_);
-    ommatidium_px_ = s;
+    locked([&] { ommatidium_px_ = s; });
   }
+  render::PinholeCamera pinhole() const { return snapshot([&] { return pinhole_; }); }
+  render::PanoramicCamera panoramic() const { return snapshot([&] { return panoramic_; }); }
   template <class Camera, class Value>
   void set_camera(Camera& camera, Value Camera::*field, Value v, const char* name) {
-    Camera c = camera;
+    Camera c = snapshot([&] { return camera; });
     c.*field = v;
     try {
       c.validate();
     } catch (const InputError& e) {
       throw py::value_error(std::string(name) + ": " + e.reason());
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    camera = c;
+    locked([&] { camera.*field = v; });
   }
-  py::tuple background() const { return py::make_tuple(background_.r, background_.g, background_.b); }
+  py::tuple background() const {
+    const render::Rgb c = snapshot([&] { return background_; });
+    return py::make_tuple(c.r, c.g, c.b);
+  }
   void set_background(const py::handle& c) {
     const Eigen::Vector3d v = vec3_arg(c, "background");
     if (v.minCoeff() < 0 || v.maxCoeff() > 1) throw py::value_error("background: components must be in [0, 1]");
-    std::lock_guard<std::mutex> lock(mutex_);
-    background_ = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
-    renderer_->set_background(background_);
+    locked([&] {
+      background_ = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+      renderer_->set_background(background_);
+    });
   }
-  std::string texture_filter() const { return render::to_string(scene_.scene->filter()); }
+  std::string texture_filter() const { return render::to_string(snapshot([&] { return scene_.scene->filter(); })); }
   void set_texture_filter(const std::string& f) {
-    const render::TextureFilter parsed = render::parse_texture_filter(f);
-    std::lock_guard<std::mutex> lock(mutex_);
-    scene_.scene->set_filter(parsed);
+    render::TextureFilter parsed;
+    try {
+      parsed = render::parse_texture_filter(f);
+    } catch (const std::exception& e) {
+      throw py::value_error(std::string("texture_filter: ") + e.what());
+    }
+    locked([&] { scene_.scene->set_filter(parsed); });
   }
 
   // (height, width) of the current mode's image.
   py::tuple image_size() const {
-    switch (mode_) {
-      case Mode::Pinhole: return py::make_tuple(pinhole_.height, pinhole_.width);
-      case Mode::Panoramic: return py::make_tuple(panoramic_.height(), panoramic_.width);
-      default: return py::make_tuple(eye_->image_height(ommatidium_px_), eye_->image_width(ommatidium_px_));
-    }
+    std::pair<int, int> hw;
+    locked([&] {
+      if (mode_ == Mode::Pinhole)
+        hw = {pinhole_.height, pinhole_.width};
+      else if (mode_ == Mode::Panoramic)
+        hw = {panoramic_.height(), panoramic_.width};
+      else
+        hw = {eye_->image_height(ommatidium_px_), eye_->image_width(ommatidium_px_)};
+    });
+    return py::make_tuple(hw.first, hw.second);
   }
 
   py::dict settings() const {
+    const render::PinholeCamera pin = pinhole();
+    const render::PanoramicCamera pano = panoramic();
+    const int s = ommatidium_size();
     py::dict d;
     d["mode"] = mode();
     d["position"] = position();
     d["direction"] = direction();
     d["up"] = up();
-    d["quality"] = opts_.quality;
+    d["up_hint"] = up_hint();
+    d["quality"] = quality();
     d["num_samples"] = num_samples();
     d["samples_traced"] = samples_traced();
     d["sampler"] = sampler();
     d["acceptance_angle"] = acceptance_angle();
-    d["ommatidium_size"] = ommatidium_px_;
-    d["ommatidia"] = eye_->size();
-    d["bee_width"] = eye_->image_width(ommatidium_px_);
-    d["bee_height"] = eye_->image_height(ommatidium_px_);
-    d["pinhole_width"] = pinhole_.width;
-    d["pinhole_height"] = pinhole_.height;
-    d["pinhole_fov"] = pinhole_.vfov_deg;
-    d["panoramic_width"] = panoramic_.width;
-    d["panoramic_height"] = panoramic_.height();
-    d["panoramic_hfov"] = panoramic_.hfov_deg;
-    d["panoramic_vfov"] = panoramic_.vfov_deg;
+    d["ommatidium_size"] = s;
+    d["ommatidia"] = eye_->size();  // the eye's layout never changes after construction
+    d["bee_width"] = eye_->image_width(s);
+    d["bee_height"] = eye_->image_height(s);
+    d["pinhole_width"] = pin.width;
+    d["pinhole_height"] = pin.height;
+    d["pinhole_fov"] = pin.vfov_deg;
+    d["panoramic_width"] = pano.width;
+    d["panoramic_height"] = pano.height();
+    d["panoramic_hfov"] = pano.hfov_deg;
+    d["panoramic_vfov"] = pano.vfov_deg;
     d["background"] = background();
     d["texture_filter"] = texture_filter();
     d["scene"] = scene_.path;
@@ -334,11 +370,13 @@ class PyRenderer {
     return py::make_tuple(to_numpy(scene_.scene->bounds_min()), to_numpy(scene_.scene->bounds_max()));
   }
 
+  // The scene is never modified after construction (the texture filter is
+  // set under the lock, and distance queries do not read textures).
   std::optional<double> measure_distance(const py::handle& pos, const py::handle& dir) const {
     const Eigen::Vector3d p = vec3_arg(pos, "pos"), d = vec3_arg(dir, "dir");
-    if (d.norm() == 0) throw py::value_error("dir: must not be the zero vector");
+    if (d.cwiseAbs().maxCoeff() == 0) throw py::value_error("dir: must not be the zero vector");
     py::gil_scoped_release nogil;
-    return renderer_->measure_distance(p, d.normalized());
+    return renderer_->measure_distance(p, d);
   }
 
   // --- rendering -----------------------------------------------------------
@@ -348,16 +386,14 @@ class PyRenderer {
     if (!as_float && !want.is(py::dtype::of<std::uint8_t>()))
       throw py::value_error("dtype: must be numpy.uint8 or numpy.float32");
     render::Image image;
-    {
-      py::gil_scoped_release nogil;
-      std::lock_guard<std::mutex> lock(mutex_);
+    locked([&] {
       if (mode_ == Mode::Pinhole)
         image = renderer_->render(pinhole_, pose_);
       else if (mode_ == Mode::Panoramic)
         image = renderer_->render(panoramic_, pose_);
       else
         image = eye_->paint(renderer_->render(*eye_, *sampler_, pose_), ommatidium_px_);
-    }
+    });
     if (as_float) return image_float32(std::move(image));
     return image_uint8(image);
   }
@@ -365,11 +401,7 @@ class PyRenderer {
   // Per-ommatidium colours of the bee eye (whatever the mode): left eye, then right.
   py::dict render_agent() {
     std::vector<render::Rgb> colours;
-    {
-      py::gil_scoped_release nogil;
-      std::lock_guard<std::mutex> lock(mutex_);
-      colours = renderer_->render(*eye_, *sampler_, pose_);
-    }
+    locked([&] { colours = renderer_->render(*eye_, *sampler_, pose_); });
     if (!agent_built_) build_agent_arrays();
     py::dict d;
     d["eye"] = agent_eye_;
@@ -384,28 +416,37 @@ class PyRenderer {
   // the baseline of the Python overhead benchmark (bench/python_agent_overhead.py).
   double time_agent_renders_cpp(int count) {
     if (count < 1) throw py::value_error("count: must be at least 1");
-    py::gil_scoped_release nogil;
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < count; ++i) {
-      std::vector<render::Rgb> colours = renderer_->render(*eye_, *sampler_, pose_);
-      if (colours.size() != eye_->size()) throw std::logic_error("one colour per ommatidium expected");
-    }
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double seconds = 0;
+    locked([&] {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < count; ++i) {
+        std::vector<render::Rgb> colours = renderer_->render(*eye_, *sampler_, pose_);
+        if (colours.size() != eye_->size()) throw std::logic_error("one colour per ommatidium expected");
+      }
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
+    return seconds;
   }
 
   render::PinholeCamera pinhole_;
   render::PanoramicCamera panoramic_;
 
  private:
-  void rebuild_sampler(const app::ViewOptions& o) {
+  // Applies `change` to a copy of the options, builds the sampler they
+  // describe (may throw: then nothing changes), then swaps both in.
+  template <class F>
+  void rebuild_sampler(F&& change) {
+    app::ViewOptions o = snapshot([&] { return opts_; });
+    change(o);
     auto s = std::make_unique<render::Sampler>(app::make_sampler(o));
-    std::lock_guard<std::mutex> lock(mutex_);
-    sampler_ = std::move(s);
-    opts_.quality = o.quality;
-    opts_.samples = o.samples;
-    opts_.sampler = o.sampler;
+    locked([&] {
+      sampler_ = std::move(s);
+      opts_.quality = o.quality;
+      opts_.samples = o.samples;
+      opts_.sampler = o.sampler;
+    });
   }
+  // The agent output's constant columns (the eye never changes; GIL held).
   void build_agent_arrays() {
     const std::size_t n = eye_->size();
     std::vector<std::uint8_t> which(n);
@@ -437,8 +478,7 @@ class PyRenderer {
   Mode mode_ = Mode::Bee;
   int ommatidium_px_ = 4;
   render::Rgb background_{0.62f, 0.76f, 0.94f};  // `beeview render`'s default
-  std::mutex mutex_;
-  // The agent output's constant columns, shared (read-only) by every call.
+  mutable std::mutex mutex_;
   bool agent_built_ = false;
   py::array agent_eye_, agent_index_, agent_azimuth_, agent_elevation_;
 };
@@ -515,25 +555,25 @@ void bind_renderer(py::module_& m) {
   c.def_property("ommatidium_size", &PyRenderer::ommatidium_size, &PyRenderer::set_ommatidium_size,
                  "pixels per ommatidium in the bee image, [1, 64]");
   c.def_property(
-      "pinhole_width", [](const PyRenderer& r) { return r.pinhole_.width; },
+      "pinhole_width", [](const PyRenderer& r) { return r.pinhole().width; },
       [](PyRenderer& r, int v) { r.set_camera(r.pinhole_, &render::PinholeCamera::width, v, "pinhole_width"); });
   c.def_property(
-      "pinhole_height", [](const PyRenderer& r) { return r.pinhole_.height; },
+      "pinhole_height", [](const PyRenderer& r) { return r.pinhole().height; },
       [](PyRenderer& r, int v) { r.set_camera(r.pinhole_, &render::PinholeCamera::height, v, "pinhole_height"); });
   c.def_property(
-      "pinhole_fov", [](const PyRenderer& r) { return r.pinhole_.vfov_deg; },
+      "pinhole_fov", [](const PyRenderer& r) { return r.pinhole().vfov_deg; },
       [](PyRenderer& r, double v) { r.set_camera(r.pinhole_, &render::PinholeCamera::vfov_deg, v, "pinhole_fov"); },
       "vertical field of view, degrees in (0, 180)");
   c.def_property(
-      "panoramic_width", [](const PyRenderer& r) { return r.panoramic_.width; },
+      "panoramic_width", [](const PyRenderer& r) { return r.panoramic().width; },
       [](PyRenderer& r, int v) { r.set_camera(r.panoramic_, &render::PanoramicCamera::width, v, "panoramic_width"); });
-  c.def_property_readonly("panoramic_height", [](const PyRenderer& r) { return r.panoramic_.height(); });
+  c.def_property_readonly("panoramic_height", [](const PyRenderer& r) { return r.panoramic().height(); });
   c.def_property(
-      "panoramic_hfov", [](const PyRenderer& r) { return r.panoramic_.hfov_deg; },
+      "panoramic_hfov", [](const PyRenderer& r) { return r.panoramic().hfov_deg; },
       [](PyRenderer& r, double v) { r.set_camera(r.panoramic_, &render::PanoramicCamera::hfov_deg, v, "panoramic_hfov"); },
       "horizontal span, degrees in (0, 360]");
   c.def_property(
-      "panoramic_vfov", [](const PyRenderer& r) { return r.panoramic_.vfov_deg; },
+      "panoramic_vfov", [](const PyRenderer& r) { return r.panoramic().vfov_deg; },
       [](PyRenderer& r, double v) { r.set_camera(r.panoramic_, &render::PanoramicCamera::vfov_deg, v, "panoramic_vfov"); },
       "vertical span, degrees in (0, 180]");
   c.def_property("background", &PyRenderer::background, &PyRenderer::set_background,

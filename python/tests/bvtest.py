@@ -52,6 +52,11 @@ def read_ppm(path):
 
 
 class TempDirTest(unittest.TestCase):
+    @staticmethod
+    def scratch():
+        """A temporary folder for one `with` block."""
+        return tempfile.TemporaryDirectory(prefix="beeview-pytest-")
+
     def setUp(self):
         self._tmp = tempfile.TemporaryDirectory(prefix="beeview-pytest-")
         self.tmp = self._tmp.name

@@ -51,6 +51,7 @@ class GeoReference(unittest.TestCase):
         np.testing.assert_allclose(g.direction_from_heading(0, 30), [0, 0.5, -np.sqrt(3) / 2], atol=1e-12)
         self.assertAlmostEqual(g.heading_deg([-1, 0, 0]), 270.0, places=10)
         self.assertEqual(g.heading_deg([0, 0, -1]), 0.0)
+        self.assertFalse(np.signbit(g.heading_deg([0, 0, -1])))  # +0, not -0
         self.assertIsNone(g.heading_deg([0, 1, 0]))  # straight up has no heading
 
     def test_utm_conversions_agree_with_geoconvert(self):
@@ -101,6 +102,7 @@ class RendererGeo(TempDirTest):
         self.assertAlmostEqual(r.heading, 45.0, places=10)
         r.heading = 0
         self.assertEqual(r.heading, 0.0)
+        self.assertFalse(np.signbit(r.heading))
 
     def test_a_georeferenced_view_matches_the_command_line(self):
         out = self.path("geo.ppm")

@@ -3,6 +3,7 @@
 import os
 import shutil
 import threading
+import time
 import unittest
 
 import numpy as np
@@ -68,8 +69,12 @@ class Construction(unittest.TestCase):
                                   r"position=\[0.0, 0.0, 3.0\], direction=\[")
 
     def test_a_scene_without_ground_below_its_centre_starts_at_its_centre(self):
-        r = beeview.Renderer(CANVAS)  # a vertical canvas: no ground for the default 5 m height
-        np.testing.assert_array_equal(r.position, [0, 0, 0])
+        with TempDirTest.scratch() as tmp:
+            obj = os.path.join(tmp, "wall.obj")
+            with open(obj, "w") as f:  # a vertical quad at x 4..6, y 1..3, z = -2: no ground below its centre
+                f.write("v 4 1 -2\nv 6 1 -2\nv 6 3 -2\nv 4 3 -2\nf 1 2 3 4\n")
+            r = beeview.Renderer(obj, num_samples=1)
+            np.testing.assert_array_equal(r.position, [5, 2, -2])
 
 
 class Camera(unittest.TestCase):
@@ -111,6 +116,22 @@ class Camera(unittest.TestCase):
         r.rotate_down(90)
         r.roll_left(90)
         self.assertVec(r.up, [0, 1, 0])
+
+    def test_huge_coordinates_are_errors_and_huge_vectors_their_unit_vectors(self):
+        r = self.r
+        for call in (lambda: setattr(r, "position", [1e20, 0, 0]),
+                     lambda: r.measure_distance([0, 1e20, 3], [0, 0, -1])):
+            with self.assertRaises(beeview.InputError) as ctx:  # not an Embree abort
+                call()
+            self.assertEqual(str(ctx.exception), "position: must be within 1e9 m of the scene origin on every axis")
+        self.assertVec(r.position, [0, 0, 3])
+        r.direction = [1e200, 0, 0]
+        self.assertVec(r.direction, [1, 0, 0])
+        r.up = [0, 0, -1e300]
+        self.assertVec(r.up, [0, 0, -1])
+        self.assertAlmostEqual(r.measure_distance([0, 0, 3], [0, 0, -1e200]), 3.0, places=6)
+        r.look_at([0, 1e-300, 0])
+        self.assertVec(r.direction, [0, 0, -1])
 
     def test_straight_down_has_no_gimbal_lock(self):
         r = self.r
@@ -155,6 +176,10 @@ class Settings(unittest.TestCase):
         blurred = r.render_agent()["color"]
         self.assertGreater(np.abs(sharp - blurred).max(), 0.05)  # a wider cone blurs the canvas' edges
         self.assertIsNone(beeview.Renderer(CANVAS, eye=EYE_FILE, acceptance_rule="local").acceptance_angle)
+        grid = [[a, e] for a in (0, 10, 20, 35) for e in (0, 10, 25)]  # uneven spacing: the local rule varies
+        local = beeview.Renderer(CANVAS, eye=grid, acceptance_rule="local")
+        self.assertIsNone(local.acceptance_angle)
+        self.assertEqual(beeview.Renderer(CANVAS, eye=grid).acceptance_angle, 2.6)
 
     def test_settings_dict_matches_the_properties(self):
         r = canvas(mode="pinhole", pinhole_fov=70, panoramic_width=720)
@@ -409,6 +434,40 @@ class RendererErrors(TempDirTest):
                 call()
             self.assertEqual(str(ctx.exception), message)
 
+    def test_wrong_types_and_ranges_name_the_setting(self):
+        r = canvas()
+        for name, value, message in (
+                ("num_samples", 2 ** 40, "num_samples: expects an int in [1, 100000], not int (1099511627776)"),
+                ("num_samples", 5.0, "num_samples: expects an int in [1, 100000], not float (5.0)"),
+                ("mode", None, "mode: expects a str, not NoneType (None)"),
+                ("pinhole_fov", "wide", "pinhole_fov: expects a number of degrees, not str ('wide')")):
+            with self.assertRaises(TypeError) as ctx:
+                setattr(r, name, value)
+            self.assertEqual(str(ctx.exception), message)
+        with self.assertRaises(ValueError) as ctx:
+            r.texture_filter = "cubic"
+        self.assertTrue(str(ctx.exception).startswith("texture_filter: "), str(ctx.exception))
+        for call, error, message in (
+                (lambda: beeview.Renderer(demo_triangles=3000), ValueError, "demo_triangles: must be in [10000, 50000000]"),
+                (lambda: beeview.Renderer(demo_triangles=2 ** 70), ValueError, "demo_triangles: must be in [10000, 50000000]"),
+                (lambda: beeview.Renderer(demo_triangles=1e5), TypeError, "demo_triangles: expects an int, not float"),
+                (lambda: beeview.demo_scene(3000), ValueError, "triangles: must be in [10000, 50000000]"),
+                (lambda: beeview.Renderer(CANVAS, texture_filter=0), TypeError, "texture_filter: expects a str, not int"),
+                (lambda: beeview.Renderer(CANVAS, eye=np.zeros((0, 2))), ValueError, "eye: the array has no rows")):
+            with self.assertRaises(error) as ctx:
+                call()
+            self.assertEqual(str(ctx.exception), message)
+
+    def test_read_image_spreads_grey_to_rgb(self):
+        path = self.path("grey.pgm")
+        with open(path, "wb") as f:
+            f.write(b"P5\n3 2\n255\n" + bytes([0, 1, 2, 3, 4, 5]))
+        img = beeview.read_image(path)
+        self.assertEqual(img.shape, (2, 3, 3))
+        np.testing.assert_array_equal(img[..., 0], [[0, 1, 2], [3, 4, 5]])
+        np.testing.assert_array_equal(img[..., 1], img[..., 0])
+        np.testing.assert_array_equal(img[..., 2], img[..., 0])
+
     def test_missing_and_malformed_files_raise_input_error_with_file_line_and_field(self):
         e = self.assertInputError(f"{self.path('nope.obj')}: no such scene file",
                                   beeview.Renderer, self.path("nope.obj"))
@@ -482,25 +541,100 @@ class Threads(unittest.TestCase):
                 np.testing.assert_array_equal(colours, sequential[i])
         self.assertGreater(np.abs(sequential[0] - sequential[1]).max(), 0.01)  # two different views
 
-    def test_rendering_releases_the_gil(self):
-        r = beeview.Renderer(CANVAS, quality="accurate", position=[0, 0, 3])
+    @staticmethod
+    def longest_pause_while(work):
+        """Longest gap (s) between iterations of a Python loop while work() runs in another thread."""
         done = threading.Event()
-        counter = 0
-
-        def work():
-            for _ in range(3):
-                r.render_agent()
-            done.set()
-
-        t = threading.Thread(target=work)
+        longest, last = 0.0, time.perf_counter()
+        t = threading.Thread(target=lambda: (work(), done.set()))
         t.start()
         while not done.is_set():
-            counter += 1  # runs only while the renderer does not hold the GIL
+            now = time.perf_counter()
+            longest, last = max(longest, now - last), now
         t.join()
-        # Three 1024-ray renders take > 0.1 s; a held GIL would allow only a few
-        # switch intervals' worth of this loop in between calls.
-        self.assertGreater(counter, 100_000)
+        return longest
 
+    def test_rendering_releases_the_gil(self):
+        r = beeview.Renderer(CANVAS, num_samples=20000, position=[0, 0, 3])
+        t0 = time.perf_counter()
+        r.render_agent()
+        one = time.perf_counter() - t0
+        self.assertGreater(one, 0.1)  # long enough to tell a held GIL from switch intervals
+        # A held GIL would stall this loop for the whole render; released, only
+        # for switch intervals (5 ms) and the short Python parts.
+        self.assertLess(self.longest_pause_while(r.render_agent), 0.25 * one)
+        r.mode = "pinhole"
+        self.assertLess(self.longest_pause_while(r.render), 0.25 * one)
+
+    def test_a_setter_waiting_for_a_render_does_not_stall_other_threads(self):
+        r = beeview.Renderer(CANVAS, num_samples=20000, position=[0, 0, 3])
+        started = threading.Event()
+
+        def render_then_set():
+            started.set()
+            r.render_agent()
+
+        def setter():  # waits for the render above (same renderer), with the GIL released
+            started.wait()
+            time.sleep(0.02)
+            r.pinhole_fov = 60
+            r.position = [0, 0, 2]
+
+        worker = threading.Thread(target=render_then_set)
+        t0 = time.perf_counter()
+        worker.start()
+        pause = self.longest_pause_while(setter)
+        worker.join()
+        total = time.perf_counter() - t0
+        self.assertEqual((r.pinhole_fov, list(r.position)), (60.0, [0.0, 0.0, 2.0]))
+        self.assertGreater(total, 0.1)
+        self.assertLess(pause, 0.25 * total)
+
+    def test_threads_writing_one_file_or_building_one_demo_scene_do_not_collide(self):
+        with TempDirTest.scratch() as tmp:
+            img = np.zeros((20, 30, 3), np.uint8)
+            errors = []
+
+            def write(k):
+                try:
+                    for _ in range(5):
+                        beeview.write_image(img + k, os.path.join(tmp, "same.png"))
+                except Exception as exc:
+                    errors.append(exc)
+
+            threads = [threading.Thread(target=write, args=(k,)) for k in range(3)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+            self.assertEqual(errors, [])
+            self.assertEqual(os.listdir(tmp), ["same.png"])  # no temporaries left
+            self.assertIn(int(beeview.read_image(os.path.join(tmp, "same.png"))[0, 0, 0]), (0, 1, 2))
+            old = os.environ.get("BEEVIEW_CACHE_DIR")
+            os.environ["BEEVIEW_CACHE_DIR"] = os.path.join(tmp, "cache")
+            try:
+                paths, errors = [], []
+
+                def build():
+                    try:
+                        paths.append(beeview.demo_scene(10_000))
+                    except Exception as exc:
+                        errors.append(exc)
+
+                threads = [threading.Thread(target=build) for _ in range(4)]
+                for t in threads:
+                    t.start()
+                for t in threads:
+                    t.join()
+            finally:
+                if old is None:
+                    del os.environ["BEEVIEW_CACHE_DIR"]
+                else:
+                    os.environ["BEEVIEW_CACHE_DIR"] = old
+            self.assertEqual(errors, [])
+            self.assertEqual(len(set(paths)), 1)
+            self.assertEqual(os.listdir(os.path.join(tmp, "cache")), ["demo-scene-v3-10000"])
+            self.assertFalse([f for f in os.listdir(os.path.dirname(paths[0])) if ".tmp-" in f])
 
 if __name__ == "__main__":
     unittest.main()

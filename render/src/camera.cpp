@@ -23,22 +23,31 @@ Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double degrees) {
 }
 }  // namespace
 
+Eigen::Vector3d unit_vector(const Eigen::Vector3d& v) {
+  const double scale = v.cwiseAbs().maxCoeff();
+  if (!(scale > 0) || !std::isfinite(scale)) return Eigen::Vector3d::Zero();
+  return (v / scale).normalized();  // components in [-1, 1]: the norm neither overflows nor underflows
+}
+
 void Pose::set_position(const Eigen::Vector3d& p) {
   require_finite(p, "position");
+  if (p.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+    throw InputError("", 0, "position", "must be within 1e9 m of the scene origin on every axis");
   position_ = p;
 }
 
 void Pose::set_direction(const Eigen::Vector3d& direction, const Eigen::Vector3d& up) {
   require_finite(direction, "direction");
   require_finite(up, "up");
-  if (!(direction.norm() > 0)) throw InputError("", 0, "direction", "must not be the zero vector");
-  const Eigen::Vector3d f = direction.normalized();
+  if (!(direction.cwiseAbs().maxCoeff() > 0)) throw InputError("", 0, "direction", "must not be the zero vector");
+  const Eigen::Vector3d f = unit_vector(direction);
   // Up hints in order of preference; the first not parallel to f is used.
-  const Eigen::Vector3d hints[] = {up, rotation_.col(1), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
+  const Eigen::Vector3d hints[] = {unit_vector(up), rotation_.col(1), -Eigen::Vector3d::UnitZ(),
+                                   Eigen::Vector3d::UnitX()};
   for (const auto& hint : hints) {
     if (!(hint.norm() > 0)) continue;
     const Eigen::Vector3d r = f.cross(hint);
-    if (r.norm() < 1e-9 * hint.norm()) continue;
+    if (r.norm() < 1e-9) continue;
     const Eigen::Vector3d right = r.normalized();
     const Eigen::Vector3d u = right.cross(f);
     rotation_.col(0) = right;
@@ -50,7 +59,9 @@ void Pose::set_direction(const Eigen::Vector3d& direction, const Eigen::Vector3d
 
 void Pose::look_at(const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
   require_finite(target, "look_at");
-  if ((target - position_).norm() == 0)
+  if (target.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+    throw InputError("", 0, "look_at", "must be within 1e9 m of the scene origin on every axis");
+  if ((target - position_).cwiseAbs().maxCoeff() == 0)
     throw InputError("", 0, "look_at", "target equals the camera position");
   set_direction(target - position_, up);
 }

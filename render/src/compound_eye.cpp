@@ -15,6 +15,9 @@ namespace beeview::render {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
+// Ray origins and eye offsets: an eye larger than this is a unit mistake
+// (and would leave the float range of the ray kernel).
+constexpr double kMaxEyeExtent_m = 1000.0;
 
 void check_acceptance(double acceptance_deg, const std::string& where) {
   if (!std::isfinite(acceptance_deg) || !(acceptance_deg > 0) || !(acceptance_deg < 180))
@@ -143,7 +146,8 @@ CompoundEye CompoundEye::from_eye_file(const std::vector<eye::EyeFileOmmatidium>
     const Eigen::Vector3d d = axis / len;
     EyeOmmatidium o{0, 0, r.acceptance_rad / kDegToRad, 0, 0, scale_m_per_mm * (p - r.focal_offset_mm * d)};
     angles_from_direction(d, o.azimuth_deg, o.elevation_deg);
-    if (!o.origin_m.allFinite()) throw InputError(label, line, "position", where + "ray origin overflows");
+    if (!o.origin_m.allFinite() || o.origin_m.cwiseAbs().maxCoeff() > kMaxEyeExtent_m)
+      throw InputError(label, line, "position", where + "ray origin more than 1000 m from the head (check the scale)");
     out.eyes_[p.x() < 0 ? 0 : 1].push_back(o);
   }
   if (out.eyes_[0].empty()) throw InputError(label, 0, "position_x", "no ommatidia with x < 0: the left eye is missing");
@@ -160,6 +164,8 @@ void CompoundEye::finish_origins() {
 
 void CompoundEye::set_offset_m(int eye, const Eigen::Vector3d& offset) {
   if (!offset.allFinite()) throw InputError("", 0, "eye_offset", "must be three finite numbers");
+  if (offset.cwiseAbs().maxCoeff() > kMaxEyeExtent_m)
+    throw InputError("", 0, "eye_offset", "must be within 1000 m of the head centre");
   offsets_[eye] = offset;
 }
 

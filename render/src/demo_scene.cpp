@@ -288,7 +288,7 @@ double demo_ground_height_m(double x, double z, unsigned seed) {
 }
 
 DemoSceneInfo write_demo_scene(const std::string& dir, const DemoSceneOptions& o) {
-  if (o.triangles < 10'000 || o.triangles > 50'000'000)
+  if (o.triangles < kMinDemoTriangles || o.triangles > kMaxDemoTriangles)
     throw InputError("", 0, "triangles", "must be in [10000, 50000000]");
   if (o.texture_px < 16 || o.texture_px > 16384) throw InputError("", 0, "texture_px", "must be in [16, 16384]");
   std::filesystem::create_directories(dir);

@@ -26,11 +26,16 @@ Image read_image(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw InputError(path, 0, "", "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec spec = in->spec();
-  std::vector<unsigned char> px(static_cast<std::size_t>(spec.width) * spec.height * 3);
-  if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()))
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
+    throw InputError(path, 0, "", "image has no pixels");
+  if (static_cast<double>(spec.width) * spec.height > 1e8) throw InputError(path, 0, "", "image larger than 100 megapixels");
+  // Grey (and grey + alpha) images are spread to r = g = b; alpha is dropped.
+  const int channels = spec.nchannels >= 3 ? 3 : 1;
+  std::vector<unsigned char> px(static_cast<std::size_t>(spec.width) * spec.height * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, px.data()))
     throw InputError(path, 0, "", "cannot decode image: " + in->geterror());
   Image img(spec.width, spec.height);
-  for (std::size_t i = 0; i < px.size(); ++i) img.data()[i] = px[i] / 255.0f;
+  for (std::size_t i = 0; i < img.data().size(); ++i) img.data()[i] = px[channels == 3 ? i : i / 3] / 255.0f;
   return img;
 }
 

@@ -17,6 +17,7 @@
 #include <tiny_obj_loader.h>
 
 #include "beeview/input_error.h"
+#include "beeview/render/camera.h"
 #include "sky_packet.h"
 
 namespace beeview::render {
@@ -372,8 +373,11 @@ std::size_t Scene::texture_bytes() const {
 }
 
 std::optional<double> Scene::distance(const Eigen::Vector3d& position_m, const Eigen::Vector3d& direction) const {
-  if (!position_m.allFinite() || !direction.allFinite() || !(direction.norm() > 0)) return std::nullopt;
-  const Eigen::Vector3d d = direction.normalized();
+  if (!position_m.allFinite() || !direction.allFinite() || !(direction.cwiseAbs().maxCoeff() > 0)) return std::nullopt;
+  // Embree aborts on ray origins beyond ~1.8e18 in float: refuse them clearly.
+  if (position_m.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+    throw InputError("", 0, "position", "must be within 1e9 m of the scene origin on every axis");
+  const Eigen::Vector3d d = unit_vector(direction);
   const Eigen::Vector3d o = position_m - impl_->origin;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

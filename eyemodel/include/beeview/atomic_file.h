@@ -38,7 +38,7 @@ struct OutputFile {
 };
 void write_files_atomic(const std::vector<OutputFile>& files);
 
-// Removes the temporaries ("<name>.tmp-<host>-<pid>", files or folders) in
+// Removes the temporaries ("<name>.tmp-<host>-<pid>.<n>", files or folders) in
 // folder `dir` that processes of this host and PID namespace left behind:
 // those whose process no longer runs. Other hosts' and containers'
 // temporaries are left alone (they may be writing them over a shared file
@@ -46,7 +46,8 @@ void write_files_atomic(const std::vector<OutputFile>& files);
 // never throws (a folder that cannot be read is skipped).
 std::size_t remove_stale_temporaries(const std::string& dir);
 
-// The temporary name used for `path` by this process.
+// A new temporary name for `path`: "<path>.tmp-<host>-<pid>.<n>", n counting
+// up per process (so threads never share one).
 std::string temporary_path_for(const std::string& path);
 // This host's name and PID namespace as used in temporary names (no '-' or
 // '/'), e.g. "node1_ns4026531836".

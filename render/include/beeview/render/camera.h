@@ -12,6 +12,15 @@
 
 namespace beeview::render {
 
+// Largest coordinate (metres, any axis) of a camera or ray origin: far beyond
+// any geographic scene (ECEF and UTM coordinates are below 1e7 m), and well
+// inside the float range Embree accepts for ray origins (about 1.8e18).
+constexpr double kMaxCoordinate_m = 1e9;
+
+// v / |v| for any finite non-zero v, also when |v|² overflows or underflows
+// (components up to 1.8e308 or down to subnormals). Zero for a zero v.
+Eigen::Vector3d unit_vector(const Eigen::Vector3d& v);
+
 class Pose {
  public:
   Pose() = default;  // at the origin, looking along -z, up +y
@@ -22,7 +31,8 @@ class Pose {
   Eigen::Vector3d right() const { return rotation_.col(0); }
   Eigen::Vector3d up() const { return rotation_.col(1); }
 
-  // Throws beeview::InputError on non-finite input.
+  // Throws beeview::InputError on non-finite input or a coordinate beyond
+  // kMaxCoordinate_m.
   void set_position(const Eigen::Vector3d& position_m);
   // Looks along `direction` (any non-zero length) with `up` as the up hint.
   // When direction is (anti)parallel to the hint, the current up vector (then

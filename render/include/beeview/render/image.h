@@ -36,7 +36,8 @@ unsigned char to_byte(float c);
 // naming the path on failure; an empty image is an error.
 void write_image(const Image& image, const std::string& path);
 
-// Reads an image file written by write_image (8-bit RGB); throws InputError.
+// Reads an image file as 8-bit RGB (grey images give r = g = b; alpha is
+// dropped); throws InputError for unreadable files and images over 100 MP.
 Image read_image(const std::string& path);
 // Width and height of an image file without decoding it; {0, 0} if it is not
 // a readable image (used to check that a frame on disk is complete).
