@@ -5,6 +5,8 @@ import shutil
 import threading
 import time
 import unittest
+import unittest.mock
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -13,6 +15,13 @@ from bvtest import BAD_INPUTS, CANVAS, DEMO_TRIANGLES, TempDirTest, cli_ok, read
 
 EYE_CSV = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data", "ommatidia_reference_linear.csv")
 EYE_FILE = os.path.join(os.path.dirname(CANVAS), "..", "eyes", "1000-equidistant.eye")
+
+
+def in_threads(fn, args):
+    """fn(arg) for every arg, each in its own thread at once; results in order (a thread's exception is raised)."""
+    args = list(args)
+    with ThreadPoolExecutor(max_workers=len(args)) as pool:
+        return list(pool.map(fn, args))
 
 
 def canvas(**settings):
@@ -522,20 +531,7 @@ class Threads(unittest.TestCase):
             r.look_at(target)
             renderers.append(r)
         sequential = [r.render_agent()["color"] for r in renderers]
-        results, errors = [None, None], []
-
-        def work(i):
-            try:
-                results[i] = [renderers[i].render_agent()["color"] for _ in range(5)]
-            except Exception as exc:  # surfaced below
-                errors.append(exc)
-
-        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        self.assertEqual(errors, [])
+        results = in_threads(lambda r: [r.render_agent()["color"] for _ in range(5)], renderers)
         for i in range(2):
             for colours in results[i]:
                 np.testing.assert_array_equal(colours, sequential[i])
@@ -593,48 +589,20 @@ class Threads(unittest.TestCase):
     def test_threads_writing_one_file_or_building_one_demo_scene_do_not_collide(self):
         with TempDirTest.scratch() as tmp:
             img = np.zeros((20, 30, 3), np.uint8)
-            errors = []
 
             def write(k):
-                try:
-                    for _ in range(5):
-                        beeview.write_image(img + k, os.path.join(tmp, "same.png"))
-                except Exception as exc:
-                    errors.append(exc)
+                for _ in range(5):
+                    beeview.write_image(img + k, os.path.join(tmp, "same.png"))
 
-            threads = [threading.Thread(target=write, args=(k,)) for k in range(3)]
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join()
-            self.assertEqual(errors, [])
+            in_threads(write, range(3))
             self.assertEqual(os.listdir(tmp), ["same.png"])  # no temporaries left
             self.assertIn(int(beeview.read_image(os.path.join(tmp, "same.png"))[0, 0, 0]), (0, 1, 2))
-            old = os.environ.get("BEEVIEW_CACHE_DIR")
-            os.environ["BEEVIEW_CACHE_DIR"] = os.path.join(tmp, "cache")
-            try:
-                paths, errors = [], []
-
-                def build():
-                    try:
-                        paths.append(beeview.demo_scene(10_000))
-                    except Exception as exc:
-                        errors.append(exc)
-
-                threads = [threading.Thread(target=build) for _ in range(4)]
-                for t in threads:
-                    t.start()
-                for t in threads:
-                    t.join()
-            finally:
-                if old is None:
-                    del os.environ["BEEVIEW_CACHE_DIR"]
-                else:
-                    os.environ["BEEVIEW_CACHE_DIR"] = old
-            self.assertEqual(errors, [])
+            with unittest.mock.patch.dict(os.environ, {"BEEVIEW_CACHE_DIR": os.path.join(tmp, "cache")}):
+                paths = in_threads(lambda _: beeview.demo_scene(10_000), range(4))
             self.assertEqual(len(set(paths)), 1)
             self.assertEqual(os.listdir(os.path.join(tmp, "cache")), ["demo-scene-v3-10000"])
             self.assertFalse([f for f in os.listdir(os.path.dirname(paths[0])) if ".tmp-" in f])
+
 
 if __name__ == "__main__":
     unittest.main()
