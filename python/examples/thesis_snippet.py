@@ -80,7 +80,7 @@ def main():
         renderer.position = renderer.position + step_m * level
         renderer.place_above_ground(height_m)
         p = renderer.position
-        print(f"{step + 1},{p[0]:.3f},{p[2]:.3f},{height_m:.1f},{renderer.heading:.2f},{turn:+.2f}")
+        print(f"{step + 1},{p[0]:.3f},{p[2]:.3f},{height_m:.1f},{renderer.heading:.2f},{round(turn, 2) + 0.0:+.2f}")
     return 0
 
 
