@@ -19,9 +19,9 @@ beeview_embed_text(kDemoTrackCsv ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.c
 
 # What the command line and the Python package share: options, the view set-up
 # (scene, sidecars, eye, sampler, pose) and the demo scene cache.
-add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp)
+add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp season.cpp)
 target_include_directories(beeview_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(beeview_app_support PUBLIC beeview_eyemodel beeview_render beeview_geo CLI11::CLI11)
+target_link_libraries(beeview_app_support PUBLIC beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_precompile_headers(beeview_app_support PRIVATE <CLI/CLI.hpp>)
 
 add_executable(beeview

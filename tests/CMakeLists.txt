@@ -27,6 +27,12 @@ target_compile_definitions(cli_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 add_dependencies(cli_tests beeview)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 
+# What the command line and Python share (apps/ beeview_app_support): seasons.
+add_executable(app_tests test_season.cpp)
+target_link_libraries(app_tests PRIVATE beeview_app_support GTest::gtest_main)
+target_compile_definitions(app_tests PRIVATE ${BEEVIEW_TEST_DEFS})
+gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(geo_tests test_geo.cpp test_georeference.cpp test_track.cpp test_hard_cases_geo.cpp)
 target_link_libraries(geo_tests PRIVATE beeview_geo GTest::gtest_main)
 target_compile_definitions(geo_tests PRIVATE ${BEEVIEW_TEST_DEFS})

@@ -80,13 +80,6 @@ std::vector<BorderPoint> get_points(const json& border, const char* side,
   return points;
 }
 
-// Line number (1-based) of a byte offset in text.
-int line_of_byte(const std::string& text, std::size_t byte) {
-  byte = std::min(byte, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(byte), '\n'));
-}
-
-
 }  // namespace
 
 BorderTable make_border_table(std::vector<BorderPoint> points, const std::string& label,
@@ -134,23 +127,7 @@ void validate_species(Species& s, const std::string& label) {
 }
 
 Species parse_species_json(const std::string& text, const std::string& label) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message names line and column; keep it, prefixed with the file.
-    throw InputError(label, line_of_byte(text, e.byte), "", std::string("invalid JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    // e.g. "number overflow parsing '1e999'": locate the quoted token for the line.
-    const std::string msg = e.what();
-    int line = 0;
-    const auto q1 = msg.find('\''), q2 = msg.rfind('\'');
-    if (q1 != std::string::npos && q2 > q1) {
-      const auto at = text.find(msg.substr(q1 + 1, q2 - q1 - 1));
-      if (at != std::string::npos) line = line_of_byte(text, at);
-    }
-    throw InputError(label, line, "", "invalid JSON: " + msg);
-  }
+  const json doc = parse_json_text(text, label);
   if (!doc.is_object()) throw InputError(label, 0, "", "a species file must be a JSON object");
   // Unknown keys are errors (a misspelt "acceptence_deg" must not silently
   // leave the default); keys starting with '_' are comments, "fit" is the

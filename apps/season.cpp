@@ -1,0 +1,131 @@
+#include "season.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "beeview/input_error.h"
+#include "beeview/json_keys.h"
+
+namespace beeview::app {
+namespace {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string resolve(const std::string& path, const std::string& base_dir) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  return (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+std::string string_field(const json& obj, const char* key, const std::string& fallback, const std::string& label,
+                         const std::string& field) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) return fallback;
+  if (!it->is_string() || it->get<std::string>().empty())
+    throw InputError(label, 0, field, "must be a non-empty string");
+  return it->get<std::string>();
+}
+
+double number_field(const json& obj, const char* key, double fallback, const std::string& label,
+                    const std::string& field) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) return fallback;
+  if (!it->is_number()) throw InputError(label, 0, field, "must be a number");
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) throw InputError(label, 0, field, "must be a finite number");
+  return v;
+}
+
+void require_one_of(const std::string& value, std::initializer_list<const char*> names, const std::string& label,
+                    const std::string& field) {
+  std::string list;
+  for (const char* n : names) {
+    if (value == n) return;
+    list += list.empty() ? n : std::string(", ") + n;
+  }
+  throw InputError(label, 0, field, "must be one of " + list + ", not '" + value + "'");
+}
+
+}  // namespace
+
+Season parse_season(const std::string& text, const std::string& label, const std::string& base_dir) {
+  const json doc = parse_json_text(text, label);
+  if (!doc.is_object()) throw InputError(label, 0, "", "a season manifest must be a JSON object");
+  check_json_keys(doc, {"scene", "flights"}, label, "");
+  Season season;
+  season.scene = resolve(string_field(doc, "scene", "", label, "scene"), base_dir);
+  const auto flights = doc.find("flights");
+  if (flights == doc.end() || !flights->is_array() || flights->empty())
+    throw InputError(label, 0, "flights", "must be a non-empty list of flights");
+  std::set<std::string> names, outs;
+  for (std::size_t i = 0; i < flights->size(); ++i) {
+    const json& f = (*flights)[i];
+    const std::string at = "flights[" + std::to_string(i) + "]";
+    if (!f.is_object()) throw InputError(label, 0, at, "must be an object");
+    check_json_keys(f, {"name", "track", "format", "fps", "height_above_ground_m", "quality", "out"}, label, at + ".");
+    SeasonFlight fl;
+    if (f.find("track") == f.end()) throw InputError(label, 0, at + ".track", "missing (a track CSV, or \"demo\")");
+    const std::string track = string_field(f, "track", "", label, at + ".track");
+    fl.track = track == "demo" ? track : resolve(track, base_dir);
+    fl.name = string_field(f, "name", track == "demo" ? "demo" : fs::path(track).stem().string(), label, at + ".name");
+    if (fl.name.find('/') != std::string::npos) throw InputError(label, 0, at + ".name", "must not contain '/'");
+    fl.format = string_field(f, "format", fl.format, label, at + ".format");
+    require_one_of(fl.format, {"radar", "lla", "utm", "scene"}, label, at + ".format");
+    fl.fps = number_field(f, "fps", fl.fps, label, at + ".fps");
+    if (!(fl.fps > 0) || fl.fps > 1000) throw InputError(label, 0, at + ".fps", "must be in (0, 1000] frames per second");
+    fl.height_above_ground_m = number_field(f, "height_above_ground_m", fl.height_above_ground_m, label,
+                                            at + ".height_above_ground_m");
+    if (fl.height_above_ground_m < 0) throw InputError(label, 0, at + ".height_above_ground_m", "must be >= 0 m");
+    fl.quality = string_field(f, "quality", fl.quality, label, at + ".quality");
+    require_one_of(fl.quality, {"fast", "balanced", "accurate"}, label, at + ".quality");
+    fl.out = resolve(string_field(f, "out", fl.name, label, at + ".out"), base_dir);
+    if (!names.insert(fl.name).second) throw InputError(label, 0, at + ".name", "'" + fl.name + "' is used twice");
+    if (!outs.insert(fl.out).second)
+      throw InputError(label, 0, at + ".out", "folder '" + fl.out + "' is used by another flight");
+    season.flights.push_back(std::move(fl));
+  }
+  return season;
+}
+
+Season load_season(const std::string& path) {
+  const std::string base = fs::path(path).parent_path().string();
+  return parse_season(read_text_file(path), path, base.empty() ? "." : base);
+}
+
+double quality_cost(const std::string& quality) {
+  if (quality == "fast") return 49;
+  if (quality == "accurate") return 1024;
+  if (quality == "balanced") return 441;
+  throw InputError("", 0, "quality", "must be fast, balanced or accurate");
+}
+
+std::vector<WorkItem> shard_items(const std::vector<std::size_t>& frames_per_flight,
+                                  const std::vector<double>& cost_per_frame, int shard, int shards) {
+  if (shards < 1 || shard < 0 || shard >= shards)
+    throw InputError("", 0, "shard", "must be i/N with 0 <= i < N");
+  if (frames_per_flight.size() != cost_per_frame.size())
+    throw InputError("", 0, "cost_per_frame", "one cost per flight expected");
+  double total = 0;
+  for (std::size_t f = 0; f < frames_per_flight.size(); ++f) {
+    if (!std::isfinite(cost_per_frame[f]) || !(cost_per_frame[f] > 0))
+      throw InputError("", 0, "cost_per_frame", "must be finite and > 0");
+    total += cost_per_frame[f] * static_cast<double>(frames_per_flight[f]);
+  }
+  const double lo = total * shard / shards, hi = total * (shard + 1) / shards;
+  std::vector<WorkItem> out;
+  double before = 0;  // cost of all items before the current one
+  for (std::size_t f = 0; f < frames_per_flight.size(); ++f) {
+    const double c = cost_per_frame[f];
+    // Items of this flight whose midpoint before + (k + 0.5) c lies in [lo, hi).
+    const double n = static_cast<double>(frames_per_flight[f]);
+    const double k0 = std::max(0.0, std::ceil((lo - before) / c - 0.5));
+    const double k1 = std::min(n, std::ceil((hi - before) / c - 0.5));
+    // The last shard takes everything up to the end (rounding of hi).
+    const double end = shard == shards - 1 ? n : k1;
+    for (double k = k0; k < end; ++k) out.push_back({f, static_cast<std::size_t>(k), c});
+    before += c * n;
+  }
+  return out;
+}
+
+}  // namespace beeview::app

@@ -1,0 +1,66 @@
+// A season: many flights rendered as one job (issue 9). The manifest (JSON)
+// lists the flights; the work items (flight, frame) are split into N shards
+// balanced by estimated cost, deterministically, so any machine computes the
+// same assignment from the manifest alone.
+//
+// Manifest (paths relative to the manifest's folder):
+//   {"scene": "terrain.obj",                        (optional; default: the demo terrain)
+//    "flights": [
+//      {"name": "bee12",                            (optional; default: the track file's stem)
+//       "track": "tracks/bee12.csv",                (or "demo": the built-in demo flight)
+//       "format": "radar",                          (radar, lla, utm, scene; default radar)
+//       "fps": 1,                                   (frames per second of track time, (0, 1000])
+//       "height_above_ground_m": 2,                 (>= 0; default 2)
+//       "quality": "balanced",                      (fast, balanced, accurate; default balanced)
+//       "out": "frames/bee12"},                     (output folder; default: the name)
+//      ...]}
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace beeview::app {
+
+struct SeasonFlight {
+  std::string name;
+  std::string track;  // resolved path, or "demo"
+  std::string format = "radar";
+  double fps = 1;
+  double height_above_ground_m = 2;
+  std::string quality = "balanced";
+  std::string out;  // resolved path
+};
+
+struct Season {
+  std::string scene;  // resolved path; empty: the demo terrain
+  std::vector<SeasonFlight> flights;
+};
+
+// Parses a manifest; relative paths are resolved against base_dir. Throws
+// InputError(label, line, field, ...) naming e.g. "flights[2].fps"; names and
+// output folders must be unique.
+Season parse_season(const std::string& text, const std::string& label, const std::string& base_dir);
+Season load_season(const std::string& path);
+
+// Estimated relative cost of one frame at a quality preset: the rays traced
+// per ommatidium (fast 49, balanced 441, accurate 1024), until a measured
+// calibration replaces it.
+double quality_cost(const std::string& quality);
+
+// One unit of work: frame `frame` of flight `flight`.
+struct WorkItem {
+  std::size_t flight, frame;
+  double cost;
+};
+
+// The items of shard `shard` of `shards` (0 <= shard < shards): the items,
+// in flight then frame order, whose cumulative cost midpoint falls in the
+// shard's equal share [shard, shard + 1) x total / shards. Contiguous, so a
+// shard renders few flights; each shard's cost differs from the mean by at
+// most the largest item's cost. Deterministic. Throws InputError for bad
+// shard numbers.
+std::vector<WorkItem> shard_items(const std::vector<std::size_t>& frames_per_flight,
+                                  const std::vector<double>& cost_per_frame, int shard, int shards);
+
+}  // namespace beeview::app

@@ -1,0 +1,131 @@
+// Seasons (issue 9): the manifest and the balanced, deterministic sharding.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <set>
+
+#include "beeview/input_error.h"
+#include "season.h"
+#include "test_util.h"
+
+using beeview::app::parse_season;
+using beeview::app::quality_cost;
+using beeview::app::Season;
+using beeview::app::shard_items;
+using beeview::app::WorkItem;
+
+TEST(Season, ParsesAManifestWithDefaultsAndResolvesPaths) {
+  const Season s = parse_season(R"({"scene": "terrain/scene.obj", "flights": [
+      {"track": "tracks/bee12.csv", "fps": 2.5},
+      {"name": "demo-fast", "track": "demo", "quality": "fast", "height_above_ground_m": 1.5,
+       "format": "scene", "out": "/data/out/df"}]})",
+                                "season.json", "/seasons/2013");
+  EXPECT_EQ(s.scene, "/seasons/2013/terrain/scene.obj");
+  ASSERT_EQ(s.flights.size(), 2u);
+  const auto& a = s.flights[0];
+  EXPECT_EQ(a.name, "bee12");
+  EXPECT_EQ(a.track, "/seasons/2013/tracks/bee12.csv");
+  EXPECT_EQ((std::vector<std::string>{a.format, a.quality, a.out}),
+            (std::vector<std::string>{"radar", "balanced", "/seasons/2013/bee12"}));
+  EXPECT_EQ(a.fps, 2.5);
+  EXPECT_EQ(a.height_above_ground_m, 2.0);
+  const auto& b = s.flights[1];
+  EXPECT_EQ((std::vector<std::string>{b.name, b.track, b.format, b.quality, b.out}),
+            (std::vector<std::string>{"demo-fast", "demo", "scene", "fast", "/data/out/df"}));
+  EXPECT_EQ(b.fps, 1.0);
+  EXPECT_EQ(b.height_above_ground_m, 1.5);
+  EXPECT_EQ(parse_season(R"({"flights": [{"track": "demo"}]})", "s.json", ".").scene, "");  // the demo terrain
+}
+
+TEST(Season, BadManifestsNameTheFileAndField) {
+  auto message = [](const std::string& text) {
+    return beeview::test::error_message([&] { parse_season(text, "season.json", "/s"); });
+  };
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "fps": 0}]})"),
+            "season.json: flights[0].fps: must be in (0, 1000] frames per second");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv"}, {"track": "b.csv", "quailty": "fast"}]})"),
+            "season.json: flights[1].quailty: unknown key");
+  EXPECT_EQ(message(R"({"flights": [{"track": "x/a.csv"}, {"track": "y/a.csv"}]})"),
+            "season.json: flights[1].name: 'a' is used twice");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "out": "o"}, {"track": "b.csv", "out": "o"}]})"),
+            "season.json: flights[1].out: folder '/s/o' is used by another flight");
+  EXPECT_EQ(message(R"({"flights": [{"fps": 1}]})"), "season.json: flights[0].track: missing (a track CSV, or \"demo\")");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "quality": "best"}]})"),
+            "season.json: flights[0].quality: must be one of fast, balanced, accurate, not 'best'");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "format": "gps"}]})"),
+            "season.json: flights[0].format: must be one of radar, lla, utm, scene, not 'gps'");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": -1}]})"),
+            "season.json: flights[0].height_above_ground_m: must be >= 0 m");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "fps": "fast"}]})"), "season.json: flights[0].fps: must be a number");
+  EXPECT_EQ(message(R"({"flights": []})"), "season.json: flights: must be a non-empty list of flights");
+  EXPECT_EQ(message(R"([1, 2])"), "season.json: a season manifest must be a JSON object");
+  EXPECT_EQ(message("{\"flights\": [\n{\"track\": \"a.csv\",}]}").substr(0, 29), "season.json:2: invalid JSON: ");
+}
+
+namespace {
+// Every shard of a season, and checks that together they hold every item once.
+std::vector<std::vector<WorkItem>> all_shards(const std::vector<std::size_t>& frames, const std::vector<double>& cost,
+                                              int n) {
+  std::vector<std::vector<WorkItem>> shards;
+  std::vector<std::pair<std::size_t, std::size_t>> seen;
+  for (int i = 0; i < n; ++i) {
+    shards.push_back(shard_items(frames, cost, i, n));
+    for (const auto& w : shards.back()) seen.push_back({w.flight, w.frame});
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> expected;
+  for (std::size_t f = 0; f < frames.size(); ++f)
+    for (std::size_t k = 0; k < frames[f]; ++k) expected.push_back({f, k});
+  EXPECT_EQ(seen, expected) << "the shards, in order, are the items in flight and frame order, each once";
+  return shards;
+}
+double cost_of(const std::vector<WorkItem>& items) {
+  return std::accumulate(items.begin(), items.end(), 0.0, [](double s, const WorkItem& w) { return s + w.cost; });
+}
+}  // namespace
+
+TEST(Season, ShardsPartitionEveryItemExactlyOnceInOrder) {
+  const std::vector<std::vector<std::size_t>> frame_sets = {{1}, {7, 0, 3}, {100, 1, 1, 1}, {60, 60, 60}, {1000, 3}};
+  for (const auto& frames : frame_sets)
+    for (const std::vector<double>& cost : {std::vector<double>(frames.size(), 1.0), std::vector<double>(frames.size(), 441.0)})
+      for (int n : {1, 2, 3, 4, 7, 16, 200}) all_shards(frames, cost, n);
+  const std::vector<std::size_t> frames = {13, 400, 27};
+  const std::vector<double> mixed = {quality_cost("fast"), quality_cost("balanced"), quality_cost("accurate")};
+  for (int n : {1, 4, 9, 64}) all_shards(frames, mixed, n);
+}
+
+// Issue 9, acceptance 3 (by estimated cost): one long flight and several
+// short ones at different qualities; the largest shard is within 15 % of the
+// mean (the bound is one item: here 1024 / (total / 4)).
+TEST(Season, OneLongAndSeveralShortFlightsAreBalancedByCost) {
+  const std::vector<std::size_t> frames = {1500, 40, 25, 60, 35, 20};
+  const std::vector<double> cost = {441, 49, 1024, 441, 49, 1024};
+  for (int n : {2, 4, 8, 32}) {
+    const auto shards = all_shards(frames, cost, n);
+    double total = 0, largest = 0;
+    for (const auto& s : shards) {
+      total += cost_of(s);
+      largest = std::max(largest, cost_of(s));
+    }
+    const double mean = total / n;
+    EXPECT_LE(largest, mean + 1024) << n;  // at most one item above the mean
+    EXPECT_LE(largest / mean, 1.15) << n;
+  }
+  // Contiguous: the first shard starts with the long flight, the last one ends with the last flight.
+  const auto four = all_shards(frames, cost, 4);
+  EXPECT_EQ(four[0].front().flight, 0u);
+  EXPECT_EQ(four[3].back().flight, 5u);
+}
+
+TEST(Season, TheAssignmentIsDeterministic) {
+  const std::vector<std::size_t> frames = {123, 4, 56};
+  const std::vector<double> cost = {441, 49, 1024};
+  for (int i = 0; i < 5; ++i) {
+    const auto a = shard_items(frames, cost, i, 5), b = shard_items(frames, cost, i, 5);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k].flight == b[k].flight && a[k].frame == b[k].frame);
+  }
+  EXPECT_EQ(beeview::test::error_message([&] { shard_items(frames, cost, 5, 5); }), "shard: must be i/N with 0 <= i < N");
+  EXPECT_EQ(beeview::test::error_message([&] { shard_items(frames, {441, 0, 1}, 0, 2); }),
+            "cost_per_frame: must be finite and > 0");
+}
