@@ -18,8 +18,11 @@ beeview_embed_text(kPlotAccuracyScript ${CMAKE_CURRENT_SOURCE_DIR}/plot_accuracy
 beeview_embed_text(kDemoTrackCsv ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.csv)
 
 # What the command line and the Python package share: options, the view set-up
-# (scene, sidecars, eye, sampler, pose) and the demo scene cache.
-add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp season.cpp)
+# (scene, sidecars, eye, sampler, pose), the demo scene cache, flights and seasons.
+# The demo track belongs to the shared part (flights and seasons use it).
+list(REMOVE_ITEM BEEVIEW_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/kDemoTrackCsv.cpp)
+add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp season.cpp flight_job.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/kDemoTrackCsv.cpp)
 target_include_directories(beeview_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beeview_app_support PUBLIC beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_precompile_headers(beeview_app_support PRIVATE <CLI/CLI.hpp>)

@@ -16,27 +16,14 @@
 #include "beeview/geo/track.h"
 #include "beeview/input_error.h"
 #include "beeview/render/renderer.h"
+#include "flight_job.h"
 #include "subprocess.h"
 #include "view_setup.h"
 
 namespace beeview::app {
 
-extern const char* const kDemoTrackCsv;
-
 namespace {
 namespace fs = std::filesystem;
-
-std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-std::string frame_name(std::size_t k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "frame_%06zu.png", k);
-  return buf;
-}
 
 class Progress {
  public:
@@ -94,149 +81,47 @@ void add_flight(CLI::App& app) {
     if (o->ommatidium_px < 1 || o->ommatidium_px > 64) throw CLI::ValidationError("--ommatidium-px", "must be in [1, 64]");
 
     // The track first: bad input is reported before the (slow) scene load.
-    std::string track_text = kDemoTrackCsv, track_label = "<built-in demo flight>";
+    FlightSpec spec;
+    spec.track_text = kDemoTrackCsv;
+    spec.track_label = kDemoTrackLabel;
     if (!o->track.empty()) {
-      track_text = read_text_file(o->track);
-      track_label = o->track;
+      spec.track_text = read_text_file(o->track);
+      spec.track_label = o->track;
     }
-    const geo::TrackFormat format = geo::parse_track_format(o->format);
+    spec.format = o->format;
+    spec.fps = o->fps;
+    spec.height_above_ground_m = flight_height_m;
+    spec.ommatidium_px = o->ommatidium_px;
+    spec.out = o->out;
+    geo::parse_track_format(spec.format);  // before the (slow) scene load
     const render::Sampler sampler = make_sampler(o->view);
     const render::CompoundEye eye = make_eye(o->view);
     const LoadedScene scene = load_scene(o->view);
-    const geo::GeoReference* georef = scene.georef.get();
-    const auto fixes = geo::parse_track_csv(track_text, track_label, format, georef);
-    const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
-    const Eigen::Vector3d north = georef ? georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
-    const geo::FlightPath path(fixes, up, north);
-    const std::vector<double> times = path.frame_times(o->fps);
-
-    // Poses of all frames (every shard computes the same list).
-    std::vector<geo::PathPoint> points;
-    std::vector<render::Pose> poses;
-    double last_ground = scene.scene->bounds_min().dot(up);
-    for (geo::PathPoint p : path.poses(times)) {
-      Eigen::Vector3d pos = p.scene_m;
-      if (!p.has_height) {
-        const Eigen::Vector3d above = pos - pos.dot(up) * up + (highest_along(*scene.scene, up) + 10) * up;
-        const auto d = scene.scene->distance(above, -up);
-        if (d) last_ground = above.dot(up) - *d;
-        pos = pos - pos.dot(up) * up + (last_ground + flight_height_m) * up;
-      }
-      p.scene_m = pos;
-      render::Pose pose;
-      pose.set_position(pos);
-      const double a = p.heading_deg * 3.14159265358979323846 / 180;
-      const Eigen::Vector3d east = north.cross(up);
-      pose.set_direction(std::cos(a) * north + std::sin(a) * east, up);
-      points.push_back(p);
-      poses.push_back(pose);
-    }
-
-    const fs::path out_dir(o->out), frames_dir = out_dir / "frames";
-    fs::create_directories(frames_dir);
-    // Before the frames on disk are counted for resuming (atomic writes sweep
-    // each folder too, but only at their first write).
-    remove_stale_temporaries(frames_dir.string());
-    remove_stale_temporaries(out_dir.string());
-
-    // The sidecar: every setting, the track's checksum, every frame's pose.
-    nlohmann::json frames = nlohmann::json::array();
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const auto& p = points[k];
-      nlohmann::json f = {{"index", k},
-                          {"file", "frames/" + frame_name(k)},
-                          {"time_s", p.time_s},
-                          {"scene_m", {p.scene_m.x(), p.scene_m.y(), p.scene_m.z()}},
-                          {"heading_deg", p.heading_deg}};
-      if (georef) {
-        const auto lla = georef->lla_from_scene(p.scene_m);
-        f["lat_deg"] = lla.lat_deg, f["lon_deg"] = lla.lon_deg, f["height_m"] = lla.height_m;
-      }
-      frames.push_back(f);
-    }
-    char checksum[32];
-    std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(fnv1a64(track_text)));
-    // The eye's identity: every ommatidium's direction, acceptance and ray
-    // origin (a different eye of the same size must not resume these frames).
-    std::string eye_bytes;
-    for (int side = 0; side < 2; ++side) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "offset %.17g %.17g %.17g\n", eye.offset_m(side).x(), eye.offset_m(side).y(),
-                    eye.offset_m(side).z());
-      eye_bytes += buf;
-      for (const auto& om : eye.ommatidia(side)) {
-        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %.17g\n", om.azimuth_deg, om.elevation_deg,
-                      om.acceptance_deg, om.origin_m.x(), om.origin_m.y(), om.origin_m.z());
-        eye_bytes += buf;
-      }
-    }
-    char eye_checksum[32];
-    std::snprintf(eye_checksum, sizeof eye_checksum, "%016llx",
-                  static_cast<unsigned long long>(fnv1a64(eye_bytes)));
-    const nlohmann::json sidecar = {
-        {"beeview", "0.1.0"},
-        {"track", track_label},
-        {"track_format", o->format},
-        {"track_fnv1a64", checksum},
-        {"scene", scene.path},
-        {"fps", o->fps},
-        {"frame_count", points.size()},
-        {"height_above_ground_m", flight_height_m},
-        {"samples", sampler.sample_count()},
-        {"sampler", render::to_string(sampler.kind())},
-        {"ommatidia", eye.size()},
-        {"eye_fnv1a64", eye_checksum},
-        {"eye_file", o->view.eye_file},
-        {"eye_csv", o->view.eye_csv},
-        {"ommatidium_px", o->ommatidium_px},
-        {"skydome", scene.skydome != nullptr},
-        {"frames", frames}};
-    // Frames already in the folder must come from this very flight (same
-    // settings, track and poses): otherwise resuming would mix two movies.
-    const std::string sidecar_path = (out_dir / "flight.json").string();
-    if (fs::exists(sidecar_path)) {
-      std::ifstream in(sidecar_path);
-      nlohmann::json old;
-      try {
-        in >> old;
-      } catch (const std::exception&) {
-        old = nullptr;
-      }
-      if (old != sidecar)
-        throw InputError(sidecar_path, 0, "",
-                         "the output folder holds frames of a different flight or settings; use another --out or delete it");
-    }
-    write_file_atomic(sidecar_path, sidecar.dump(1) + "\n");
+    const FlightJob job(spec, scene, eye, sampler, o->view);
 
     render::Renderer renderer(*scene.scene);
     configure_renderer(renderer, scene);
-    const int w = eye.image_width(o->ommatidium_px), h = eye.image_height(o->ommatidium_px);
     std::vector<std::size_t> mine;
-    for (std::size_t k = static_cast<std::size_t>(shard_i); k < points.size(); k += static_cast<std::size_t>(shard_n))
+    for (std::size_t k = static_cast<std::size_t>(shard_i); k < job.frame_count(); k += static_cast<std::size_t>(shard_n))
       mine.push_back(k);
-    std::cerr << "beeview: " << points.size() << " frames (" << times.size() / o->fps << " s at " << o->fps
+    std::cerr << "beeview: " << job.frame_count() << " frames (" << job.duration_s() << " s at " << o->fps
               << " fps); this run: " << mine.size() << " (shard " << o->shard << ")\n";
     Progress progress(mine.size());
     std::size_t done = 0, rendered = 0;
     for (std::size_t k : mine) {
-      const std::string file = (frames_dir / frame_name(k)).string();
-      if (render::image_size(file) != std::make_pair(w, h)) {  // missing (or not a complete frame)
-        render::write_image(eye.paint(renderer.render(eye, sampler, poses[k]), o->ommatidium_px), file);
+      if (!job.frame_done(k)) {  // missing (or not a complete frame)
+        job.render_frame(renderer, k);
         ++rendered;
       }
       progress.update(++done, rendered);
     }
 
-    // Movie and TIFF once every frame exists (with shards: the last one to finish).
-    std::vector<std::string> all;
-    for (std::size_t k = 0; k < points.size(); ++k) all.push_back((frames_dir / frame_name(k)).string());
-    const bool complete = std::all_of(all.begin(), all.end(), [&](const std::string& f) {
-      return render::image_size(f) == std::make_pair(w, h);
-    });
-    if (!complete) {
+    if (!job.complete()) {
       std::cerr << "beeview: frames written; the movie is made when every shard has finished\n";
       return;
     }
+    const std::vector<std::string> all = job.frame_paths();
+    const fs::path out_dir(o->out), frames_dir = out_dir / "frames";
     if (!o->no_movie) {
       const std::string movie = o->movie.empty() ? (out_dir / "flight.mp4").string() : o->movie;
       char rate[32];

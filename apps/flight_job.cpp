@@ -1,0 +1,174 @@
+#include "flight_job.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "beeview/atomic_file.h"
+#include "beeview/geo/track.h"
+#include "beeview/input_error.h"
+#include "beeview/render/image.h"
+
+namespace beeview::app {
+namespace {
+namespace fs = std::filesystem;
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string frame_name(std::size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06zu.png", k);
+  return buf;
+}
+
+geo::FlightPath flight_path(const FlightSpec& spec, const geo::GeoReference* georef) {
+  const auto fixes = geo::parse_track_csv(spec.track_text, spec.track_label, geo::parse_track_format(spec.format), georef);
+  const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d north = georef ? georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
+  return geo::FlightPath(fixes, up, north);
+}
+
+// The eye as the sidecar's checksum sees it: offsets and every ommatidium.
+std::string eye_bytes(const render::CompoundEye& eye) {
+  std::string bytes;
+  for (int side = 0; side < 2; ++side) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "offset %.17g %.17g %.17g\n", eye.offset_m(side).x(), eye.offset_m(side).y(),
+                  eye.offset_m(side).z());
+    bytes += buf;
+    for (const auto& om : eye.ommatidia(side)) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %.17g\n", om.azimuth_deg, om.elevation_deg,
+                    om.acceptance_deg, om.origin_m.x(), om.origin_m.y(), om.origin_m.z());
+      bytes += buf;
+    }
+  }
+  return bytes;
+}
+}  // namespace
+
+std::size_t count_flight_frames(const FlightSpec& spec, const geo::GeoReference* georef) {
+  return flight_path(spec, georef).frame_times(spec.fps).size();
+}
+
+FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::CompoundEye& eye,
+                     const render::Sampler& sampler, const ViewOptions& view)
+    : spec_(std::move(spec)), eye_(eye), sampler_(sampler) {
+  if (spec_.ommatidium_px < 1 || spec_.ommatidium_px > 64) throw InputError("", 0, "ommatidium_px", "must be in [1, 64]");
+  const geo::GeoReference* georef = scene.georef.get();
+  const geo::FlightPath path = flight_path(spec_, georef);
+  const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d north = georef ? georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
+  const std::vector<double> times = path.frame_times(spec_.fps);
+
+  // Each frame above the ground below it (the last ground seen where a ray misses).
+  std::vector<geo::PathPoint> points;
+  double last_ground = scene.scene->bounds_min().dot(up);
+  for (geo::PathPoint p : path.poses(times)) {
+    Eigen::Vector3d pos = p.scene_m;
+    if (!p.has_height) {
+      const Eigen::Vector3d above = pos - pos.dot(up) * up + (highest_along(*scene.scene, up) + 10) * up;
+      const auto d = scene.scene->distance(above, -up);
+      if (d) last_ground = above.dot(up) - *d;
+      pos = pos - pos.dot(up) * up + (last_ground + spec_.height_above_ground_m) * up;
+    }
+    p.scene_m = pos;
+    render::Pose pose;
+    pose.set_position(pos);
+    const double a = p.heading_deg * 3.14159265358979323846 / 180;
+    const Eigen::Vector3d east = north.cross(up);
+    pose.set_direction(std::cos(a) * north + std::sin(a) * east, up);
+    points.push_back(p);
+    poses_.push_back(pose);
+  }
+  width_ = eye_.image_width(spec_.ommatidium_px);
+  height_ = eye_.image_height(spec_.ommatidium_px);
+
+  const fs::path out_dir(spec_.out), frames_dir = out_dir / "frames";
+  fs::create_directories(frames_dir);
+  remove_stale_temporaries(frames_dir.string());
+  remove_stale_temporaries(out_dir.string());
+
+  nlohmann::json frames = nlohmann::json::array();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& p = points[k];
+    nlohmann::json f = {{"index", k},
+                        {"file", "frames/" + frame_name(k)},
+                        {"time_s", p.time_s},
+                        {"scene_m", {p.scene_m.x(), p.scene_m.y(), p.scene_m.z()}},
+                        {"heading_deg", p.heading_deg}};
+    if (georef) {
+      const auto lla = georef->lla_from_scene(p.scene_m);
+      f["lat_deg"] = lla.lat_deg, f["lon_deg"] = lla.lon_deg, f["height_m"] = lla.height_m;
+    }
+    frames.push_back(f);
+  }
+  const nlohmann::json sidecar = {
+      {"beeview", "0.1.0"},
+      {"track", spec_.track_label},
+      {"track_format", spec_.format},
+      {"track_fnv1a64", hex64(fnv1a64(spec_.track_text))},
+      {"scene", scene.path},
+      {"fps", spec_.fps},
+      {"frame_count", points.size()},
+      {"height_above_ground_m", spec_.height_above_ground_m},
+      {"samples", sampler_.sample_count()},
+      {"sampler", render::to_string(sampler_.kind())},
+      {"ommatidia", eye_.size()},
+      {"eye_fnv1a64", hex64(fnv1a64(eye_bytes(eye_)))},
+      {"eye_file", view.eye_file},
+      {"eye_csv", view.eye_csv},
+      {"ommatidium_px", spec_.ommatidium_px},
+      {"skydome", scene.skydome != nullptr},
+      {"frames", frames}};
+  const std::string sidecar_path = (out_dir / "flight.json").string();
+  if (fs::exists(sidecar_path)) {
+    std::ifstream in(sidecar_path);
+    nlohmann::json old;
+    try {
+      in >> old;
+    } catch (const std::exception&) {
+      old = nullptr;
+    }
+    if (old != sidecar)
+      throw InputError(sidecar_path, 0, "",
+                       "the output folder holds frames of a different flight or settings; use another --out or delete it");
+  }
+  write_file_atomic(sidecar_path, sidecar.dump(1) + "\n");
+}
+
+std::string FlightJob::frame_path(std::size_t k) const {
+  return (fs::path(spec_.out) / "frames" / frame_name(k)).string();
+}
+
+std::vector<std::string> FlightJob::frame_paths() const {
+  std::vector<std::string> all;
+  for (std::size_t k = 0; k < poses_.size(); ++k) all.push_back(frame_path(k));
+  return all;
+}
+
+bool FlightJob::frame_done(std::size_t k) const {
+  return render::image_size(frame_path(k)) == std::make_pair(width_, height_);
+}
+
+void FlightJob::render_frame(const render::Renderer& renderer, std::size_t k) const {
+  render::write_image(eye_.paint(renderer.render(eye_, sampler_, poses_.at(k)), spec_.ommatidium_px), frame_path(k));
+}
+
+bool FlightJob::complete() const {
+  for (std::size_t k = 0; k < poses_.size(); ++k)
+    if (!frame_done(k)) return false;
+  return true;
+}
+
+}  // namespace beeview::app
