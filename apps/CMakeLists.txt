@@ -42,6 +42,7 @@ add_executable(beeview
   cmd_bench_accuracy.cpp
   cmd_bench_effects.cpp
   cmd_flight.cpp
+  cmd_season.cpp
   subprocess.cpp
   ${BEEVIEW_EMBEDDED})
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

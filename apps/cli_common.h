@@ -51,6 +51,7 @@ void add_bench(CLI::App& app);
 void add_bench_accuracy(CLI::App& bench);  // registered by add_bench
 void add_bench_effects(CLI::App& bench);   // registered by add_bench
 void add_flight(CLI::App& app);
+void add_season(CLI::App& app);  // plan, render, verify
 
 // Median of a non-empty list (mean of the two middle values for an even count).
 double median(std::vector<double> values);

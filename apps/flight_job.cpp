@@ -147,9 +147,11 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
   write_file_atomic(sidecar_path, sidecar.dump(1) + "\n");
 }
 
-std::string FlightJob::frame_path(std::size_t k) const {
-  return (fs::path(spec_.out) / "frames" / frame_name(k)).string();
+std::string flight_frame_path(const std::string& out, std::size_t k) {
+  return (fs::path(out) / "frames" / frame_name(k)).string();
 }
+
+std::string FlightJob::frame_path(std::size_t k) const { return flight_frame_path(spec_.out, k); }
 
 std::vector<std::string> FlightJob::frame_paths() const {
   std::vector<std::string> all;

@@ -30,6 +30,9 @@ struct FlightSpec {
   std::string out;                        // output folder
 };
 
+// <out>/frames/frame_NNNNNN.png: where frame k of a flight goes.
+std::string flight_frame_path(const std::string& out, std::size_t k);
+
 // How many frames the track gives at spec.fps, without loading a scene.
 // georef: the scene's georeference (null if none; track formats that need
 // one then throw InputError).

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   beeview::app::add_render(app);
   beeview::app::add_bench(app);
   beeview::app::add_flight(app);
+  beeview::app::add_season(app);
   require_finite_floats(app);
 
   try {

@@ -21,7 +21,7 @@ target_compile_definitions(eyemodel_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(eyemodel_tests DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user would (exit codes, files, messages).
-add_executable(cli_tests test_cli.cpp test_cli_fit.cpp test_cli_validate.cpp test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp)
+add_executable(cli_tests test_cli.cpp test_cli_fit.cpp test_cli_validate.cpp test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp test_cli_season.cpp)
 target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 add_dependencies(cli_tests beeview)

@@ -1,0 +1,219 @@
+// beeview season: a season of flights as one job (issue 9): plan it, render
+// one shard of it (resumable, atomic), verify that every frame is there.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "beeview/atomic_file.h"
+#include "beeview/input_error.h"
+#include "beeview/render/image.h"
+#include "flight_job.h"
+#include "season.h"
+#include "view_setup.h"
+
+namespace beeview::app {
+namespace {
+
+// Everything a season's commands share: the manifest, the scene, the eye.
+struct LoadedSeason {
+  Season season;
+  ViewOptions view;
+  LoadedScene scene;
+  std::unique_ptr<render::CompoundEye> eye;
+  std::vector<FlightSpec> specs;
+  std::vector<std::size_t> frames;
+  std::vector<double> costs;
+};
+
+FlightSpec spec_of(const SeasonFlight& f) {
+  FlightSpec s;
+  s.track_text = f.track == "demo" ? std::string(kDemoTrackCsv) : read_text_file(f.track);
+  s.track_label = f.track == "demo" ? std::string(kDemoTrackLabel) : f.track;
+  s.format = f.format;
+  s.fps = f.fps;
+  s.height_above_ground_m = f.height_above_ground_m;
+  s.out = f.out;
+  return s;
+}
+
+LoadedSeason load(const std::string& manifest, long demo_triangles) {
+  LoadedSeason l;
+  l.season = load_season(manifest);
+  for (const auto& f : l.season.flights) l.specs.push_back(spec_of(f));  // bad tracks before the scene load
+  l.view.scene = l.season.scene;
+  l.view.demo_triangles = demo_triangles;
+  l.scene = load_scene(l.view);
+  l.eye = std::make_unique<render::CompoundEye>(make_eye(l.view));
+  for (std::size_t i = 0; i < l.specs.size(); ++i) {
+    try {
+      l.frames.push_back(count_flight_frames(l.specs[i], l.scene.georef.get()));
+    } catch (const InputError& e) {
+      throw InputError(e.file(), e.line(), e.field(), e.reason() + " (flight '" + l.season.flights[i].name + "')");
+    }
+    l.costs.push_back(quality_cost(l.season.flights[i].quality));
+  }
+  return l;
+}
+
+render::Sampler sampler_for(const LoadedSeason& l, std::size_t flight) {
+  ViewOptions v = l.view;
+  v.quality = l.season.flights[flight].quality;
+  return make_sampler(v);
+}
+
+void parse_shard(const std::string& text, int& i, int& n) {
+  int used = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%n", &i, &n, &used) != 2 || used != static_cast<int>(text.size()) || n < 1 ||
+      i < 0 || i >= n)
+    throw CLI::ValidationError("--shard", "must be i/N with 0 <= i < N");
+}
+
+std::string hms(double s) {
+  char buf[64];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 86400)
+    std::snprintf(buf, sizeof buf, "%ld d %02ld:%02ld:%02ld", t / 86400, t / 3600 % 24, t / 60 % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+}  // namespace
+
+void add_season(CLI::App& app) {
+  CLI::App* season = app.add_subcommand("season", "A season of flights as one job: plan, render a shard, verify");
+  season->require_subcommand(1);
+  struct Opts {
+    std::string manifest, shard = "0/1";
+    long demo_triangles = 1'000'000;
+    int calibrate = 3;
+    int nodes = 100;
+  };
+  auto o = std::make_shared<Opts>();
+  auto common = [o](CLI::App* c) {
+    c->add_option("manifest", o->manifest, "season manifest (JSON; see docs/seasons.md)")->required()->check(CLI::ExistingFile);
+    c->add_option("--demo-triangles", o->demo_triangles, "triangles of the demo terrain (manifests without a scene)")
+        ->capture_default_str();
+  };
+
+  CLI::App* plan = season->add_subcommand("plan", "Frames per flight and in total, and the estimated wall time");
+  common(plan);
+  plan->add_option("--calibrate", o->calibrate, "frames rendered per quality to measure the cost per frame (0: none)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  plan->add_option("--nodes", o->nodes, "also estimate for this many machines like this one")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  plan->callback([o]() {
+    const LoadedSeason l = load(o->manifest, o->demo_triangles);
+    // Calibration: the first `calibrate` frames of the first flight of each quality, into a scratch folder.
+    std::map<std::string, double> seconds_per_frame;
+    if (o->calibrate > 0) {
+      render::Renderer renderer(*l.scene.scene);
+      configure_renderer(renderer, l.scene);
+      const std::string scratch = temporary_path_for((std::filesystem::temp_directory_path() / "beeview-plan").string());
+      for (std::size_t f = 0; f < l.specs.size(); ++f) {
+        const std::string& q = l.season.flights[f].quality;
+        if (seconds_per_frame.count(q) || l.frames[f] == 0) continue;
+        FlightSpec spec = l.specs[f];
+        spec.out = scratch + "/" + q;
+        const render::Sampler sampler = sampler_for(l, f);
+        const FlightJob job(spec, l.scene, *l.eye, sampler, l.view);
+        const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(o->calibrate), job.frame_count());
+        const auto t0 = std::chrono::steady_clock::now();
+        for (std::size_t k = 0; k < n; ++k) job.render_frame(renderer, k);
+        seconds_per_frame[q] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+      }
+      std::error_code ec;
+      std::filesystem::remove_all(scratch, ec);
+    }
+    std::printf("%-24s %8s %8s %9s %12s\n", "flight", "fps", "frames", "quality", "estimate");
+    std::size_t total = 0;
+    double total_s = 0;
+    for (std::size_t f = 0; f < l.specs.size(); ++f) {
+      const auto& fl = l.season.flights[f];
+      const auto it = seconds_per_frame.find(fl.quality);
+      const double s = it == seconds_per_frame.end() ? 0 : it->second * l.frames[f];
+      std::printf("%-24s %8.4g %8zu %9s %12s\n", fl.name.c_str(), fl.fps, l.frames[f], fl.quality.c_str(),
+                  it == seconds_per_frame.end() ? "-" : hms(s).c_str());
+      total += l.frames[f];
+      total_s += s;
+    }
+    std::printf("%-24s %8s %8zu\n", "total", "", total);
+    for (const auto& [q, s] : seconds_per_frame)
+      std::printf("measured: %s %.4f s per frame (%d frames, this machine)\n", q.c_str(), s, o->calibrate);
+    if (!seconds_per_frame.empty()) {
+      std::printf("estimated wall time: %s on this machine; %s on %d such machines (plus one scene load, %.1f s, per "
+                  "shard)\n",
+                  hms(total_s).c_str(), hms(total_s / o->nodes).c_str(), o->nodes, l.scene.load_s);
+    }
+  });
+
+  CLI::App* render_cmd = season->add_subcommand("render", "Render one shard of the season (resumable, atomic frames)");
+  common(render_cmd);
+  render_cmd->add_option("--shard", o->shard, "i/N: this shard of N, balanced by estimated cost")->capture_default_str();
+  render_cmd->callback([o]() {
+    int si = 0, sn = 1;
+    parse_shard(o->shard, si, sn);
+    const LoadedSeason l = load(o->manifest, o->demo_triangles);
+    const std::vector<WorkItem> items = shard_items(l.frames, l.costs, si, sn);
+    render::Renderer renderer(*l.scene.scene);
+    configure_renderer(renderer, l.scene);
+    std::map<std::size_t, std::unique_ptr<FlightJob>> jobs;
+    std::map<std::size_t, std::unique_ptr<render::Sampler>> samplers;
+    std::size_t rendered = 0, kept = 0;
+    double cost = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t n = 0; n < items.size(); ++n) {
+      const WorkItem& w = items[n];
+      if (!jobs.count(w.flight)) {
+        samplers[w.flight] = std::make_unique<render::Sampler>(sampler_for(l, w.flight));
+        jobs[w.flight] = std::make_unique<FlightJob>(l.specs[w.flight], l.scene, *l.eye, *samplers[w.flight], l.view);
+      }
+      const FlightJob& job = *jobs[w.flight];
+      if (job.frame_done(w.frame)) {
+        ++kept;
+      } else {
+        job.render_frame(renderer, w.frame);
+        ++rendered;
+      }
+      cost += w.cost;
+      if ((n + 1) % 10 == 0 || n + 1 == items.size())
+        std::cerr << "beeview: shard " << o->shard << ": " << (n + 1) << "/" << items.size() << " frames\n";
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("shard %s: %zu frames of %zu flights (%zu rendered, %zu already complete), cost %.0f, %.2f s\n",
+                o->shard.c_str(), items.size(), jobs.size(), rendered, kept, cost, s);
+  });
+
+  CLI::App* verify = season->add_subcommand("verify", "Report every missing or invalid frame; exit 1 if any");
+  common(verify);
+  verify->callback([o]() {
+    const LoadedSeason l = load(o->manifest, o->demo_triangles);
+    const int w = l.eye->image_width(4), h = l.eye->image_height(4);
+    std::size_t bad = 0, total = 0;
+    for (std::size_t f = 0; f < l.specs.size(); ++f) {
+      const std::string sidecar = l.specs[f].out + "/flight.json";
+      if (!std::filesystem::exists(sidecar)) std::printf("%s: missing (flight '%s')\n", sidecar.c_str(), l.season.flights[f].name.c_str());
+      bad += !std::filesystem::exists(sidecar);
+      for (std::size_t k = 0; k < l.frames[f]; ++k, ++total) {
+        const std::string path = flight_frame_path(l.specs[f].out, k);
+        const auto size = render::image_size(path);
+        if (size == std::make_pair(w, h)) continue;
+        ++bad;
+        if (size == std::make_pair(0, 0))
+          std::printf("%s: %s\n", path.c_str(), std::filesystem::exists(path) ? "not a readable image" : "missing");
+        else
+          std::printf("%s: %dx%d, expected %dx%d\n", path.c_str(), size.first, size.second, w, h);
+      }
+    }
+    if (bad) throw std::runtime_error("season verify: " + std::to_string(bad) + " of " + std::to_string(total) +
+                                      " frames (or sidecars) missing or invalid");
+    std::printf("season verify: all %zu frames of %zu flights present and complete\n", total, l.specs.size());
+  });
+}
+
+}  // namespace beeview::app
