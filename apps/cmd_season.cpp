@@ -193,7 +193,8 @@ void add_season(CLI::App& app) {
   common(verify);
   verify->callback([o]() {
     const LoadedSeason l = load(o->manifest, o->demo_triangles);
-    const int w = l.eye->image_width(4), h = l.eye->image_height(4);
+    const int px = FlightSpec().ommatidium_px;  // seasons render at the flight default
+    const int w = l.eye->image_width(px), h = l.eye->image_height(px);
     std::size_t bad = 0, total = 0;
     for (std::size_t f = 0; f < l.specs.size(); ++f) {
       const std::string sidecar = l.specs[f].out + "/flight.json";
