@@ -1,11 +1,14 @@
 // beeview season: a season of flights as one job (issue 9): plan it, render
 // one shard of it (resumable, atomic), verify that every frame is there.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
+
+#include <tbb/global_control.h>
 
 #include "beeview/atomic_file.h"
 #include "beeview/input_error.h"
@@ -91,6 +94,11 @@ void add_season(CLI::App& app) {
     long demo_triangles = 1'000'000;
     int calibrate = 3;
     int nodes = 100;
+    int threads = 0;
+    // season slurm
+    int shards = 0, cpus_per_task = 2, max_running = 0;
+    std::string partition, time, output, log_dir, job_name, beeview;
+    std::vector<std::string> setup;
   };
   auto o = std::make_shared<Opts>();
   auto common = [o](CLI::App* c) {
@@ -155,9 +163,15 @@ void add_season(CLI::App& app) {
   CLI::App* render_cmd = season->add_subcommand("render", "Render one shard of the season (resumable, atomic frames)");
   common(render_cmd);
   render_cmd->add_option("--shard", o->shard, "i/N: this shard of N, balanced by estimated cost")->capture_default_str();
+  render_cmd->add_option("--threads", o->threads, "render threads (0: every core this process may use)")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
   render_cmd->callback([o]() {
     int si = 0, sn = 1;
     parse_shard(o->shard, si, sn);
+    std::unique_ptr<tbb::global_control> threads;
+    if (o->threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o->threads);
     const LoadedSeason l = load(o->manifest, o->demo_triangles);
     const std::vector<WorkItem> items = shard_items(l.frames, l.costs, si, sn);
     render::Renderer renderer(*l.scene.scene);
@@ -187,6 +201,72 @@ void add_season(CLI::App& app) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("shard %s: %zu frames of %zu flights (%zu rendered, %zu already complete), cost %.0f, %.2f s\n",
                 o->shard.c_str(), items.size(), jobs.size(), rendered, kept, cost, s);
+  });
+
+  CLI::App* slurm = season->add_subcommand("slurm", "Write a Slurm job-array script: one array task per shard");
+  common(slurm);
+  slurm->add_option("--shards", o->shards, "number of shards = array tasks (0..N-1)")
+      ->required()
+      ->check(CLI::Range(1, 1'000'000));
+  slurm->add_option("--partition", o->partition, "Slurm partition (default: the cluster's default)");
+  slurm->add_option("--cpus-per-task", o->cpus_per_task, "CPUs per array task; also its render threads")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  slurm->add_option("--time", o->time, "time limit per task (minutes, HH:MM:SS, D-HH:MM:SS; default: the partition's)");
+  slurm->add_option("--max-running", o->max_running, "at most this many tasks at once (--array=...%K; 0: no limit)")
+      ->check(CLI::Range(0, 1'000'000))
+      ->capture_default_str();
+  slurm->add_option("--setup", o->setup, "a shell line run before the render, e.g. 'module load embree' (repeatable)");
+  slurm->add_option("--log-dir", o->log_dir, "folder of the tasks' logs (default: logs/ next to the script)");
+  slurm->add_option("--job-name", o->job_name, "Slurm job name (default: beeview-<manifest name>)");
+  slurm->add_option("--beeview", o->beeview, "beeview executable the tasks run (default: this one)");
+  slurm->add_option("-o,--output", o->output, "the script to write (e.g. job.sbatch)")->required();
+  slurm->callback([o]() {
+    namespace fs = std::filesystem;
+    const LoadedSeason l = load(o->manifest, o->demo_triangles);  // a bad manifest fails here, not on the cluster
+    SlurmJob job;
+    job.manifest = fs::absolute(o->manifest).lexically_normal().string();
+    job.beeview = o->beeview.empty() ? fs::read_symlink("/proc/self/exe").string()
+                                     : fs::absolute(o->beeview).lexically_normal().string();
+    job.shards = o->shards;
+    job.cpus_per_task = o->cpus_per_task;
+    job.partition = o->partition;
+    job.time = o->time;
+    job.max_running = o->max_running;
+    job.setup = o->setup;
+    if (o->job_name.empty()) {  // beeview-<manifest stem>, or of its folder for a manifest called season.json
+      const fs::path m = fs::absolute(o->manifest).lexically_normal();
+      job.job_name = "beeview-" + (m.stem() == "season" && m.has_parent_path() ? m.parent_path().filename() : m.stem()).string();
+    } else {
+      job.job_name = o->job_name;
+    }
+    const fs::path script = fs::absolute(o->output).lexically_normal();
+    job.log_dir = (o->log_dir.empty() ? script.parent_path() / "logs" : fs::absolute(o->log_dir)).lexically_normal().string();
+    if (l.season.scene.empty() && o->demo_triangles != 1'000'000) job.demo_triangles = o->demo_triangles;
+    std::string text;
+    try {
+      text = slurm_script(job);
+    } catch (const InputError& e) {  // name the option the value came from
+      std::string option = e.field();
+      std::replace(option.begin(), option.end(), '_', '-');
+      throw CLI::ValidationError("--" + option, e.reason());
+    }
+    fs::create_directories(job.log_dir);  // Slurm does not create it: a task with no log folder fails silently
+    write_file_atomic(script.string(), text);
+    fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                    fs::perm_options::add);
+    std::size_t total = 0;
+    for (const std::size_t f : l.frames) total += f;
+    std::printf("wrote %s: a job array of %d tasks (shards of %zu frames in %zu flights), logs in %s\n"
+                "submit it with: sbatch %s\n",
+                script.c_str(), o->shards, total, l.frames.size(), job.log_dir.c_str(), script.c_str());
+    if (static_cast<std::size_t>(o->shards) > total)
+      std::printf("note: %d shards for %zu frames: %zu tasks will have nothing to render\n", o->shards, total,
+                  o->shards - total);
+    if (o->shards > 1001)
+      std::printf("note: %d array tasks exceed Slurm's default MaxArraySize (1001); check `scontrol show config | "
+                  "grep MaxArraySize` or use fewer shards\n",
+                  o->shards);
   });
 
   CLI::App* verify = season->add_subcommand("verify", "Report every missing or invalid frame; exit 1 if any");

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <regex>
 #include <set>
+#include <sstream>
 
 #include "beeview/input_error.h"
 #include "beeview/json_keys.h"
@@ -126,6 +128,75 @@ std::vector<WorkItem> shard_items(const std::vector<std::size_t>& frames_per_fli
     before += c * n;
   }
   return out;
+}
+
+namespace {
+
+// 'text' for bash: single quotes, each ' as '\''.
+std::string shell_quote(const std::string& text) {
+  std::string q = "'";
+  for (const char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+void require_absolute(const std::string& path, const char* field) {
+  if (!fs::path(path).is_absolute()) throw InputError("", 0, field, "must be an absolute path, not '" + path + "'");
+  if (path.find_first_of("\n\r") != std::string::npos) throw InputError("", 0, field, "must not contain a line break");
+}
+
+}  // namespace
+
+std::string slurm_script(const SlurmJob& job) {
+  require_absolute(job.manifest, "manifest");
+  require_absolute(job.beeview, "beeview");
+  require_absolute(job.log_dir, "log_dir");
+  if (job.log_dir.find_first_of(" \t%") != std::string::npos)  // sbatch reads #SBATCH lines unquoted; % is a pattern
+    throw InputError("", 0, "log_dir", "must not contain spaces or '%', not '" + job.log_dir + "'");
+  if (job.shards < 1 || job.shards > 1'000'000) throw InputError("", 0, "shards", "must be in [1, 1000000]");
+  if (job.cpus_per_task < 1 || job.cpus_per_task > 4096)
+    throw InputError("", 0, "cpus_per_task", "must be in [1, 4096]");
+  if (job.max_running < 0) throw InputError("", 0, "max_running", "must be >= 0");
+  if (job.demo_triangles < 0) throw InputError("", 0, "demo_triangles", "must be >= 0");
+  static const std::regex name_re("[A-Za-z0-9_.+-]+"), partition_re("[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*"),
+      time_re("[0-9]+(:[0-9]{1,2}){0,2}|[0-9]+-[0-9]{1,2}(:[0-9]{1,2}){0,2}|UNLIMITED|INFINITE");
+  if (!std::regex_match(job.job_name, name_re))
+    throw InputError("", 0, "job_name", "must be letters, digits and _ . + -, not '" + job.job_name + "'");
+  if (!job.partition.empty() && !std::regex_match(job.partition, partition_re))
+    throw InputError("", 0, "partition", "must be a partition name (or a comma-separated list), not '" + job.partition + "'");
+  if (!job.time.empty() && !std::regex_match(job.time, time_re))
+    throw InputError("", 0, "time",
+                     "must be a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS), not '" +
+                         job.time + "'");
+  for (const auto& line : job.setup)
+    if (line.find_first_of("\n\r") != std::string::npos) throw InputError("", 0, "setup", "one line per entry");
+
+  const std::string n = std::to_string(job.shards);
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# A Slurm job array written by `beeview season slurm` (docs/seasons.md): array task i renders\n"
+    << "# shard i/" << n << " of the season " << job.manifest << ".\n"
+    << "# Submit: sbatch THIS_FILE. Re-run one shard: sbatch --array=i THIS_FILE (the shard count is\n"
+    << "# fixed here, not read from SLURM_ARRAY_TASK_COUNT). A task that is killed, preempted or\n"
+    << "# requeued starts again and renders only the frames that are still missing.\n"
+    << "#SBATCH --job-name=" << job.job_name << "\n"
+    << "#SBATCH --array=0-" << job.shards - 1 << (job.max_running > 0 ? "%" + std::to_string(job.max_running) : "")
+    << "\n"
+    << "#SBATCH --requeue\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=" << job.cpus_per_task << "\n";
+  if (!job.partition.empty()) s << "#SBATCH --partition=" << job.partition << "\n";
+  if (!job.time.empty()) s << "#SBATCH --time=" << job.time << "\n";
+  // #SBATCH lines are not shell: no quoting; sbatch takes the rest of the line.
+  s << "#SBATCH --output=" << job.log_dir << "/%x-%A_%a.out\n"
+    << "set -euo pipefail\n";
+  for (const auto& line : job.setup) s << line << "\n";
+  s << "SHARDS=" << n << "\n"
+    << ": \"${SLURM_ARRAY_TASK_ID:?run this script with sbatch (it is a job array)}\"\n"
+    << "exec " << shell_quote(job.beeview) << " season render " << shell_quote(job.manifest)
+    << " --shard \"${SLURM_ARRAY_TASK_ID}/${SHARDS}\" --threads \"${SLURM_CPUS_PER_TASK:-" << job.cpus_per_task << "}\"";
+  if (job.demo_triangles > 0) s << " --demo-triangles " << job.demo_triangles;
+  s << "\n";
+  return s.str();
 }
 
 }  // namespace beeview::app

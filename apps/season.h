@@ -63,4 +63,24 @@ struct WorkItem {
 std::vector<WorkItem> shard_items(const std::vector<std::size_t>& frames_per_flight,
                                   const std::vector<double>& cost_per_frame, int shard, int shards);
 
+// A Slurm job array that renders a season: one array task per shard.
+struct SlurmJob {
+  std::string manifest;   // absolute path of the manifest
+  std::string beeview;    // absolute path of the beeview executable the tasks run
+  int shards = 1;         // N: array indices 0..N-1; passed to every task explicitly
+  int cpus_per_task = 2;  // [1, 4096]; also the task's render threads
+  std::string partition;  // empty: the cluster's default partition
+  std::string time;       // Slurm time limit ("30", "2:00:00", "1-12:00:00"); empty: the partition's default
+  std::string job_name;   // [A-Za-z0-9_.-]+
+  std::string log_dir;    // absolute; one log per task, %x-%A_%a.out
+  int max_running = 0;    // > 0: at most this many tasks at once (--array=...%K)
+  long demo_triangles = 0;          // > 0: passed as --demo-triangles (manifests without a scene)
+  std::vector<std::string> setup;   // shell lines run before the render (e.g. "module load embree")
+};
+
+// The sbatch script of `job` (bash; #SBATCH --array=0-(N-1), --requeue). Every
+// path is quoted for the shell. Throws InputError naming the field
+// ("shards", "time", ...) for values Slurm or the shell would reject.
+std::string slurm_script(const SlurmJob& job);
+
 }  // namespace beeview::app

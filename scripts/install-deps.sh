@@ -15,6 +15,8 @@ PACKAGES=(
   nlohmann-json3-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib
   ffmpeg libavcodec-dev libavformat-dev libswscale-dev
+  # seasons: the local Slurm cluster of the tests (tests/slurm), Dask (docs/seasons.md)
+  slurmctld slurmd slurm-client munge procps python3-distributed python3-dask
 )
 
 if [ "${1:-}" = "--fuzz" ]; then

@@ -47,3 +47,11 @@ gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 # docs/hard-cases.md lists every HardCases test with the property its comment states.
 add_test(NAME HardCases.DocsListEveryCase COMMAND ${BEEVIEW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/list-hard-cases.py --check
   $<TARGET_FILE:eyemodel_tests> $<TARGET_FILE:render_tests> $<TARGET_FILE:geo_tests> $<TARGET_FILE:cli_tests>)
+
+# A real one-host Slurm cluster renders the demo season through a job array,
+# with a SIGKILL + requeue and a SIGKILL + resubmit (issue 9). Not under the
+# sanitizers (label slurm): the season code it runs is covered by CliSeason.*.
+add_test(NAME Slurm.DemoSeasonJobArrayIsByteIdenticalAndSurvivesKillRequeueAndResubmit
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/season_on_slurm.sh $<TARGET_FILE:beeview> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.DemoSeasonJobArrayIsByteIdenticalAndSurvivesKillRequeueAndResubmit PROPERTIES
+  TIMEOUT 900 LABELS slurm)

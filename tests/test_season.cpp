@@ -129,3 +129,57 @@ TEST(Season, TheAssignmentIsDeterministic) {
   EXPECT_EQ(beeview::test::error_message([&] { shard_items(frames, {441, 0, 1}, 0, 2); }),
             "cost_per_frame: must be finite and > 0");
 }
+
+TEST(Season, SlurmScriptIsAJobArrayWithTheShardCountFixedAndQuotedPaths) {
+  beeview::app::SlurmJob job;
+  job.manifest = "/lab/season 2013/it's.json";
+  job.beeview = "/opt/beeview/bin/beeview";
+  job.log_dir = "/scratch/logs";
+  job.shards = 100;
+  job.cpus_per_task = 8;
+  job.partition = "cpu";
+  job.time = "1-12:00:00";
+  job.job_name = "beeview-2013";
+  job.max_running = 20;
+  job.setup = {"module load embree"};
+  const std::string s = beeview::app::slurm_script(job);
+  EXPECT_EQ(s.rfind("#!/bin/bash\n", 0), 0u);
+  for (const char* line : {"#SBATCH --job-name=beeview-2013\n", "#SBATCH --array=0-99%20\n", "#SBATCH --requeue\n",
+                           "#SBATCH --cpus-per-task=8\n", "#SBATCH --partition=cpu\n", "#SBATCH --time=1-12:00:00\n",
+                           "#SBATCH --output=/scratch/logs/%x-%A_%a.out\n", "\nmodule load embree\n", "\nSHARDS=100\n",
+                           "exec '/opt/beeview/bin/beeview' season render '/lab/season 2013/it'\\''s.json' --shard "
+                           "\"${SLURM_ARRAY_TASK_ID}/${SHARDS}\" --threads \"${SLURM_CPUS_PER_TASK:-8}\"\n"})
+    EXPECT_NE(s.find(line), std::string::npos) << line << "\n" << s;
+  EXPECT_EQ(s.find("SLURM_ARRAY_TASK_COUNT}"), std::string::npos);  // N is never read from the submission
+  EXPECT_EQ(s.find("--demo-triangles"), std::string::npos);
+  job.partition = job.time = "";
+  job.max_running = 0;
+  job.demo_triangles = 20000;
+  const std::string t = beeview::app::slurm_script(job);
+  EXPECT_NE(t.find("#SBATCH --array=0-99\n"), std::string::npos);
+  EXPECT_EQ(t.find("--partition"), std::string::npos);
+  EXPECT_EQ(t.find("--time"), std::string::npos);
+  EXPECT_NE(t.find("\" --demo-triangles 20000\n"), std::string::npos);
+}
+
+TEST(Season, SlurmScriptRejectsWhatSlurmOrTheShellWouldMisread) {
+  auto message = [](auto change) {
+    beeview::app::SlurmJob job;
+    job.manifest = "/s/season.json", job.beeview = "/b/beeview", job.log_dir = "/s/logs", job.job_name = "bv";
+    change(job);
+    return beeview::test::error_message([&] { beeview::app::slurm_script(job); });
+  };
+  EXPECT_EQ(message([](auto& j) { j.time = "1h"; }),
+            "time: must be a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS), not '1h'");
+  EXPECT_EQ(message([](auto& j) { j.shards = 0; }), "shards: must be in [1, 1000000]");
+  EXPECT_EQ(message([](auto& j) { j.partition = "gpu; rm -rf /"; }),
+            "partition: must be a partition name (or a comma-separated list), not 'gpu; rm -rf /'");
+  EXPECT_EQ(message([](auto& j) { j.manifest = "season.json"; }), "manifest: must be an absolute path, not 'season.json'");
+  EXPECT_EQ(message([](auto& j) { j.log_dir = "/s/my logs"; }),
+            "log_dir: must not contain spaces or '%', not '/s/my logs'");
+  EXPECT_EQ(message([](auto& j) { j.setup = {"module load a\nrm x"}; }), "setup: one line per entry");
+  EXPECT_EQ(message([](auto& j) { j.job_name = "a b"; }), "job_name: must be letters, digits and _ . + -, not 'a b'");
+  EXPECT_EQ(message([](auto& j) { j.cpus_per_task = 0; }), "cpus_per_task: must be in [1, 4096]");
+  for (const char* ok : {"30", "30:00", "2:00:00", "1-12", "1-12:30", "1-12:30:00", "UNLIMITED"})
+    EXPECT_EQ(message([&](auto& j) { j.time = ok; }), "no error") << ok;
+}
