@@ -21,7 +21,7 @@ beeview_embed_text(kDemoTrackCsv ${PROJECT_SOURCE_DIR}/data/tracks/demo_flight.c
 # (scene, sidecars, eye, sampler, pose), the demo scene cache, flights and seasons.
 # The demo track belongs to the shared part (flights and seasons use it).
 list(REMOVE_ITEM BEEVIEW_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/kDemoTrackCsv.cpp)
-add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp season.cpp flight_job.cpp
+add_library(beeview_app_support STATIC cli_common.cpp view_setup.cpp demo_cache.cpp season.cpp season_job.cpp flight_job.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/kDemoTrackCsv.cpp)
 target_include_directories(beeview_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(beeview_app_support PUBLIC beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -43,6 +43,7 @@ add_executable(beeview
   cmd_bench_effects.cpp
   cmd_flight.cpp
   cmd_season.cpp
+  cmd_bench_season.cpp
   subprocess.cpp
   ${BEEVIEW_EMBEDDED})
 target_include_directories(beeview PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -50,6 +50,7 @@ void add_render(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_bench_accuracy(CLI::App& bench);  // registered by add_bench
 void add_bench_effects(CLI::App& bench);   // registered by add_bench
+void add_bench_season(CLI::App& bench);    // registered by add_bench
 void add_flight(CLI::App& app);
 void add_season(CLI::App& app);  // plan, render, verify
 

@@ -44,6 +44,7 @@ void add_bench(CLI::App& app) {
   bench->require_subcommand(1);
   add_bench_accuracy(*bench);
   add_bench_effects(*bench);
+  add_bench_season(*bench);
   struct Opts {
     ViewOptions view;
     int views = 5;

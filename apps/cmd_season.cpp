@@ -7,65 +7,26 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 
 #include <tbb/global_control.h>
 
 #include "beeview/atomic_file.h"
 #include "beeview/input_error.h"
 #include "beeview/render/image.h"
-#include "flight_job.h"
-#include "season.h"
-#include "view_setup.h"
+#include "season_job.h"
 
 namespace beeview::app {
 namespace {
 
-// Everything a season's commands share: the manifest, the scene, the eye.
-struct LoadedSeason {
-  Season season;
-  ViewOptions view;
-  LoadedScene scene;
-  std::unique_ptr<render::CompoundEye> eye;
-  std::vector<FlightSpec> specs;
-  std::vector<std::size_t> frames;
-  std::vector<double> costs;
-};
-
-FlightSpec spec_of(const SeasonFlight& f) {
-  FlightSpec s;
-  s.track_text = f.track == "demo" ? std::string(kDemoTrackCsv) : read_text_file(f.track);
-  s.track_label = f.track == "demo" ? std::string(kDemoTrackLabel) : f.track;
-  s.format = f.format;
-  s.fps = f.fps;
-  s.height_above_ground_m = f.height_above_ground_m;
-  s.out = f.out;
-  return s;
-}
-
-LoadedSeason load(const std::string& manifest, long demo_triangles) {
-  LoadedSeason l;
-  l.season = load_season(manifest);
-  for (const auto& f : l.season.flights) l.specs.push_back(spec_of(f));  // bad tracks before the scene load
-  l.view.scene = l.season.scene;
-  l.view.demo_triangles = demo_triangles;
-  l.scene = load_scene(l.view);
-  l.eye = std::make_unique<render::CompoundEye>(make_eye(l.view));
-  for (std::size_t i = 0; i < l.specs.size(); ++i) {
-    try {
-      l.frames.push_back(count_flight_frames(l.specs[i], l.scene.georef.get()));
-    } catch (const InputError& e) {
-      throw InputError(e.file(), e.line(), e.field(), e.reason() + " (flight '" + l.season.flights[i].name + "')");
-    }
-    l.costs.push_back(quality_cost(l.season.flights[i].quality));
+// The scratch folder of a calibration, removed however the plan ends.
+struct ScratchDir {
+  std::string path = temporary_path_for((std::filesystem::temp_directory_path() / "beeview-plan").string());
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
   }
-  return l;
-}
-
-render::Sampler sampler_for(const LoadedSeason& l, std::size_t flight) {
-  ViewOptions v = l.view;
-  v.quality = l.season.flights[flight].quality;
-  return make_sampler(v);
-}
+};
 
 void parse_shard(const std::string& text, int& i, int& n) {
   int used = 0;
@@ -77,6 +38,10 @@ void parse_shard(const std::string& text, int& i, int& n) {
 std::string hms(double s) {
   char buf[64];
   const long t = static_cast<long>(s + 0.5);
+  if (s < 59.95) {
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+    return buf;
+  }
   if (t >= 86400)
     std::snprintf(buf, sizeof buf, "%ld d %02ld:%02ld:%02ld", t / 86400, t / 3600 % 24, t / 60 % 60, t % 60);
   else
@@ -115,48 +80,49 @@ void add_season(CLI::App& app) {
   plan->add_option("--nodes", o->nodes, "also estimate for this many machines like this one")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
+  plan->add_option("--shards", o->shards, "also list the shards of an N-task job (items, flights, cost, estimate)")
+      ->check(CLI::Range(1, 1'000'000));
   plan->callback([o]() {
-    const LoadedSeason l = load(o->manifest, o->demo_triangles);
-    // Calibration: the first `calibrate` frames of the first flight of each quality, into a scratch folder.
+    const SeasonJob job(o->manifest, o->demo_triangles);
+    const Season& season = job.season();
     std::map<std::string, double> seconds_per_frame;
-    if (o->calibrate > 0) {
-      render::Renderer renderer(*l.scene.scene);
-      configure_renderer(renderer, l.scene);
-      const std::string scratch = temporary_path_for((std::filesystem::temp_directory_path() / "beeview-plan").string());
-      for (std::size_t f = 0; f < l.specs.size(); ++f) {
-        const std::string& q = l.season.flights[f].quality;
-        if (seconds_per_frame.count(q) || l.frames[f] == 0) continue;
-        FlightSpec spec = l.specs[f];
-        spec.out = scratch + "/" + q;
-        const render::Sampler sampler = sampler_for(l, f);
-        const FlightJob job(spec, l.scene, *l.eye, sampler, l.view);
-        const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(o->calibrate), job.frame_count());
-        const auto t0 = std::chrono::steady_clock::now();
-        for (std::size_t k = 0; k < n; ++k) job.render_frame(renderer, k);
-        seconds_per_frame[q] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
-      }
-      std::error_code ec;
-      std::filesystem::remove_all(scratch, ec);
-    }
+    if (o->calibrate > 0) seconds_per_frame = job.calibrate(o->calibrate, ScratchDir().path);
     std::printf("%-24s %8s %8s %9s %12s\n", "flight", "fps", "frames", "quality", "estimate");
-    std::size_t total = 0;
     double total_s = 0;
-    for (std::size_t f = 0; f < l.specs.size(); ++f) {
-      const auto& fl = l.season.flights[f];
+    for (std::size_t f = 0; f < season.flights.size(); ++f) {
+      const auto& fl = season.flights[f];
       const auto it = seconds_per_frame.find(fl.quality);
-      const double s = it == seconds_per_frame.end() ? 0 : it->second * l.frames[f];
-      std::printf("%-24s %8.4g %8zu %9s %12s\n", fl.name.c_str(), fl.fps, l.frames[f], fl.quality.c_str(),
-                  it == seconds_per_frame.end() ? "-" : hms(s).c_str());
-      total += l.frames[f];
+      const double s = it == seconds_per_frame.end() ? 0 : it->second * job.frames_per_flight()[f];
+      std::printf("%-24s %8.4g %8zu %9s %12s\n", fl.name.c_str(), fl.fps, job.frames_per_flight()[f],
+                  fl.quality.c_str(), it == seconds_per_frame.end() ? "-" : hms(s).c_str());
       total_s += s;
     }
-    std::printf("%-24s %8s %8zu\n", "total", "", total);
+    std::printf("%-24s %8s %8zu\n", "total", "", job.total_frames());
     for (const auto& [q, s] : seconds_per_frame)
       std::printf("measured: %s %.4f s per frame (%d frames, this machine)\n", q.c_str(), s, o->calibrate);
     if (!seconds_per_frame.empty()) {
       std::printf("estimated wall time: %s on this machine; %s on %d such machines (plus one scene load, %.1f s, per "
                   "shard)\n",
-                  hms(total_s).c_str(), hms(total_s / o->nodes).c_str(), o->nodes, l.scene.load_s);
+                  hms(total_s).c_str(), hms(total_s / o->nodes).c_str(), o->nodes, job.scene().load_s);
+      std::string fc;
+      for (const auto& [q, s] : seconds_per_frame) fc += (fc.empty() ? "" : ", ") + ("\"" + q + "\": ") + std::to_string(s);
+      std::printf("to balance shards by these measured costs, add to the manifest: \"frame_cost\": {%s}\n", fc.c_str());
+    }
+    if (o->shards > 0) {
+      std::printf("%-8s %8s %8s %12s %12s\n", "shard", "frames", "flights", "cost", "estimate");
+      for (int i = 0; i < o->shards; ++i) {
+        const std::vector<WorkItem> items = job.shard(i, o->shards);
+        std::set<std::size_t> flights;
+        double cost = 0, s = 0;
+        for (const auto& w : items) {
+          flights.insert(w.flight);
+          cost += w.cost;
+          const auto it = seconds_per_frame.find(season.flights[w.flight].quality);
+          if (it != seconds_per_frame.end()) s += it->second;
+        }
+        std::printf("%-8s %8zu %8zu %12.6g %12s\n", (std::to_string(i) + "/" + std::to_string(o->shards)).c_str(),
+                    items.size(), flights.size(), cost, seconds_per_frame.empty() ? "-" : hms(s).c_str());
+      }
     }
   });
 
@@ -172,35 +138,13 @@ void add_season(CLI::App& app) {
     std::unique_ptr<tbb::global_control> threads;
     if (o->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o->threads);
-    const LoadedSeason l = load(o->manifest, o->demo_triangles);
-    const std::vector<WorkItem> items = shard_items(l.frames, l.costs, si, sn);
-    render::Renderer renderer(*l.scene.scene);
-    configure_renderer(renderer, l.scene);
-    std::map<std::size_t, std::unique_ptr<FlightJob>> jobs;
-    std::map<std::size_t, std::unique_ptr<render::Sampler>> samplers;
-    std::size_t rendered = 0, kept = 0;
-    double cost = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t n = 0; n < items.size(); ++n) {
-      const WorkItem& w = items[n];
-      if (!jobs.count(w.flight)) {
-        samplers[w.flight] = std::make_unique<render::Sampler>(sampler_for(l, w.flight));
-        jobs[w.flight] = std::make_unique<FlightJob>(l.specs[w.flight], l.scene, *l.eye, *samplers[w.flight], l.view);
-      }
-      const FlightJob& job = *jobs[w.flight];
-      if (job.frame_done(w.frame)) {
-        ++kept;
-      } else {
-        job.render_frame(renderer, w.frame);
-        ++rendered;
-      }
-      cost += w.cost;
-      if ((n + 1) % 10 == 0 || n + 1 == items.size())
-        std::cerr << "beeview: shard " << o->shard << ": " << (n + 1) << "/" << items.size() << " frames\n";
-    }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("shard %s: %zu frames of %zu flights (%zu rendered, %zu already complete), cost %.0f, %.2f s\n",
-                o->shard.c_str(), items.size(), jobs.size(), rendered, kept, cost, s);
+    const SeasonJob job(o->manifest, o->demo_triangles);
+    const auto r = job.render_shard(si, sn, [&](std::size_t done, std::size_t total) {
+      if (done % 10 == 0 || done == total)
+        std::cerr << "beeview: shard " << o->shard << ": " << done << "/" << total << " frames\n";
+    });
+    std::printf("shard %s: %zu frames of %zu flights (%zu rendered, %zu already complete), cost %.6g, %.2f s\n",
+                o->shard.c_str(), r.items, r.flights, r.rendered, r.kept, r.cost, r.seconds);
   });
 
   CLI::App* slurm = season->add_subcommand("slurm", "Write a Slurm job-array script: one array task per shard");
@@ -223,7 +167,7 @@ void add_season(CLI::App& app) {
   slurm->add_option("-o,--output", o->output, "the script to write (e.g. job.sbatch)")->required();
   slurm->callback([o]() {
     namespace fs = std::filesystem;
-    const LoadedSeason l = load(o->manifest, o->demo_triangles);  // a bad manifest fails here, not on the cluster
+    const SeasonJob l(o->manifest, o->demo_triangles);  // a bad manifest fails here, not on the cluster
     SlurmJob job;
     job.manifest = fs::absolute(o->manifest).lexically_normal().string();
     job.beeview = o->beeview.empty() ? fs::read_symlink("/proc/self/exe").string()
@@ -242,7 +186,7 @@ void add_season(CLI::App& app) {
     }
     const fs::path script = fs::absolute(o->output).lexically_normal();
     job.log_dir = (o->log_dir.empty() ? script.parent_path() / "logs" : fs::absolute(o->log_dir)).lexically_normal().string();
-    if (l.season.scene.empty() && o->demo_triangles != 1'000'000) job.demo_triangles = o->demo_triangles;
+    if (l.season().scene.empty() && o->demo_triangles != 1'000'000) job.demo_triangles = o->demo_triangles;
     std::string text;
     try {
       text = slurm_script(job);
@@ -255,11 +199,10 @@ void add_season(CLI::App& app) {
     write_file_atomic(script.string(), text);
     fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                     fs::perm_options::add);
-    std::size_t total = 0;
-    for (const std::size_t f : l.frames) total += f;
+    const std::size_t total = l.total_frames();
     std::printf("wrote %s: a job array of %d tasks (shards of %zu frames in %zu flights), logs in %s\n"
                 "submit it with: sbatch %s\n",
-                script.c_str(), o->shards, total, l.frames.size(), job.log_dir.c_str(), script.c_str());
+                script.c_str(), o->shards, total, l.frames_per_flight().size(), job.log_dir.c_str(), script.c_str());
     if (static_cast<std::size_t>(o->shards) > total)
       std::printf("note: %d shards for %zu frames: %zu tasks will have nothing to render\n", o->shards, total,
                   o->shards - total);
@@ -272,28 +215,14 @@ void add_season(CLI::App& app) {
   CLI::App* verify = season->add_subcommand("verify", "Report every missing or invalid frame; exit 1 if any");
   common(verify);
   verify->callback([o]() {
-    const LoadedSeason l = load(o->manifest, o->demo_triangles);
-    const int px = FlightSpec().ommatidium_px;  // seasons render at the flight default
-    const int w = l.eye->image_width(px), h = l.eye->image_height(px);
-    std::size_t bad = 0, total = 0;
-    for (std::size_t f = 0; f < l.specs.size(); ++f) {
-      const std::string sidecar = l.specs[f].out + "/flight.json";
-      if (!std::filesystem::exists(sidecar)) std::printf("%s: missing (flight '%s')\n", sidecar.c_str(), l.season.flights[f].name.c_str());
-      bad += !std::filesystem::exists(sidecar);
-      for (std::size_t k = 0; k < l.frames[f]; ++k, ++total) {
-        const std::string path = flight_frame_path(l.specs[f].out, k);
-        const auto size = render::image_size(path);
-        if (size == std::make_pair(w, h)) continue;
-        ++bad;
-        if (size == std::make_pair(0, 0))
-          std::printf("%s: %s\n", path.c_str(), std::filesystem::exists(path) ? "not a readable image" : "missing");
-        else
-          std::printf("%s: %dx%d, expected %dx%d\n", path.c_str(), size.first, size.second, w, h);
-      }
-    }
-    if (bad) throw std::runtime_error("season verify: " + std::to_string(bad) + " of " + std::to_string(total) +
-                                      " frames (or sidecars) missing or invalid");
-    std::printf("season verify: all %zu frames of %zu flights present and complete\n", total, l.specs.size());
+    const SeasonJob job(o->manifest, o->demo_triangles);
+    const auto problems = job.verify();
+    for (const auto& p : problems) std::printf("%s: %s\n", p.path.c_str(), p.what.c_str());
+    if (!problems.empty())
+      throw std::runtime_error("season verify: " + std::to_string(problems.size()) + " of " +
+                               std::to_string(job.total_frames()) + " frames (or sidecars) missing or invalid");
+    std::printf("season verify: all %zu frames of %zu flights present and complete\n", job.total_frames(),
+                job.season().flights.size());
   });
 }
 

@@ -53,8 +53,9 @@ void require_one_of(const std::string& value, std::initializer_list<const char*>
 Season parse_season(const std::string& text, const std::string& label, const std::string& base_dir) {
   const json doc = parse_json_text(text, label);
   if (!doc.is_object()) throw InputError(label, 0, "", "a season manifest must be a JSON object");
-  check_json_keys(doc, {"scene", "flights"}, label, "");
+  check_json_keys(doc, {"scene", "flights", "frame_cost"}, label, "");
   Season season;
+  for (const char* q : {"fast", "balanced", "accurate"}) season.frame_cost[q] = quality_cost(q);
   season.scene = resolve(string_field(doc, "scene", "", label, "scene"), base_dir);
   const auto flights = doc.find("flights");
   if (flights == doc.end() || !flights->is_array() || flights->empty())
@@ -86,6 +87,18 @@ Season parse_season(const std::string& text, const std::string& label, const std
       throw InputError(label, 0, at + ".out", "folder '" + fl.out + "' is used by another flight");
     season.flights.push_back(std::move(fl));
   }
+  // Measured costs replace the defaults as a set: every quality the flights use, in one unit.
+  if (const auto fc = doc.find("frame_cost"); fc != doc.end()) {
+    if (!fc->is_object()) throw InputError(label, 0, "frame_cost", "must be an object like {\"balanced\": 0.07, ...}");
+    check_json_keys(*fc, {"fast", "balanced", "accurate"}, label, "frame_cost.");
+    for (const auto& fl : season.flights)
+      if (fc->find(fl.quality) == fc->end())
+        throw InputError(label, 0, "frame_cost." + fl.quality, "missing (flights use this quality)");
+    for (auto& [q, c] : season.frame_cost) {
+      c = number_field(*fc, q.c_str(), c, label, "frame_cost." + q);
+      if (!(c > 0) || c > 1e12) throw InputError(label, 0, "frame_cost." + q, "must be in (0, 1e12]");
+    }
+  }
   return season;
 }
 
@@ -95,9 +108,9 @@ Season load_season(const std::string& path) {
 }
 
 double quality_cost(const std::string& quality) {
-  if (quality == "fast") return 49;
-  if (quality == "accurate") return 1024;
-  if (quality == "balanced") return 441;
+  if (quality == "fast") return 49 + kFrameOverheadSamples;
+  if (quality == "accurate") return 1024 + kFrameOverheadSamples;
+  if (quality == "balanced") return 462 + kFrameOverheadSamples;
   throw InputError("", 0, "quality", "must be fast, balanced or accurate");
 }
 

@@ -13,10 +13,13 @@
 //       "height_above_ground_m": 2,                 (>= 0; default 2)
 //       "quality": "balanced",                      (fast, balanced, accurate; default balanced)
 //       "out": "frames/bee12"},                     (output folder; default: the name)
-//      ...]}
+//      ...],
+//    "frame_cost": {"fast": 0.023, ...}}            (optional; relative cost of a frame per quality,
+//                                                    e.g. seconds measured by `season plan`)
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,6 +38,9 @@ struct SeasonFlight {
 struct Season {
   std::string scene;  // resolved path; empty: the demo terrain
   std::vector<SeasonFlight> flights;
+  // Relative cost of one frame per quality (fast, balanced, accurate), which
+  // the shards balance: quality_cost(), or the manifest's "frame_cost".
+  std::map<std::string, double> frame_cost;
 };
 
 // Parses a manifest; relative paths are resolved against base_dir. Throws
@@ -43,9 +49,14 @@ struct Season {
 Season parse_season(const std::string& text, const std::string& label, const std::string& base_dir);
 Season load_season(const std::string& path);
 
-// Estimated relative cost of one frame at a quality preset: the rays traced
-// per ommatidium (fast 49, balanced 441, accurate 1024), until a measured
-// calibration replaces it.
+// Estimated relative cost of one frame at a quality preset, in samples per
+// ommatidium: its samples (fast 49, balanced 462, accurate 1024) plus the
+// work every frame does whatever the quality (poses, image assembly, PNG
+// encoding), worth kFrameOverheadSamples. That constant is the intercept of
+// frame time against samples measured with `season plan --calibrate` on the
+// demo season (2-core machine: 176 on the 20k-triangle terrain, 140 on the
+// 1M one; docs/seasons.md). A manifest's "frame_cost" replaces the estimate.
+inline constexpr double kFrameOverheadSamples = 160;
 double quality_cost(const std::string& quality);
 
 // One unit of work: frame `frame` of flight `flight`.

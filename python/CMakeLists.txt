@@ -14,7 +14,8 @@ pybind11_add_module(beeview_python MODULE NO_EXTRAS
   src/numpy_util.cpp
   src/py_renderer.cpp
   src/py_eye.cpp
-  src/py_geo.cpp)
+  src/py_geo.cpp
+  src/py_season.cpp)
 set_target_properties(beeview_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${BEEVIEW_PYTHON_PACKAGE_DIR})
 target_compile_definitions(beeview_python PRIVATE BEEVIEW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(beeview_python PRIVATE beeview_app_support beeview_render beeview_geo beeview_eyemodel
@@ -24,7 +25,7 @@ target_precompile_headers(beeview_python PRIVATE <CLI/CLI.hpp> <pybind11/pybind1
 
 # The pure-Python part of the package, copied next to the module (a change
 # re-runs the copy at the next build).
-set(BEEVIEW_PY_SOURCES __init__.py eye.py geo.py)
+set(BEEVIEW_PY_SOURCES __init__.py eye.py geo.py season.py)
 foreach(f ${BEEVIEW_PY_SOURCES})
   configure_file(beeview/${f} ${BEEVIEW_PYTHON_PACKAGE_DIR}/${f} COPYONLY)
 endforeach()
@@ -51,6 +52,7 @@ foreach(entry
     test_renderer:MatchesTheCommandLine test_renderer:ApiCoverage test_renderer:RendererErrors test_renderer:Threads
     test_eye:Generate test_eye:SpeciesAndBorder test_eye:EyeErrors
     test_geo:GeoReference test_geo:RendererGeo test_geo:GeoErrors
+    test_season:SeasonShards test_season:DaskSeason
     test_example:Example)
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)

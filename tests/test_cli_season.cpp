@@ -43,9 +43,9 @@ TEST(CliSeason, FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses) {
   make_season(four);
   const CliRun single = run_cli("season render season.json", one.path());
   ASSERT_EQ(single.exit_code, 0) << single.err;
-  // Cost: 42 balanced (441) + 20 fast (49) + 15 accurate (1024) frames.
+  // Cost: 42 balanced (462 + 160) + 20 fast (49 + 160) + 15 accurate (1024 + 160) frames.
   EXPECT_EQ(beeview::test::out_of(one.path()).rfind("shard 0/1: 77 frames of 3 flights (77 rendered, 0 already complete), "
-                                                    "cost 34862, ", 0),
+                                                    "cost 48064, ", 0),
             0u)
       << beeview::test::out_of(one.path());
   for (int i = 0; i < 4; ++i) {

@@ -183,3 +183,28 @@ TEST(Season, SlurmScriptRejectsWhatSlurmOrTheShellWouldMisread) {
   for (const char* ok : {"30", "30:00", "2:00:00", "1-12", "1-12:30", "1-12:30:00", "UNLIMITED"})
     EXPECT_EQ(message([&](auto& j) { j.time = ok; }), "no error") << ok;
 }
+
+TEST(Season, FrameCostIsSamplesPlusTheFrameOverheadUnlessTheManifestMeasuredIt) {
+  EXPECT_EQ(quality_cost("fast"), 49 + 160);
+  EXPECT_EQ(quality_cost("balanced"), 462 + 160);
+  EXPECT_EQ(quality_cost("accurate"), 1024 + 160);
+  const Season d = parse_season(R"({"flights": [{"track": "demo"}]})", "s.json", ".");
+  EXPECT_EQ(d.frame_cost.at("balanced"), 622);
+  const Season m = parse_season(
+      R"({"frame_cost": {"balanced": 0.097, "fast": 0.026}, "flights": [{"track": "demo"}, {"track": "a.csv", "quality": "fast"}]})",
+      "s.json", ".");
+  EXPECT_EQ(m.frame_cost.at("balanced"), 0.097);
+  EXPECT_EQ(m.frame_cost.at("fast"), 0.026);
+  auto message = [](const std::string& text) {
+    return beeview::test::error_message([&] { parse_season(text, "season.json", "/s"); });
+  };
+  // Measured costs come as a set: a quality the flights use cannot fall back to the default's unit.
+  EXPECT_EQ(message(R"({"frame_cost": {"fast": 0.02}, "flights": [{"track": "demo"}]})"),
+            "season.json: frame_cost.balanced: missing (flights use this quality)");
+  EXPECT_EQ(message(R"({"frame_cost": {"balanced": 0}, "flights": [{"track": "demo"}]})"),
+            "season.json: frame_cost.balanced: must be in (0, 1e12]");
+  EXPECT_EQ(message(R"({"frame_cost": {"balanced": 1, "best": 2}, "flights": [{"track": "demo"}]})"),
+            "season.json: frame_cost.best: unknown key");
+  EXPECT_EQ(message(R"({"frame_cost": [1, 2], "flights": [{"track": "demo"}]})"),
+            "season.json: frame_cost: must be an object like {\"balanced\": 0.07, ...}");
+}

@@ -21,9 +21,9 @@ import os as _os
 
 from . import _core
 from ._core import InputError, demo_scene, read_image, write_image, __version__
-from . import eye, geo
+from . import eye, geo, season
 
-__all__ = ["Renderer", "InputError", "demo_scene", "read_image", "write_image", "eye", "geo", "__version__"]
+__all__ = ["Renderer", "InputError", "demo_scene", "read_image", "write_image", "eye", "geo", "season", "__version__"]
 
 # Settings accepted as keyword arguments (and properties), applied in this
 # order (a preset before the count it resets, the up hint before the direction).

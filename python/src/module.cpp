@@ -42,6 +42,8 @@ PYBIND11_MODULE(_core, m) {
   bind_eye(eye);
   py::module_ geo = m.def_submodule("geo", "georeferencing: WGS84, UTM, radar");
   bind_geo(geo);
+  py::module_ season = m.def_submodule("season", "seasons: many flights, sharded (docs/seasons.md)");
+  bind_season(season);
 
   m.def(
       "demo_scene",

@@ -358,8 +358,9 @@ class ApiCoverage(unittest.TestCase):
                     sources += src.read()
         # (the set_<setting> methods are covered by test_every_setting_has_a_set_method)
         names = [n for n in dir(beeview.Renderer) if not n.startswith("__") and n[4:] not in beeview.SETTINGS]
-        names += [n for n in beeview.__all__ if n not in ("eye", "geo")]
-        names += beeview.eye.__all__ + beeview.geo.__all__
+        names += [n for n in beeview.__all__ if n not in ("eye", "geo", "season")]
+        names += beeview.eye.__all__ + beeview.geo.__all__ + beeview.season.__all__
+        names += [n for n in dir(beeview.season.Season) if not n.startswith("__")]
         names += [n for n in dir(beeview.geo.GeoReference) if not n.startswith("__")]
         untested = sorted({n for n in names if n not in sources.replace("test_every_public_name", "")})
         self.assertEqual(untested, [])

@@ -1,0 +1,145 @@
+#include "season_job.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "beeview/input_error.h"
+#include "beeview/render/image.h"
+#include "beeview/render/renderer.h"
+
+namespace beeview::app {
+namespace {
+namespace fs = std::filesystem;
+
+FlightSpec spec_of(const SeasonFlight& f) {
+  FlightSpec s;
+  s.track_text = f.track == "demo" ? std::string(kDemoTrackCsv) : read_text_file(f.track);
+  s.track_label = f.track == "demo" ? std::string(kDemoTrackLabel) : f.track;
+  s.format = f.format;
+  s.fps = f.fps;
+  s.height_above_ground_m = f.height_above_ground_m;
+  s.out = f.out;
+  return s;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+SeasonJob::SeasonJob(const std::string& manifest, long demo_triangles) {
+  season_ = load_season(manifest);
+  for (const auto& f : season_.flights) specs_.push_back(spec_of(f));  // bad tracks fail before the scene load
+  view_.scene = season_.scene;
+  view_.demo_triangles = demo_triangles;
+  scene_ = load_scene(view_);
+  eye_ = std::make_unique<render::CompoundEye>(make_eye(view_));
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    const SeasonFlight& f = season_.flights[i];
+    try {
+      frames_.push_back(count_flight_frames(specs_[i], scene_.georef.get()));
+    } catch (const InputError& e) {
+      throw InputError(e.file(), e.line(), e.field(), e.reason() + " (flight '" + f.name + "')");
+    }
+    costs_.push_back(season_.frame_cost.at(f.quality));
+    ViewOptions v = view_;
+    v.quality = f.quality;
+    samplers_.push_back(make_sampler(v));
+  }
+}
+
+SeasonJob::~SeasonJob() = default;
+
+std::size_t SeasonJob::total_frames() const {
+  std::size_t n = 0;
+  for (const std::size_t f : frames_) n += f;
+  return n;
+}
+
+double SeasonJob::total_cost() const {
+  double c = 0;
+  for (std::size_t f = 0; f < frames_.size(); ++f) c += costs_[f] * static_cast<double>(frames_[f]);
+  return c;
+}
+
+int SeasonJob::frame_width() const { return eye_->image_width(FlightSpec().ommatidium_px); }
+int SeasonJob::frame_height() const { return eye_->image_height(FlightSpec().ommatidium_px); }
+
+std::vector<WorkItem> SeasonJob::shard(int i, int n) const { return shard_items(frames_, costs_, i, n); }
+
+SeasonJob::ShardReport SeasonJob::render_shard(int i, int n,
+                                               const std::function<void(std::size_t, std::size_t)>& progress) const {
+  const std::vector<WorkItem> items = shard(i, n);
+  render::Renderer renderer(*scene_.scene);
+  configure_renderer(renderer, scene_);
+  std::map<std::size_t, std::unique_ptr<FlightJob>> jobs;  // created when the shard reaches the flight
+  ShardReport r;
+  r.items = items.size();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const WorkItem& w = items[k];
+    auto& job = jobs[w.flight];
+    if (!job) job = std::make_unique<FlightJob>(specs_[w.flight], scene_, *eye_, samplers_[w.flight], view_);
+    if (job->frame_done(w.frame)) {
+      ++r.kept;
+    } else {
+      job->render_frame(renderer, w.frame);
+      ++r.rendered;
+    }
+    r.cost += w.cost;
+    if (progress) progress(k + 1, items.size());
+  }
+  r.seconds = seconds_since(t0);
+  r.flights = jobs.size();
+  return r;
+}
+
+std::vector<SeasonJob::Problem> SeasonJob::verify() const {
+  std::vector<Problem> problems;
+  const auto expected = std::make_pair(frame_width(), frame_height());
+  for (std::size_t f = 0; f < specs_.size(); ++f) {
+    const std::string& name = season_.flights[f].name;
+    const std::string sidecar = specs_[f].out + "/flight.json";
+    if (!fs::exists(sidecar)) problems.push_back({sidecar, "missing", name});
+    for (std::size_t k = 0; k < frames_[f]; ++k) {
+      const std::string path = flight_frame_path(specs_[f].out, k);
+      const auto size = render::image_size(path);
+      if (size == expected) continue;
+      if (size == std::make_pair(0, 0))
+        problems.push_back({path, fs::exists(path) ? "not a readable image" : "missing", name});
+      else
+        problems.push_back({path,
+                            std::to_string(size.first) + "x" + std::to_string(size.second) + ", expected " +
+                                std::to_string(expected.first) + "x" + std::to_string(expected.second),
+                            name});
+    }
+  }
+  return problems;
+}
+
+std::map<std::string, double> SeasonJob::calibrate(int frames, const std::string& scratch_dir) const {
+  if (frames < 1) throw InputError("", 0, "calibrate", "must be >= 1 frame");
+  std::map<std::string, double> seconds_per_frame;
+  render::Renderer renderer(*scene_.scene);
+  configure_renderer(renderer, scene_);
+  for (std::size_t f = 0; f < specs_.size(); ++f) {
+    const std::string& q = season_.flights[f].quality;
+    if (seconds_per_frame.count(q) || frames_[f] == 0) continue;
+    FlightSpec spec = specs_[f];
+    spec.out = scratch_dir + "/" + q;
+    const FlightJob job(spec, scene_, *eye_, samplers_[f], view_);
+    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(frames), job.frame_count());
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < n; ++k) job.render_frame(renderer, k);
+    seconds_per_frame[q] = seconds_since(t0) / static_cast<double>(n);
+  }
+  return seconds_per_frame;
+}
+
+void SeasonJob::set_output_root(const std::string& root) {
+  for (std::size_t f = 0; f < specs_.size(); ++f)
+    specs_[f].out = season_.flights[f].out = (fs::path(root) / season_.flights[f].name).string();
+}
+
+}  // namespace beeview::app
