@@ -1,6 +1,8 @@
 // beeview season: a season of flights as one job (issue 9): plan it, render
 // one shard of it (resumable, atomic), verify that every frame is there.
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -28,11 +30,18 @@ struct ScratchDir {
   }
 };
 
+// "i/N" exactly: decimal digits only, 0 <= i < N <= 1000000.
 void parse_shard(const std::string& text, int& i, int& n) {
-  int used = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%n", &i, &n, &used) != 2 || used != static_cast<int>(text.size()) || n < 1 ||
-      i < 0 || i >= n)
-    throw CLI::ValidationError("--shard", "must be i/N with 0 <= i < N");
+  const auto slash = text.find('/');
+  auto number = [](std::string_view digits, int& out) {
+    const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), out);
+    return !digits.empty() && std::isdigit(static_cast<unsigned char>(digits[0])) && r.ec == std::errc() &&
+           r.ptr == digits.data() + digits.size();
+  };
+  const std::string_view t(text);
+  if (slash == std::string::npos || !number(t.substr(0, slash), i) || !number(t.substr(slash + 1), n) || n < 1 ||
+      n > 1'000'000 || i >= n)
+    throw CLI::ValidationError("--shard", "must be i/N with 0 <= i < N <= 1000000, not '" + text + "'");
 }
 
 std::string hms(double s) {
@@ -181,6 +190,8 @@ void add_season(CLI::App& app) {
     if (o->job_name.empty()) {  // beeview-<manifest stem>, or of its folder for a manifest called season.json
       const fs::path m = fs::absolute(o->manifest).lexically_normal();
       job.job_name = "beeview-" + (m.stem() == "season" && m.has_parent_path() ? m.parent_path().filename() : m.stem()).string();
+      for (char& c : job.job_name)  // "my season.json" -> beeview-my_season
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '.' && c != '+' && c != '-') c = '_';
     } else {
       job.job_name = o->job_name;
     }
@@ -219,8 +230,9 @@ void add_season(CLI::App& app) {
     const auto problems = job.verify();
     for (const auto& p : problems) std::printf("%s: %s\n", p.path.c_str(), p.what.c_str());
     if (!problems.empty())
-      throw std::runtime_error("season verify: " + std::to_string(problems.size()) + " of " +
-                               std::to_string(job.total_frames()) + " frames (or sidecars) missing or invalid");
+      throw std::runtime_error("season verify: " + std::to_string(problems.size()) +
+                               " missing or invalid frames or sidecars (of " + std::to_string(job.total_frames()) +
+                               " frames in " + std::to_string(job.season().flights.size()) + " flights)");
     std::printf("season verify: all %zu frames of %zu flights present and complete\n", job.total_frames(),
                 job.season().flights.size());
   });

@@ -57,12 +57,31 @@ std::string eye_bytes(const render::CompoundEye& eye) {
 }
 }  // namespace
 
+// Every frame's pose, for the sidecar.
+static nlohmann::json frames_json(const std::vector<geo::PathPoint>& points, const geo::GeoReference* georef) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& p = points[k];
+    nlohmann::json f = {{"index", k},
+                        {"file", "frames/" + frame_name(k)},
+                        {"time_s", p.time_s},
+                        {"scene_m", {p.scene_m.x(), p.scene_m.y(), p.scene_m.z()}},
+                        {"heading_deg", p.heading_deg}};
+    if (georef) {
+      const auto lla = georef->lla_from_scene(p.scene_m);
+      f["lat_deg"] = lla.lat_deg, f["lon_deg"] = lla.lon_deg, f["height_m"] = lla.height_m;
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
 std::size_t count_flight_frames(const FlightSpec& spec, const geo::GeoReference* georef) {
   return flight_path(spec, georef).frame_times(spec.fps).size();
 }
 
 FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::CompoundEye& eye,
-                     const render::Sampler& sampler, const ViewOptions& view)
+                     const render::Sampler& sampler, const ViewOptions& view, Access access)
     : spec_(std::move(spec)), eye_(eye), sampler_(sampler) {
   if (spec_.ommatidium_px < 1 || spec_.ommatidium_px > 64) throw InputError("", 0, "ommatidium_px", "must be in [1, 64]");
   const geo::GeoReference* georef = scene.georef.get();
@@ -94,26 +113,7 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
   width_ = eye_.image_width(spec_.ommatidium_px);
   height_ = eye_.image_height(spec_.ommatidium_px);
 
-  const fs::path out_dir(spec_.out), frames_dir = out_dir / "frames";
-  fs::create_directories(frames_dir);
-  remove_stale_temporaries(frames_dir.string());
-  remove_stale_temporaries(out_dir.string());
-
-  nlohmann::json frames = nlohmann::json::array();
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    const auto& p = points[k];
-    nlohmann::json f = {{"index", k},
-                        {"file", "frames/" + frame_name(k)},
-                        {"time_s", p.time_s},
-                        {"scene_m", {p.scene_m.x(), p.scene_m.y(), p.scene_m.z()}},
-                        {"heading_deg", p.heading_deg}};
-    if (georef) {
-      const auto lla = georef->lla_from_scene(p.scene_m);
-      f["lat_deg"] = lla.lat_deg, f["lon_deg"] = lla.lon_deg, f["height_m"] = lla.height_m;
-    }
-    frames.push_back(f);
-  }
-  const nlohmann::json sidecar = {
+  sidecar_ = {
       {"beeview", "0.1.0"},
       {"track", spec_.track_label},
       {"track_format", spec_.format},
@@ -130,21 +130,32 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
       {"eye_csv", view.eye_csv},
       {"ommatidium_px", spec_.ommatidium_px},
       {"skydome", scene.skydome != nullptr},
-      {"frames", frames}};
-  const std::string sidecar_path = (out_dir / "flight.json").string();
-  if (fs::exists(sidecar_path)) {
-    std::ifstream in(sidecar_path);
-    nlohmann::json old;
-    try {
-      in >> old;
-    } catch (const std::exception&) {
-      old = nullptr;
-    }
-    if (old != sidecar)
-      throw InputError(sidecar_path, 0, "",
-                       "the output folder holds frames of a different flight or settings; use another --out or delete it");
+      {"frames", frames_json(points, georef)}};
+  if (access == Access::kReadOnly) return;
+
+  const fs::path out_dir(spec_.out), frames_dir = out_dir / "frames";
+  fs::create_directories(frames_dir);
+  remove_stale_temporaries(frames_dir.string());
+  remove_stale_temporaries(out_dir.string());
+  if (sidecar_state() == SidecarState::kDiffers)
+    throw InputError(sidecar_path(), 0, "",
+                     "the output folder holds frames of a different flight or settings; use another --out or delete it");
+  write_file_atomic(sidecar_path(), sidecar_.dump(1) + "\n");
+}
+
+std::string FlightJob::sidecar_path() const { return (fs::path(spec_.out) / "flight.json").string(); }
+
+FlightJob::SidecarState FlightJob::sidecar_state() const {
+  const std::string path = sidecar_path();
+  if (!fs::exists(path)) return SidecarState::kMissing;
+  std::ifstream in(path);
+  nlohmann::json old;
+  try {
+    in >> old;
+  } catch (const std::exception&) {
+    return SidecarState::kDiffers;
   }
-  write_file_atomic(sidecar_path, sidecar.dump(1) + "\n");
+  return old == sidecar_ ? SidecarState::kMatches : SidecarState::kDiffers;
 }
 
 std::string flight_frame_path(const std::string& out, std::size_t k) {

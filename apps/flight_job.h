@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/renderer.h"
@@ -40,13 +42,16 @@ std::size_t count_flight_frames(const FlightSpec& spec, const geo::GeoReference*
 
 class FlightJob {
  public:
-  // Parses the track, puts each frame above the scene's ground and writes
-  // <out>/flight.json (every frame's pose and the settings); throws
+  enum class Access { kWrite, kReadOnly };
+  enum class SidecarState { kMissing, kMatches, kDiffers };
+  // Parses the track, puts each frame above the scene's ground and (kWrite)
+  // creates <out>/frames, removes dead processes' temporaries there and
+  // writes <out>/flight.json (every frame's pose and the settings); throws
   // InputError when <out> holds frames of another flight or other settings.
-  // scene, eye and sampler must outlive the job; `view` names the eye files
-  // in the sidecar.
+  // kReadOnly touches no file (verify). scene, eye and sampler must outlive
+  // the job; `view` names the eye files in the sidecar.
   FlightJob(FlightSpec spec, const LoadedScene& scene, const render::CompoundEye& eye, const render::Sampler& sampler,
-            const ViewOptions& view);
+            const ViewOptions& view, Access access = Access::kWrite);
 
   const FlightSpec& spec() const { return spec_; }
   std::size_t frame_count() const { return poses_.size(); }
@@ -60,6 +65,10 @@ class FlightJob {
   // Renders frame k and writes it atomically.
   void render_frame(const render::Renderer& renderer, std::size_t k) const;
   bool complete() const;
+  // <out>/flight.json, and whether the one on disk is this flight's (same
+  // track, settings and poses).
+  std::string sidecar_path() const;
+  SidecarState sidecar_state() const;
 
  private:
   FlightSpec spec_;
@@ -67,6 +76,7 @@ class FlightJob {
   const render::Sampler& sampler_;
   std::vector<render::Pose> poses_;
   int width_ = 0, height_ = 0;
+  nlohmann::json sidecar_;
 };
 
 }  // namespace beeview::app

@@ -71,19 +71,26 @@ Season parse_season(const std::string& text, const std::string& label, const std
     const std::string track = string_field(f, "track", "", label, at + ".track");
     fl.track = track == "demo" ? track : resolve(track, base_dir);
     fl.name = string_field(f, "name", track == "demo" ? "demo" : fs::path(track).stem().string(), label, at + ".name");
-    if (fl.name.find('/') != std::string::npos) throw InputError(label, 0, at + ".name", "must not contain '/'");
+    if (fl.name.find('/') != std::string::npos || fl.name == "." || fl.name == "..")
+      throw InputError(label, 0, at + ".name", "must not contain '/' or be '.' or '..'");
     fl.format = string_field(f, "format", fl.format, label, at + ".format");
     require_one_of(fl.format, {"radar", "lla", "utm", "scene"}, label, at + ".format");
     fl.fps = number_field(f, "fps", fl.fps, label, at + ".fps");
     if (!(fl.fps > 0) || fl.fps > 1000) throw InputError(label, 0, at + ".fps", "must be in (0, 1000] frames per second");
     fl.height_above_ground_m = number_field(f, "height_above_ground_m", fl.height_above_ground_m, label,
                                             at + ".height_above_ground_m");
-    if (fl.height_above_ground_m < 0) throw InputError(label, 0, at + ".height_above_ground_m", "must be >= 0 m");
+    if (fl.height_above_ground_m < 0 || fl.height_above_ground_m > kMaxHeightAboveGround_m)
+      throw InputError(label, 0, at + ".height_above_ground_m", "must be in [0, 10000] m");
     fl.quality = string_field(f, "quality", fl.quality, label, at + ".quality");
     require_one_of(fl.quality, {"fast", "balanced", "accurate"}, label, at + ".quality");
     fl.out = resolve(string_field(f, "out", fl.name, label, at + ".out"), base_dir);
     if (!names.insert(fl.name).second) throw InputError(label, 0, at + ".name", "'" + fl.name + "' is used twice");
-    if (!outs.insert(fl.out).second)
+    // One folder however it is spelled ("o", "o/", "./o", through a symbolic link).
+    std::error_code ec;
+    fs::path same = fs::weakly_canonical(fs::absolute(fl.out), ec);
+    if (ec) same = fs::absolute(fl.out).lexically_normal();
+    if (!same.has_filename()) same = same.parent_path();
+    if (!outs.insert(same.string()).second)
       throw InputError(label, 0, at + ".out", "folder '" + fl.out + "' is used by another flight");
     season.flights.push_back(std::move(fl));
   }
@@ -163,8 +170,9 @@ std::string slurm_script(const SlurmJob& job) {
   require_absolute(job.manifest, "manifest");
   require_absolute(job.beeview, "beeview");
   require_absolute(job.log_dir, "log_dir");
-  if (job.log_dir.find_first_of(" \t%") != std::string::npos)  // sbatch reads #SBATCH lines unquoted; % is a pattern
-    throw InputError("", 0, "log_dir", "must not contain spaces or '%', not '" + job.log_dir + "'");
+  // sbatch parses #SBATCH lines itself: # starts a comment, quotes and \ escape, % is a file-name pattern.
+  if (job.log_dir.find_first_of(" \t%#\"'\\") != std::string::npos)
+    throw InputError("", 0, "log_dir", "must not contain spaces or any of % # \" ' \\, not '" + job.log_dir + "'");
   if (job.shards < 1 || job.shards > 1'000'000) throw InputError("", 0, "shards", "must be in [1, 1000000]");
   if (job.cpus_per_task < 1 || job.cpus_per_task > 4096)
     throw InputError("", 0, "cpus_per_task", "must be in [1, 4096]");

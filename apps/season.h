@@ -10,7 +10,7 @@
 //       "track": "tracks/bee12.csv",                (or "demo": the built-in demo flight)
 //       "format": "radar",                          (radar, lla, utm, scene; default radar)
 //       "fps": 1,                                   (frames per second of track time, (0, 1000])
-//       "height_above_ground_m": 2,                 (>= 0; default 2)
+//       "height_above_ground_m": 2,                 ([0, 10000]; default 2)
 //       "quality": "balanced",                      (fast, balanced, accurate; default balanced)
 //       "out": "frames/bee12"},                     (output folder; default: the name)
 //      ...],
@@ -24,6 +24,8 @@
 #include <vector>
 
 namespace beeview::app {
+
+inline constexpr double kMaxHeightAboveGround_m = 10000;
 
 struct SeasonFlight {
   std::string name;
@@ -82,7 +84,7 @@ struct SlurmJob {
   int cpus_per_task = 2;  // [1, 4096]; also the task's render threads
   std::string partition;  // empty: the cluster's default partition
   std::string time;       // Slurm time limit ("30", "2:00:00", "1-12:00:00"); empty: the partition's default
-  std::string job_name;   // [A-Za-z0-9_.-]+
+  std::string job_name;   // [A-Za-z0-9_.+-]+
   std::string log_dir;    // absolute; one log per task, %x-%A_%a.out
   int max_running = 0;    // > 0: at most this many tasks at once (--array=...%K)
   long demo_triangles = 0;          // > 0: passed as --demo-triangles (manifests without a scene)

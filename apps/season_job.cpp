@@ -26,22 +26,34 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Runs f; an InputError without a file is the flight's, so it gets the manifest and flights[i] as its place.
+template <class F>
+auto in_flight(const std::string& manifest, std::size_t i, const std::string& name, F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    const std::string where = " (flight '" + name + "')";
+    if (!e.file().empty())  // the track's own error
+      throw InputError(e.file(), e.line(), e.field(),
+                       e.reason() + " (flight '" + name + "', flights[" + std::to_string(i) + "] of " + manifest + ")");
+    throw InputError(manifest, 0, "flights[" + std::to_string(i) + "]" + (e.field().empty() ? "" : "." + e.field()),
+                     e.reason() + where);
+  }
+}
+
 }  // namespace
 
 SeasonJob::SeasonJob(const std::string& manifest, long demo_triangles) {
   season_ = load_season(manifest);
-  for (const auto& f : season_.flights) specs_.push_back(spec_of(f));  // bad tracks fail before the scene load
+  for (std::size_t i = 0; i < season_.flights.size(); ++i)  // bad tracks fail before the scene load
+    specs_.push_back(in_flight(manifest, i, season_.flights[i].name, [&] { return spec_of(season_.flights[i]); }));
   view_.scene = season_.scene;
   view_.demo_triangles = demo_triangles;
   scene_ = load_scene(view_);
   eye_ = std::make_unique<render::CompoundEye>(make_eye(view_));
   for (std::size_t i = 0; i < specs_.size(); ++i) {
     const SeasonFlight& f = season_.flights[i];
-    try {
-      frames_.push_back(count_flight_frames(specs_[i], scene_.georef.get()));
-    } catch (const InputError& e) {
-      throw InputError(e.file(), e.line(), e.field(), e.reason() + " (flight '" + f.name + "')");
-    }
+    frames_.push_back(in_flight(manifest, i, f.name, [&] { return count_flight_frames(specs_[i], scene_.georef.get()); }));
     costs_.push_back(season_.frame_cost.at(f.quality));
     ViewOptions v = view_;
     v.quality = f.quality;
@@ -100,8 +112,14 @@ std::vector<SeasonJob::Problem> SeasonJob::verify() const {
   const auto expected = std::make_pair(frame_width(), frame_height());
   for (std::size_t f = 0; f < specs_.size(); ++f) {
     const std::string& name = season_.flights[f].name;
-    const std::string sidecar = specs_[f].out + "/flight.json";
-    if (!fs::exists(sidecar)) problems.push_back({sidecar, "missing", name});
+    // The sidecar must be this flight's: frames of another track, quality or height are not its frames.
+    const FlightJob job(specs_[f], scene_, *eye_, samplers_[f], view_, FlightJob::Access::kReadOnly);
+    const auto state = job.sidecar_state();
+    if (state == FlightJob::SidecarState::kMissing) problems.push_back({job.sidecar_path(), "missing", name});
+    if (state == FlightJob::SidecarState::kDiffers)
+      problems.push_back({job.sidecar_path(),
+                          "another flight's or other settings' (track, quality, height or eye differ from the manifest)",
+                          name});
     for (std::size_t k = 0; k < frames_[f]; ++k) {
       const std::string path = flight_frame_path(specs_[f].out, k);
       const auto size = render::image_size(path);

@@ -72,9 +72,22 @@ TEST(CliSeason, FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses) {
   const std::string out = beeview::test::out_of(four.path());
   EXPECT_NE(out.find("out/circling/frames/frame_000004.png: missing\n"), std::string::npos) << out;
   EXPECT_NE(out.find("out/demo-flight/frames/frame_000010.png: not a readable image\n"), std::string::npos) << out;
-  EXPECT_NE(bad.err.find("beeview: error: season verify: 2 of 77 frames (or sidecars) missing or invalid"),
+  EXPECT_NE(bad.err.find("beeview: error: season verify: 2 missing or invalid frames or sidecars (of 77 frames in 3 flights)"),
             std::string::npos)
       << bad.err;
+
+  // Frames of other settings are not this season's frames: a changed height makes verify fail on the sidecar.
+  std::string manifest = read_text(four.file("season.json"));
+  const std::string height3 = "\"height_above_ground_m\": 3";
+  manifest.replace(manifest.find(height3), height3.size(), "\"height_above_ground_m\": 4");
+  write_text(four.file("season.json"), manifest);
+  const CliRun changed = run_cli("season verify season.json", four.path());
+  EXPECT_EQ(changed.exit_code, 1);
+  EXPECT_NE(beeview::test::out_of(four.path())
+                .find("out/circling/flight.json: another flight's or other settings' (track, quality, height or eye "
+                      "differ from the manifest)\n"),
+            std::string::npos)
+      << beeview::test::out_of(four.path());
 }
 
 TEST(CliSeason, PlanCountsFramesPerFlightAndEstimatesTheWallTime) {
@@ -98,5 +111,23 @@ TEST(CliSeason, BadManifestIsAnExactErrorBeforeAnyWork) {
   EXPECT_EQ(r.err, "beeview: error: season.json: flights[0].fps: must be in (0, 1000] frames per second\n");
   const CliRun s = run_cli("season render season.json --shard 4/4", dir.path());
   EXPECT_EQ(s.exit_code, 2);
-  EXPECT_EQ(s.err.substr(0, s.err.find('\n')), "--shard: must be i/N with 0 <= i < N");
+  EXPECT_EQ(s.err.substr(0, s.err.find('\n')), "--shard: must be i/N with 0 <= i < N <= 1000000, not '4/4'");
+  for (const char* bad : {"4294967296/5", "+1/2", " 1/2", "1/2x", "1/-2", "1/"}) {
+    const CliRun b = run_cli(std::string("season render season.json --shard '") + bad + "'", dir.path());
+    EXPECT_EQ(b.exit_code, 2) << bad;
+    EXPECT_EQ(b.err.substr(0, b.err.find('\n')),
+              std::string("--shard: must be i/N with 0 <= i < N <= 1000000, not '") + bad + "'");
+  }
+  // A track that cannot be read, or gives too many frames: the track's file, or the manifest and field, and the flight.
+  write_text(dir.file("season.json"), R"({"flights": [{"track": "nope.csv"}]})");
+  const CliRun t = run_cli("season plan season.json", dir.path());
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("nope.csv: "), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find(" (flight 'nope', flights[0] of season.json)\n"), std::string::npos) << t.err;
+  write_text(dir.file("long.csv"), "time_s,x_m,y_m\n0,0,0\n20000,10,10\n");  // 20 M frames at 1000 fps
+  write_text(dir.file("season.json"), R"({"flights": [{"track": "long.csv", "fps": 1000}]})");
+  const CliRun u = run_cli("season plan season.json --demo-triangles 20000", dir.path());
+  EXPECT_EQ(u.exit_code, 2);
+  EXPECT_EQ(u.err.rfind("beeview: error: season.json: flights[0].", 0), 0u) << u.err;
+  EXPECT_NE(u.err.find(" (flight 'long')\n"), std::string::npos) << u.err;
 }

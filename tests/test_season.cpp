@@ -56,7 +56,7 @@ TEST(Season, BadManifestsNameTheFileAndField) {
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "format": "gps"}]})"),
             "season.json: flights[0].format: must be one of radar, lla, utm, scene, not 'gps'");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": -1}]})"),
-            "season.json: flights[0].height_above_ground_m: must be >= 0 m");
+            "season.json: flights[0].height_above_ground_m: must be in [0, 10000] m");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "fps": "fast"}]})"), "season.json: flights[0].fps: must be a number");
   EXPECT_EQ(message(R"({"flights": []})"), "season.json: flights: must be a non-empty list of flights");
   EXPECT_EQ(message(R"([1, 2])"), "season.json: a season manifest must be a JSON object");
@@ -176,7 +176,9 @@ TEST(Season, SlurmScriptRejectsWhatSlurmOrTheShellWouldMisread) {
             "partition: must be a partition name (or a comma-separated list), not 'gpu; rm -rf /'");
   EXPECT_EQ(message([](auto& j) { j.manifest = "season.json"; }), "manifest: must be an absolute path, not 'season.json'");
   EXPECT_EQ(message([](auto& j) { j.log_dir = "/s/my logs"; }),
-            "log_dir: must not contain spaces or '%', not '/s/my logs'");
+            "log_dir: must not contain spaces or any of % # \" ' \\, not '/s/my logs'");
+  EXPECT_EQ(message([](auto& j) { j.log_dir = "/s/a#b"; }),  // sbatch would cut the path at the #
+            "log_dir: must not contain spaces or any of % # \" ' \\, not '/s/a#b'");
   EXPECT_EQ(message([](auto& j) { j.setup = {"module load a\nrm x"}; }), "setup: one line per entry");
   EXPECT_EQ(message([](auto& j) { j.job_name = "a b"; }), "job_name: must be letters, digits and _ . + -, not 'a b'");
   EXPECT_EQ(message([](auto& j) { j.cpus_per_task = 0; }), "cpus_per_task: must be in [1, 4096]");
@@ -207,4 +209,19 @@ TEST(Season, FrameCostIsSamplesPlusTheFrameOverheadUnlessTheManifestMeasuredIt) 
             "season.json: frame_cost.best: unknown key");
   EXPECT_EQ(message(R"({"frame_cost": [1, 2], "flights": [{"track": "demo"}]})"),
             "season.json: frame_cost: must be an object like {\"balanced\": 0.07, ...}");
+}
+
+TEST(Season, OneOutputFolderHoweverSpelledAndHeightsAndNamesInRange) {
+  auto message = [](const std::string& text) {
+    return beeview::test::error_message([&] { parse_season(text, "season.json", "/s"); });
+  };
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "out": "o"}, {"track": "b.csv", "out": "o/"}]})"),
+            "season.json: flights[1].out: folder '/s/o/' is used by another flight");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "out": "o"}, {"track": "b.csv", "out": "./x/../o"}]})"),
+            "season.json: flights[1].out: folder '/s/o' is used by another flight");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": 1e308}]})"),
+            "season.json: flights[0].height_above_ground_m: must be in [0, 10000] m");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "name": ".."}]})"),
+            "season.json: flights[0].name: must not contain '/' or be '.' or '..'");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": 10000}]})"), "no error");
 }

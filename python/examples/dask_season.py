@@ -12,6 +12,7 @@ missing or broken.
 """
 
 import argparse
+import os
 import sys
 
 from dask.distributed import Client, LocalCluster, as_completed
@@ -27,9 +28,12 @@ def main():
     ap.add_argument("--scheduler-file", help="use a running Dask cluster (dask scheduler --scheduler-file F)")
     ap.add_argument("--demo-triangles", type=int, default=1_000_000, help="demo terrain size (manifests without a scene)")
     args = ap.parse_args()
+    if args.workers < 1 or args.shards < 0:
+        ap.error("need --workers >= 1 and --shards >= 1 (or 0: two per worker)")
+    manifest = os.path.abspath(args.manifest)  # workers may run in another folder, or on another machine
 
     # Load once here: a bad manifest fails before any worker starts.
-    season = beeview.season.Season(args.manifest, demo_triangles=args.demo_triangles)
+    season = beeview.season.Season(manifest, demo_triangles=args.demo_triangles)
     n = args.shards or 2 * args.workers
     print(f"season {args.manifest}: {season.total_frames} frames in {len(season.flights)} flights, {n} shards")
 
@@ -40,7 +44,7 @@ def main():
                                dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0")
         client = Client(cluster)
     try:
-        futures = [client.submit(beeview.season.render_shard, args.manifest, i, n, args.demo_triangles,
+        futures = [client.submit(beeview.season.render_shard, manifest, i, n, args.demo_triangles,
                                  key=f"beeview-shard-{i}-of-{n}", pure=False, retries=2) for i in range(n)]
         for future in as_completed(futures):
             r = future.result()  # a shard that failed twice more raises here

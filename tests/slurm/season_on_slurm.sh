@@ -50,6 +50,7 @@ show_logs() {
 cleanup() {
   local rc=$?
   set +e
+  [ -n "${WATCHDOG:-}" ] && kill $(pgrep -P "$WATCHDOG") "$WATCHDOG" 2>/dev/null  # the subshell and its sleep
   [ $rc -ne 0 ] && [ -d "$BASE/log" ] && show_logs >&2
   if [ -f "$BASE/run/slurmctld.pid" ]; then
     scancel --user="$(id -un)" 2>/dev/null  # first: slurmstepd outlives `scontrol shutdown`
@@ -72,13 +73,18 @@ cleanup() {
   exit $rc
 }
 trap cleanup EXIT
-trap 'exit 1' INT TERM
+trap 'echo "FAIL: interrupted or past the 8-minute deadline" >&2; exit 1' INT TERM
+# A deadline well inside CTest's 900 s, so that the trap (not CTest's kill) stops the cluster.
+# Every wait below is bounded too (timeout, polling limits), since bash runs the trap only
+# between commands.
+( sleep 480; kill -TERM $$ 2>/dev/null ) &
+WATCHDOG=$!
 
 # Free loopback ports for slurmctld and the two slurmd (tests may run concurrently).
 port_free() { ! (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }  # nothing accepts a connection
 PORT=0
 for _ in $(seq 50); do
-  p=$(( 20000 + RANDOM % 20000 ))
+  p=$(( 20000 + RANDOM % 12000 ))  # below the ephemeral ports (32768 and up)
   if port_free "$p" && port_free $((p + 1)) && port_free $((p + 2)); then PORT=$p; break; fi
 done
 [ "$PORT" -ne 0 ] || fail "no three free loopback ports found"
@@ -200,7 +206,7 @@ kill_mid_shard() {  # folder, jid, k
   [ -n "$log" ] && grep -q "shard $3/$SHARDS: 10/" "$log" || fail "task $2_$3 did not reach its 10th frame in 30 s"
   pid=$(pgrep -f -- "$1/season.json --shard $3/$SHARDS" | head -n 1 || true)
   [ -n "$pid" ] || fail "task $2_$3 finished before it could be killed (shards too short)"
-  kill -KILL "$pid"
+  kill -KILL "$pid" 2>/dev/null || fail "task $2_$3 finished before it could be killed (shards too short)"
   grep -q "^shard $3/$SHARDS: " "$log" && fail "task $2_$3 had already finished when it was killed"
   echo "   killed task $2_$3 (pid $pid) after: $(grep -o "shard $3/$SHARDS: [0-9]*/[0-9]* frames" "$log" | tail -n 1)"
 }
@@ -208,7 +214,7 @@ kill_mid_shard() {  # folder, jid, k
 # --- 1. a 4-task job array gives the frames of one process ------------------
 make_season "$BASE/t1"
 job_script "$BASE/t1"
-sbatch --wait --quiet "$BASE/t1/job.sbatch" || fail "the job array failed (sbatch --wait exit $?)"
+timeout 240 sbatch --wait --quiet "$BASE/t1/job.sbatch" || fail "the job array failed or took over 240 s (exit $?)"
 same_frames "$BASE/t1" || fail "t1: the job array's frames differ from the single-process render"
 no_temporaries "$BASE/t1" || fail "t1: temporaries left: $(find "$BASE/t1" -name '*.tmp*')"
 verify "$BASE/t1" || fail "t1: season verify failed: $(cat "$BASE/t1/verify.txt")"
@@ -222,7 +228,7 @@ step "1. a deleted frame: season verify exits 1 and names it"
 # --- 2. SIGKILL a running shard, then scontrol requeue it --------------------
 make_season "$BASE/t2"
 job_script "$BASE/t2"
-JID=$(sbatch --parsable "$BASE/t2/job.sbatch")
+JID=$(sbatch --parsable "$BASE/t2/job.sbatch") || fail "t2: sbatch failed"
 kill_mid_shard "$BASE/t2" "$JID" 1
 wait_state "${JID}_1" FAILED 30
 verify "$BASE/t2" && fail "t2: season verify passed although task 1 was killed"
@@ -239,13 +245,13 @@ step "2. SIGKILL + scontrol requeue: complete, identical, no temporary, verify p
 # --- 3. SIGKILL another shard, then resubmit only its array index ------------
 make_season "$BASE/t3"
 job_script "$BASE/t3"
-JID=$(sbatch --parsable "$BASE/t3/job.sbatch")
+JID=$(sbatch --parsable "$BASE/t3/job.sbatch") || fail "t3: sbatch failed"
 kill_mid_shard "$BASE/t3" "$JID" 2
 wait_job_gone "$JID" 180
 [ "$(state_of "${JID}_2")" = FAILED ] || fail "t3: killed task ${JID}_2 ended $(state_of "${JID}_2"), not FAILED"
 verify "$BASE/t3" && fail "t3: season verify passed although task 2 was killed"
 MISSING=$(grep -c ': missing$' "$BASE/t3/verify.txt" || true)
-sbatch --wait --quiet --array=2 "$BASE/t3/job.sbatch" || fail "t3: the resubmitted index 2 failed"
+timeout 240 sbatch --wait --quiet --array=2 "$BASE/t3/job.sbatch" || fail "t3: the resubmitted index 2 failed or took over 240 s"
 same_frames "$BASE/t3" || fail "t3: frames after the resubmit differ from the single-process render"
 no_temporaries "$BASE/t3" || fail "t3: temporaries left: $(find "$BASE/t3" -name '*.tmp*')"
 verify "$BASE/t3" || fail "t3: season verify failed: $(cat "$BASE/t3/verify.txt")"
