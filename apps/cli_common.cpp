@@ -1,9 +1,12 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string_view>
 
 #include "beeview/input_error.h"
 
@@ -59,6 +62,19 @@ eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
       : o.profile == "thesis" ? eye::Zone3Factor::Thesis
                               : eye::Zone3Factor::Continuous;
   return eye::profile_by_name(o.profile, factor);
+}
+
+void parse_shard_option(const std::string& text, int& i, int& n) {
+  const std::string_view t(text);
+  const auto slash = t.find('/');
+  auto number = [](std::string_view digits, int& out) {
+    const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), out);
+    return !digits.empty() && std::isdigit(static_cast<unsigned char>(digits[0])) && r.ec == std::errc() &&
+           r.ptr == digits.data() + digits.size();
+  };
+  if (slash == std::string_view::npos || !number(t.substr(0, slash), i) || !number(t.substr(slash + 1), n) || n < 1 ||
+      n > 1'000'000 || i >= n)
+    throw CLI::ValidationError("--shard", "must be i/N with 0 <= i < N <= 1000000, not '" + text + "'");
 }
 
 double median(std::vector<double> v) {

@@ -56,6 +56,9 @@ void add_season(CLI::App& app);  // plan, render, verify
 
 // Median of a non-empty list (mean of the two middle values for an even count).
 double median(std::vector<double> values);
+// --shard "i/N": decimal digits only, 0 <= i < N <= 1000000; else
+// CLI::ValidationError("--shard", ...) quoting the text.
+void parse_shard_option(const std::string& text, int& i, int& n);
 // Monotonic wall-clock time in seconds, for timing work.
 double now_s();
 

@@ -5,7 +5,6 @@
 // how far the largest lies above the mean.
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <set>
 
@@ -32,20 +31,12 @@ void add_bench_season(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_option("--json", o->json, "also write the figures as JSON");
   cmd->callback([o]() {
-    namespace fs = std::filesystem;
     SeasonJob job(o->manifest, o->demo_triangles);
-    const std::string scratch = temporary_path_for((fs::temp_directory_path() / "beeview-bench-season").string());
-    struct Cleanup {
-      std::string dir;
-      ~Cleanup() {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-      }
-    } cleanup{scratch};
+    const ScratchFolder scratch("bench-season");
     std::vector<std::vector<double>> seconds(o->shards);
     std::vector<SeasonJob::ShardReport> reports(o->shards);
     for (int r = 0; r < o->repeat; ++r) {
-      job.set_output_root(scratch + "/" + std::to_string(r));
+      job.set_output_root(scratch.path() + "/" + std::to_string(r));
       for (int k = 0; k < o->shards; ++k) {
         const int i = (k + r) % o->shards;
         reports[i] = job.render_shard(i, o->shards);

@@ -12,6 +12,7 @@
 #include "beeview/geo/track.h"
 #include "beeview/input_error.h"
 #include "beeview/render/renderer.h"
+#include "cli_common.h"
 #include "flight_job.h"
 #include "subprocess.h"
 #include "view_setup.h"
@@ -68,10 +69,8 @@ void add_flight(CLI::App& app) {
   cmd->add_option("--tiff", o->tiff, "also write all frames as one multi-page TIFF");
   cmd->add_option("--shard", o->shard, "render only frames k with k % n == i (i/n)")->capture_default_str();
   cmd->callback([o]() {
-    int shard_i = 0, shard_n = 1, used = 0;
-    if (std::sscanf(o->shard.c_str(), "%d/%d%n", &shard_i, &shard_n, &used) != 2 ||
-        used != static_cast<int>(o->shard.size()) || shard_n < 1 || shard_i < 0 || shard_i >= shard_n)
-      throw CLI::ValidationError("--shard", "must be i/n with 0 <= i < n");
+    int shard_i = 0, shard_n = 1;
+    parse_shard_option(o->shard, shard_i, shard_n);
     // Tracks without heights fly --height-above-ground metres above the ground (default 2 m).
     const double flight_height_m = o->view.height_above_ground_m >= 0 ? o->view.height_above_ground_m : 2.0;
     if (o->ommatidium_px < 1 || o->ommatidium_px > 64) throw CLI::ValidationError("--ommatidium-px", "must be in [1, 64]");

@@ -2,7 +2,6 @@
 // one shard of it (resumable, atomic), verify that every frame is there.
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -16,33 +15,11 @@
 #include "beeview/atomic_file.h"
 #include "beeview/input_error.h"
 #include "beeview/render/image.h"
+#include "cli_common.h"
 #include "season_job.h"
 
 namespace beeview::app {
 namespace {
-
-// The scratch folder of a calibration, removed however the plan ends.
-struct ScratchDir {
-  std::string path = temporary_path_for((std::filesystem::temp_directory_path() / "beeview-plan").string());
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
-
-// "i/N" exactly: decimal digits only, 0 <= i < N <= 1000000.
-void parse_shard(const std::string& text, int& i, int& n) {
-  const auto slash = text.find('/');
-  auto number = [](std::string_view digits, int& out) {
-    const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), out);
-    return !digits.empty() && std::isdigit(static_cast<unsigned char>(digits[0])) && r.ec == std::errc() &&
-           r.ptr == digits.data() + digits.size();
-  };
-  const std::string_view t(text);
-  if (slash == std::string::npos || !number(t.substr(0, slash), i) || !number(t.substr(slash + 1), n) || n < 1 ||
-      n > 1'000'000 || i >= n)
-    throw CLI::ValidationError("--shard", "must be i/N with 0 <= i < N <= 1000000, not '" + text + "'");
-}
 
 std::string hms(double s) {
   char buf[64];
@@ -95,7 +72,7 @@ void add_season(CLI::App& app) {
     const SeasonJob job(o->manifest, o->demo_triangles);
     const Season& season = job.season();
     std::map<std::string, double> seconds_per_frame;
-    if (o->calibrate > 0) seconds_per_frame = job.calibrate(o->calibrate, ScratchDir().path);
+    if (o->calibrate > 0) seconds_per_frame = job.calibrate(o->calibrate);
     std::printf("%-24s %8s %8s %9s %12s\n", "flight", "fps", "frames", "quality", "estimate");
     double total_s = 0;
     for (std::size_t f = 0; f < season.flights.size(); ++f) {
@@ -143,7 +120,7 @@ void add_season(CLI::App& app) {
       ->capture_default_str();
   render_cmd->callback([o]() {
     int si = 0, sn = 1;
-    parse_shard(o->shard, si, sn);
+    parse_shard_option(o->shard, si, sn);
     std::unique_ptr<tbb::global_control> threads;
     if (o->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o->threads);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "beeview/atomic_file.h"
 #include "beeview/input_error.h"
 #include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
@@ -42,6 +43,16 @@ auto in_flight(const std::string& manifest, std::size_t i, const std::string& na
 }
 
 }  // namespace
+
+ScratchFolder::ScratchFolder(const std::string& what)
+    : path_(temporary_path_for((fs::temp_directory_path() / ("beeview-" + what)).string())) {
+  fs::create_directories(path_);
+}
+
+ScratchFolder::~ScratchFolder() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
 
 SeasonJob::SeasonJob(const std::string& manifest, long demo_triangles) {
   season_ = load_season(manifest);
@@ -136,8 +147,9 @@ std::vector<SeasonJob::Problem> SeasonJob::verify() const {
   return problems;
 }
 
-std::map<std::string, double> SeasonJob::calibrate(int frames, const std::string& scratch_dir) const {
+std::map<std::string, double> SeasonJob::calibrate(int frames) const {
   if (frames < 1) throw InputError("", 0, "calibrate", "must be >= 1 frame");
+  const ScratchFolder scratch("plan");
   std::map<std::string, double> seconds_per_frame;
   render::Renderer renderer(*scene_.scene);
   configure_renderer(renderer, scene_);
@@ -145,7 +157,7 @@ std::map<std::string, double> SeasonJob::calibrate(int frames, const std::string
     const std::string& q = season_.flights[f].quality;
     if (seconds_per_frame.count(q) || frames_[f] == 0) continue;
     FlightSpec spec = specs_[f];
-    spec.out = scratch_dir + "/" + q;
+    spec.out = scratch.path() + "/" + q;
     const FlightJob job(spec, scene_, *eye_, samplers_[f], view_);
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(frames), job.frame_count());
     const auto t0 = std::chrono::steady_clock::now();

@@ -19,6 +19,20 @@
 
 namespace beeview::app {
 
+// A fresh folder under the system's temporary folder (beeview-<what>.tmp-...),
+// created now and removed with everything in it when this goes out of scope.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(const std::string& what);
+  ~ScratchFolder();
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 class SeasonJob {
  public:
   // Loads the manifest, every track (before the scene), the scene and the
@@ -61,9 +75,8 @@ class SeasonJob {
   std::vector<Problem> verify() const;
 
   // Seconds per frame of each quality the season uses, measured by rendering
-  // the first `frames` (>= 1) frames of its first flight into `scratch_dir`
-  // (created; the caller removes it).
-  std::map<std::string, double> calibrate(int frames, const std::string& scratch_dir) const;
+  // the first `frames` (>= 1) frames of its first flight into a ScratchFolder.
+  std::map<std::string, double> calibrate(int frames) const;
 
   // Sends every flight's output to root/<flight name> instead (benchmarks).
   void set_output_root(const std::string& root);

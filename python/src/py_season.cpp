@@ -3,11 +3,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <filesystem>
 #include <memory>
 #include <string>
 
-#include "beeview/atomic_file.h"
 #include "bindings.h"
 #include "season_job.h"
 
@@ -96,22 +94,8 @@ void bind_season(py::module_& m) {
       "calibrate",
       [](const SeasonJob& j, int frames) {
         if (frames < 1) throw py::value_error("frames: must be >= 1");
-        const std::string scratch =
-            temporary_path_for((std::filesystem::temp_directory_path() / "beeview-plan").string());
-        std::map<std::string, double> r;
-        {
-          py::gil_scoped_release nogil;
-          try {
-            r = j.calibrate(frames, scratch);
-          } catch (...) {
-            std::error_code ec;
-            std::filesystem::remove_all(scratch, ec);
-            throw;
-          }
-          std::error_code ec;
-          std::filesystem::remove_all(scratch, ec);
-        }
-        return r;
+        py::gil_scoped_release nogil;
+        return j.calibrate(frames);
       },
       py::arg("frames") = 3, "seconds per frame of each quality used, measured on this machine");
 
