@@ -20,7 +20,7 @@ void add_bench_season(CLI::App& bench) {
   struct Opts {
     std::string manifest, json;
     int shards = 4, repeat = 3;
-    long demo_triangles = 1'000'000;
+    long demo_triangles = render::kDefaultDemoTriangles;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = bench.add_subcommand("season", "Measured work per shard of a season: is the cost-balanced split balanced?");

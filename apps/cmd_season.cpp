@@ -2,7 +2,6 @@
 // one shard of it (resumable, atomic), verify that every frame is there.
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,7 +13,6 @@
 
 #include "beeview/atomic_file.h"
 #include "beeview/input_error.h"
-#include "beeview/render/image.h"
 #include "cli_common.h"
 #include "season_job.h"
 
@@ -42,7 +40,7 @@ void add_season(CLI::App& app) {
   season->require_subcommand(1);
   struct Opts {
     std::string manifest, shard = "0/1";
-    long demo_triangles = 1'000'000;
+    long demo_triangles = render::kDefaultDemoTriangles;
     int calibrate = 3;
     int nodes = 100;
     int threads = 0;
@@ -174,7 +172,7 @@ void add_season(CLI::App& app) {
     }
     const fs::path script = fs::absolute(o->output).lexically_normal();
     job.log_dir = (o->log_dir.empty() ? script.parent_path() / "logs" : fs::absolute(o->log_dir)).lexically_normal().string();
-    if (l.season().scene.empty() && o->demo_triangles != 1'000'000) job.demo_triangles = o->demo_triangles;
+    if (l.season().scene.empty() && o->demo_triangles != render::kDefaultDemoTriangles) job.demo_triangles = o->demo_triangles;
     std::string text;
     try {
       text = slurm_script(job);

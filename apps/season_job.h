@@ -38,7 +38,7 @@ class SeasonJob {
   // Loads the manifest, every track (before the scene), the scene and the
   // eye. demo_triangles: the demo terrain's size when the manifest names no
   // scene. Throws InputError naming the file and field (and the flight).
-  explicit SeasonJob(const std::string& manifest, long demo_triangles = 1'000'000);
+  explicit SeasonJob(const std::string& manifest, long demo_triangles = render::kDefaultDemoTriangles);
   ~SeasonJob();
   SeasonJob(const SeasonJob&) = delete;
   SeasonJob& operator=(const SeasonJob&) = delete;

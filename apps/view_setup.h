@@ -11,6 +11,7 @@
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/geo/georeference.h"
 #include "beeview/render/camera.h"
+#include "beeview/render/demo_scene.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/effects.h"
 #include "beeview/render/renderer.h"
@@ -23,7 +24,7 @@ namespace beeview::app {
 
 struct ViewOptions {
   std::string scene;  // empty: the cached demo scene
-  long demo_triangles = 1'000'000;
+  long demo_triangles = render::kDefaultDemoTriangles;
   std::string axes = "y-up";
   std::string texture_filter;  // empty: the scene's effects file, else bilinear
   std::string eye_csv;  // ommatidia CSV of the right eye; empty: generate from the species

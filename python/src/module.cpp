@@ -53,7 +53,7 @@ PYBIND11_MODULE(_core, m) {
         py::gil_scoped_release nogil;
         return app::ensure_demo_scene(triangles);
       },
-      py::arg("triangles") = 1'000'000,
+      py::arg("triangles") = render::kDefaultDemoTriangles,
       "path of the cached demo terrain's OBJ (georeferenced), generated on first use (progress on stderr)");
   m.def(
       "read_image",

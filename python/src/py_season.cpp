@@ -30,7 +30,7 @@ void bind_season(py::module_& m) {
           py::gil_scoped_release nogil;
           return std::make_unique<SeasonJob>(manifest, demo_triangles);
         }),
-        py::arg("manifest"), py::arg("demo_triangles") = 1'000'000,
+        py::arg("manifest"), py::arg("demo_triangles") = render::kDefaultDemoTriangles,
         "loads the manifest, its tracks, the scene and the eye; InputError names the file and field");
   s.def_property_readonly(
       "flights",

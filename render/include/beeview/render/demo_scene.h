@@ -16,10 +16,11 @@ namespace beeview::render {
 
 // Valid range of DemoSceneOptions::triangles.
 constexpr long kMinDemoTriangles = 10'000;
+constexpr long kDefaultDemoTriangles = 1'000'000;  // the demo terrain of `beeview render` without arguments
 constexpr long kMaxDemoTriangles = 50'000'000;
 
 struct DemoSceneOptions {
-  long triangles = 1'000'000;  // total, approximately (terrain gets what trees leave); [kMinDemoTriangles, kMaxDemoTriangles]
+  long triangles = kDefaultDemoTriangles;  // total, approximately (terrain gets what trees leave); [kMinDemoTriangles, kMaxDemoTriangles]
   double size_m = 1000;        // side of the square terrain
   int texture_px = 4096;       // ground texture resolution (square)
   int trees = 300, bushes = 250;
