@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -103,13 +107,11 @@ Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {
   return {v[0], v[1], v[2]};
 }
 
-namespace {
-std::string format_bound(double x) {
+std::string format_number(double x) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.10g", x);
   return buf;
 }
-}  // namespace
 
 CLI::Validator int_in(long long lo, long long hi) {
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
@@ -131,7 +133,7 @@ CLI::Validator int_in(long long lo, long long hi) {
 
 CLI::Validator number_in(double lo, double hi, bool open_lo, bool open_hi) {
   const std::string range =
-      (open_lo ? "(" : "[") + format_bound(lo) + ", " + format_bound(hi) + (open_hi ? ")" : "]");
+      (open_lo ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (open_hi ? ")" : "]");
   return CLI::Validator(
       [=](std::string& v) {
         double x = 0;
@@ -146,6 +148,21 @@ CLI::Validator number_in(double lo, double hi, bool open_lo, bool open_hi) {
       "FLOAT in " + range, "NUMBER_IN");
 }
 
+namespace {
+// Whether a file can be created in the existing folder `dir`: by creating
+// (and removing) an empty probe file, because access(W_OK) says yes to root on
+// read-only mounts and pseudo file systems. Empty: writable; else why not.
+std::string folder_not_writable(const std::filesystem::path& dir) {
+  const std::filesystem::path probe =
+      (dir.empty() ? std::filesystem::path(".") : dir) / (".beeview-write-probe-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) return std::strerror(errno);
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return "";
+}
+}  // namespace
+
 CLI::Validator output_file() {
   return CLI::Validator(
       [](std::string& v) {
@@ -157,6 +174,9 @@ CLI::Validator output_file() {
         std::error_code ec;
         if (!parent.empty() && !fs::is_directory(parent, ec))
           return "folder '" + parent.string() + "' does not exist (for '" + v + "')";
+        if (const std::string why = folder_not_writable(parent); !why.empty())
+          return "cannot write into folder '" + (parent.empty() ? std::string(".") : parent.string()) + "' (for '" +
+                 v + "'): " + why;
         return std::string();
       },
       "", "OUTPUT_FILE");
@@ -182,11 +202,17 @@ CLI::Validator output_folder() {
         if (v.empty()) return std::string("must name a folder, got ''");
         std::error_code ec;
         for (fs::path p = fs::path(v); !p.empty(); p = p.parent_path()) {
-          if (fs::exists(p, ec))
-            return fs::is_directory(p, ec) ? std::string()
-                                           : "'" + p.string() + "' is not a folder (for '" + v + "')";
+          if (fs::exists(p, ec)) {
+            if (!fs::is_directory(p, ec)) return "'" + p.string() + "' is not a folder (for '" + v + "')";
+            const std::string why = folder_not_writable(p);
+            return why.empty() ? std::string() : "cannot write into folder '" + p.string() + "' (for '" + v + "'): " + why;
+          }
           if (p == p.parent_path()) break;
         }
+        // No part of a relative path exists yet: it goes into the working folder.
+        if (fs::path(v).is_relative())
+          if (const std::string why = folder_not_writable("."); !why.empty())
+            return "cannot write into the working folder (for '" + v + "'): " + why;
         return std::string();
       },
       "", "OUTPUT_FOLDER");

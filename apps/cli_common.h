@@ -71,6 +71,9 @@ double now_s();
 // Parses "x,y,z" option values (three finite numbers); throws CLI::ValidationError.
 Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option);
 
+// x with up to 10 significant digits ("0.5", "1e+12"), for messages.
+std::string format_number(double x);
+
 // Validators for option values, checked while parsing (before any work).
 // Their messages read "--option: must be ..., got 'VALUE'", and their
 // descriptions ("INT in [1, 100000]", "FLOAT in (0, 180)") are what

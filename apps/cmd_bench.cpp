@@ -72,7 +72,9 @@ void add_bench(CLI::App& app) {
     const auto mem_loaded = memory_mib();
     std::vector<std::string> notes;
     render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    notes.insert(notes.begin(), scene.notes.begin(), scene.notes.end());
     for (const std::string& n : notes) std::fprintf(stderr, "beeview: note: %s\n", n.c_str());
+    const std::string setup = describe_setup(o->view, scene, pose, eye);  // the first view's
     render::Renderer renderer(*scene.scene);
     configure_renderer(renderer, scene);
     renderer.set_kernels(o->kernels == "generic" ? render::Renderer::Kernels::Generic : render::Renderer::Kernels::Auto);
@@ -104,8 +106,10 @@ void add_bench(CLI::App& app) {
     }
     const auto mem_end = memory_mib();
     const Stats vs = stats(view_s), ls = stats(limit_s), rs = stats(ratio);
+    std::printf("setup                %s\n", setup.c_str());
     std::printf("rays per view        %zu (%zu ommatidia x %d %s samples)\n", rays_per_view, eye.size(),
                 sampler.sample_count(), render::to_string(sampler.kind()).c_str());
+    std::printf("rays hitting scene   %zu of %zu in the last view\n", hits, rays_per_view);
     std::printf("view time            median %.4f s (min %.4f, max %.4f) over %d views\n", vs.median, vs.min, vs.max, o->views);
     std::printf("renderer throughput  %.1f Mrays/s (%s kernels)\n", rays_per_view / vs.median / 1e6,
                 renderer.kernel_name().c_str());
@@ -119,6 +123,7 @@ void add_bench(CLI::App& app) {
     if (!o->json.empty()) {
       nlohmann::json j = {
           {"scene", scene.path},
+          {"setup", setup},
           {"triangles", scene.scene->triangle_count()},
           {"scene_load_s", scene.load_s},
           {"ommatidia", eye.size()},

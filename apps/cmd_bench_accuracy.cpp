@@ -69,15 +69,19 @@ void add_bench_accuracy(CLI::App& bench) {
   cmd->add_option("--reference-samples", o->reference_samples, "samples of the Vogel reference")
       ->check(int_in(100, kMaxSamples))
       ->capture_default_str();
-  cmd->add_option("--counts", o->counts, "sample counts to sweep (each at most --reference-samples)")
-      ->delimiter(',')
-      ->check(int_in(1, kMaxSamples));
+  CLI::Option* counts =
+      cmd->add_option("--counts", o->counts,
+                      "sample counts to sweep (each at most --reference-samples; the default drops those above it)")
+          ->delimiter(',')
+          ->check(int_in(1, kMaxSamples))
+          ->capture_default_str();
   cmd->add_option("--methods", o->methods,
                   "sampling methods: disk, square, vogel (the pattern as is, bilinear lookups); vogel-rotated "
                   "(Vogel rotated per ommatidium); filtered (rotated Vogel, ray-cone filtered lookups); adaptive "
                   "(filtered probes, refined with --refine-factor x as many rays where they disagree)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"disk", "square", "vogel", "vogel-rotated", "filtered", "adaptive"}));
+      ->check(CLI::IsMember({"disk", "square", "vogel", "vogel-rotated", "filtered", "adaptive"}))
+      ->capture_default_str();
   cmd->add_option("--refine-factor", o->refine_factor, "adaptive: refinement rays per probe ray")
       ->check(int_in(2, 1000))
       ->capture_default_str();
@@ -89,7 +93,10 @@ void add_bench_accuracy(CLI::App& bench) {
                   "(e.g. the test canvas at 2,1,0.5,0.25,0.1), instead of the default three")
       ->delimiter(',')
       ->check(number_in(0, 1e6, true));
-  cmd->callback([o]() {
+  cmd->callback([o, counts]() {
+    if (counts->count() == 0)  // the default sweep stops at the reference's own count
+      o->counts.erase(std::remove_if(o->counts.begin(), o->counts.end(), [&](int c) { return c > o->reference_samples; }),
+                      o->counts.end());
     if (o->runs < 1) throw CLI::ValidationError("--runs", "must be at least 1");
     if (o->reference_samples < 100) throw CLI::ValidationError("--reference-samples", "must be at least 100");
     if (o->counts.empty()) throw CLI::ValidationError("--counts", "needs at least one count");
@@ -110,6 +117,7 @@ void add_bench_accuracy(CLI::App& bench) {
     std::vector<Viewpoint> views;
     std::vector<std::string> notes;
     const render::Pose base = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    notes.insert(notes.begin(), scene.notes.begin(), scene.notes.end());
     for (const std::string& n : notes) std::fprintf(stderr, "beeview: note: %s\n", n.c_str());
     if (!o->distances_m.empty()) {
       if (o->view.look_at.empty() || o->view.position.empty())
@@ -214,7 +222,9 @@ void add_bench_accuracy(CLI::App& bench) {
     for (const Viewpoint& v : views) vnames.push_back(v.name);
     // The scene as the user named it (no machine paths in committed reports).
     const std::string scene_name = o->view.scene.empty() ? "demo world (built in)" : o->view.scene;
+    const std::string setup = describe_setup(o->view, scene, base, eye, false, true);
     const nlohmann::json j = {{"scene", scene_name},
+                              {"setup", setup},
                               {"ommatidia", eye.size()},
                               {"viewpoints", vnames},
                               {"reference", {{"method", "vogel"}, {"samples", o->reference_samples}}},
@@ -226,7 +236,7 @@ void add_bench_accuracy(CLI::App& bench) {
        << " viewpoints; reference: Vogel spiral with " << o->reference_samples
        << " samples. Error per ommatidium: RMS over the three channels, 0-255; pooled over the viewpoints. "
           "Time: median of "
-       << o->runs << " renders per viewpoint.\n\n";
+       << o->runs << " renders per viewpoint.\n\nSetup (the given view): " << setup << ".\n\n";
     md << "Methods: `disk`, `square`, `vogel`: the pattern as is, bilinear lookups; `vogel-rotated`: the Vogel "
           "spiral rotated per ommatidium; `filtered`: rotated Vogel with ray-cone filtered (mip-mapped trilinear) "
           "lookups; `adaptive`: `filtered` probes (the sample count), refined with "

@@ -66,6 +66,7 @@ void add_bench_effects(CLI::App& bench) {
     const render::CompoundEye local_eye = make_eye(local_opts);
     std::vector<std::string> notes;
     const render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    notes.insert(notes.begin(), scene.notes.begin(), scene.notes.end());
     for (const std::string& n : notes) std::fprintf(stderr, "beeview: note: %s\n", n.c_str());
     render::Renderer renderer(*scene.scene);
 
@@ -180,6 +181,9 @@ void add_bench_effects(CLI::App& bench) {
                   scene.scene->triangle_count(), eye.size(), sampler.sample_count(),
                   render::to_string(sampler.kind()).c_str(), rays, tbb::info::default_concurrency(), o->runs);
     md << buf;
+    // Which view and eye (the effects are the rows; the scene's own declarations are not used).
+    const std::string setup = describe_setup(o->view, scene, pose, eye, false, false);
+    md << "Setup: " << setup << ".\n\n";
     std::snprintf(buf, sizeof buf,
                   "Baseline (nothing declared): view %.4f s median (%.4f .. %.4f over all %zu baseline runs); pure "
                   "Embree on the same rays %.4f s (%.4f .. %.4f): ratio limit/view %.3f.\n\n",
@@ -200,7 +204,8 @@ void add_bench_effects(CLI::App& bench) {
     std::printf("%s", md.str().c_str());
     if (!o->out.empty()) {
       std::filesystem::create_directories(o->out);
-      const nlohmann::json j = {{"rays_per_view", rays},
+      const nlohmann::json j = {{"setup", setup},
+                                {"rays_per_view", rays},
                                 {"ommatidia", eye.size()},
                                 {"samples", sampler.sample_count()},
                                 {"sampler", render::to_string(sampler.kind())},

@@ -21,6 +21,7 @@ void add_bench_season(CLI::App& bench) {
     std::string manifest, json;
     int shards = 4, repeat = 3;
     long demo_triangles = render::kDefaultDemoTriangles;
+    bool demo_triangles_given = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = bench.add_subcommand("season", "Measured work per shard of a season: is the cost-balanced split balanced?");
@@ -28,11 +29,12 @@ void add_bench_season(CLI::App& bench) {
   cmd->add_option("--shards", o->shards, "shards")->check(int_in(1, 10000))->capture_default_str();
   cmd->add_option("--repeat", o->repeat, "renders of every shard (median), >= 1")->check(int_in(1, 100))->capture_default_str();
   cmd->add_option("--demo-triangles", o->demo_triangles, "triangles of the demo terrain (manifests without a scene)")
-        ->check(int_in(render::kMinDemoTriangles, render::kMaxDemoTriangles))
+      ->check(int_in(render::kMinDemoTriangles, render::kMaxDemoTriangles))
+      ->each([o](const std::string&) { o->demo_triangles_given = true; })
       ->capture_default_str();
   cmd->add_option("--json", o->json, "also write the figures as JSON")->check(output_file());
   cmd->callback([o]() {
-    SeasonJob job(o->manifest, o->demo_triangles);
+    SeasonJob job(o->manifest, o->demo_triangles_given ? std::optional(o->demo_triangles) : std::nullopt);
     const ScratchFolder scratch("bench-season");
     std::vector<std::vector<double>> seconds(o->shards);
     std::vector<SeasonJob::ShardReport> reports(o->shards);

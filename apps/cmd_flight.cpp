@@ -49,6 +49,7 @@ void add_flight(CLI::App& app) {
     std::string track, format = "radar", out = "flight", movie, tiff, shard = "0/1";
     double fps = 0, height_m = 0;  // FlightSpec's defaults
     CLI::Option* height_opt = nullptr;
+    CLI::Option* format_opt = nullptr;
     int ommatidium_px = 0;
     bool no_movie = false;
   };
@@ -67,7 +68,7 @@ void add_flight(CLI::App& app) {
   o->ommatidium_px = defaults.ommatidium_px;
   CLI::Option* track = cmd->add_option("--track", o->track, "track CSV with a header (default: the built-in demo flight)")
                            ->check(CLI::ExistingFile);
-  cmd->add_option("--track-format", o->format, "columns: radar = time_s,x_m,y_m[,h_m]; lla = time_s,lat,lon[,h]; "
+  o->format_opt = cmd->add_option("--track-format", o->format, "columns: radar = time_s,x_m,y_m[,h_m]; lla = time_s,lat,lon[,h]; "
                                                "utm = time_s,zone,easting_m,northing_m[,h]; scene = time_s,x_m,y_m,z_m")
       ->check(CLI::IsMember({"radar", "lla", "utm", "scene"}))
       ->needs(track)
@@ -111,6 +112,11 @@ void add_flight(CLI::App& app) {
     spec.out = o->out;
     const std::unique_ptr<geo::GeoReference> georef = load_georeference(o->view);
     check_view_options(o->view, georef.get());
+    if (!georef && spec.format != "scene")
+      throw CLI::ValidationError("--scene", "a " + spec.format + " track (--track-format " + spec.format +
+                                                (o->format_opt->count() ? "" : ", the default") +
+                                                ") needs a georeferenced scene, and " + georeference_sidecar(o->view) +
+                                                " does not exist; for a track in scene coordinates give --track-format scene");
     count_flight_frames(spec, georef.get());  // parses the track: errors name its file and line
     if (o->height_opt->count() > 0) {
       bool any_without = false;
@@ -125,6 +131,7 @@ void add_flight(CLI::App& app) {
     const render::CompoundEye eye = make_eye(o->view);
     const LoadedScene scene = load_scene(o->view);
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
+    for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
     const FlightJob job(spec, scene, eye, sampler, o->view);
 
     render::Renderer renderer(*scene.scene);

@@ -28,6 +28,7 @@ void add_render(CLI::App& app) {
     int width = 0, height = 0;
     double hfov = 0, vfov = 0;
     std::vector<double> background{0.62, 0.76, 0.94};
+    CLI::Option* background_opt = nullptr;
     std::string out, agent;
     bool force = false;
     CLI::Option *width_opt = nullptr, *height_opt = nullptr, *hfov_opt = nullptr, *vfov_opt = nullptr;
@@ -56,7 +57,8 @@ void add_render(CLI::App& app) {
   std::snprintf(help, sizeof help, "vertical field of view, degrees (pinhole default %g, panoramic %g)", pin0.vfov_deg,
                 pano0.vfov_deg);
   o->vfov_opt = cmd->add_option("--vfov", o->vfov, help)->check(number_in(0, 180, true));
-  cmd->add_option("--background", o->background, "colour of rays that hit nothing r,g,b in [0,1]")
+  o->background_opt = cmd->add_option("--background", o->background,
+                                      "colour of rays that hit nothing r,g,b in [0,1] (with a skydome: none)")
       ->delimiter(',')
       ->expected(3)
       ->check(number_in(0, 1))
@@ -126,8 +128,12 @@ void add_render(CLI::App& app) {
     std::cerr << "beeview: loaded " << scene.path << " (" << scene.scene->triangle_count() << " triangles, "
               << scene.load_s << " s)\n";
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
+    for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
     std::vector<std::string> notes;
     const render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    if (o->background_opt->count() && scene.skydome && scene.effects.skydome)
+      notes.push_back("--background is not seen: the skydome takes every ray that misses the scene (--no-skydome "
+                      "shows the background)");
     for (const std::string& n : notes) std::cerr << "beeview: note: " << n << "\n";
     render::Renderer renderer(*scene.scene);
     renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});

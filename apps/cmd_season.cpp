@@ -41,6 +41,8 @@ void add_season(CLI::App& app) {
   struct Opts {
     std::string manifest, shard = "0/1";
     long demo_triangles = render::kDefaultDemoTriangles;
+    bool demo_triangles_given = false;
+    std::optional<long> demo() const { return demo_triangles_given ? std::optional(demo_triangles) : std::nullopt; }
     int calibrate = 3;
     int nodes = 100;
     int threads = 0;
@@ -54,6 +56,7 @@ void add_season(CLI::App& app) {
     c->add_option("manifest", o->manifest, "season manifest (JSON; see docs/seasons.md)")->required()->check(CLI::ExistingFile);
     c->add_option("--demo-triangles", o->demo_triangles, "triangles of the demo terrain (manifests without a scene)")
         ->check(int_in(render::kMinDemoTriangles, render::kMaxDemoTriangles))
+        ->each([o](const std::string&) { o->demo_triangles_given = true; })
         ->capture_default_str();
   };
 
@@ -68,7 +71,7 @@ void add_season(CLI::App& app) {
   plan->add_option("--shards", o->shards, "also list the shards of an N-task job (items, flights, cost, estimate)")
       ->check(int_in(1, 1'000'000));
   plan->callback([o]() {
-    const SeasonJob job(o->manifest, o->demo_triangles);
+    const SeasonJob job(o->manifest, o->demo());
     const Season& season = job.season();
     std::map<std::string, double> seconds_per_frame;
     if (o->calibrate > 0) seconds_per_frame = job.calibrate(o->calibrate);
@@ -123,7 +126,7 @@ void add_season(CLI::App& app) {
     std::unique_ptr<tbb::global_control> threads;
     if (o->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o->threads);
-    const SeasonJob job(o->manifest, o->demo_triangles);
+    const SeasonJob job(o->manifest, o->demo());
     const auto r = job.render_shard(si, sn, [&](std::size_t done, std::size_t total) {
       if (done % 10 == 0 || done == total)
         std::cerr << "beeview: shard " << o->shard << ": " << done << "/" << total << " frames\n";
@@ -152,7 +155,7 @@ void add_season(CLI::App& app) {
   slurm->add_option("-o,--output", o->output, "the script to write (e.g. job.sbatch)")->check(output_file())->required();
   slurm->callback([o]() {
     namespace fs = std::filesystem;
-    const SeasonJob l(o->manifest, o->demo_triangles);  // a bad manifest fails here, not on the cluster
+    const SeasonJob l(o->manifest, o->demo());  // a bad manifest fails here, not on the cluster
     SlurmJob job;
     job.manifest = fs::absolute(o->manifest).lexically_normal().string();
     job.beeview = o->beeview.empty() ? fs::read_symlink("/proc/self/exe").string()
@@ -173,7 +176,7 @@ void add_season(CLI::App& app) {
     }
     const fs::path script = fs::absolute(o->output).lexically_normal();
     job.log_dir = (o->log_dir.empty() ? script.parent_path() / "logs" : fs::absolute(o->log_dir)).lexically_normal().string();
-    if (l.season().scene.empty() && o->demo_triangles != render::kDefaultDemoTriangles) job.demo_triangles = o->demo_triangles;
+    if (o->demo_triangles_given) job.demo_triangles = o->demo_triangles;
     std::string text;
     try {
       text = slurm_script(job);
@@ -202,7 +205,7 @@ void add_season(CLI::App& app) {
   CLI::App* verify = season->add_subcommand("verify", "Report every missing or invalid frame; exit 1 if any");
   common(verify);
   verify->callback([o]() {
-    const SeasonJob job(o->manifest, o->demo_triangles);
+    const SeasonJob job(o->manifest, o->demo());
     const auto problems = job.verify();
     for (const auto& p : problems) std::printf("%s: %s\n", p.path.c_str(), p.what.c_str());
     if (!problems.empty())

@@ -1,5 +1,6 @@
 #include "flight_job.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,18 +14,7 @@
 namespace beeview::app {
 namespace {
 namespace fs = std::filesystem;
-
-std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-std::string hex64(std::uint64_t v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
+constexpr double kPi = 3.14159265358979323846;
 
 std::string frame_name(std::size_t k) {
   char buf[32];
@@ -39,22 +29,19 @@ geo::FlightPath flight_path(const FlightSpec& spec, const geo::GeoReference* geo
   return geo::FlightPath(fixes, up, north);
 }
 
-// The eye as the sidecar's checksum sees it: offsets and every ommatidium.
-std::string eye_bytes(const render::CompoundEye& eye) {
-  std::string bytes;
-  for (int side = 0; side < 2; ++side) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "offset %.17g %.17g %.17g\n", eye.offset_m(side).x(), eye.offset_m(side).y(),
-                  eye.offset_m(side).z());
-    bytes += buf;
-    for (const auto& om : eye.ommatidia(side)) {
-      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %.17g\n", om.azimuth_deg, om.elevation_deg,
-                    om.acceptance_deg, om.origin_m.x(), om.origin_m.y(), om.origin_m.z());
-      bytes += buf;
-    }
+// The effects as the sidecar records them: every number that changes a frame.
+nlohmann::json effects_json(const render::Effects& e) {
+  nlohmann::json j = {{"skydome", e.skydome}};
+  if (e.sun) {
+    const Eigen::Vector3d d = e.sun->direction.normalized();
+    j["sun"] = {{"direction", {d.x(), d.y(), d.z()}}, {"ambient", e.sun->ambient}, {"shadows", e.sun->shadows}};
   }
-  return bytes;
+  if (e.haze)
+    j["haze"] = {{"distance_m", e.haze->distance_m},
+                 {"colour", {e.haze->colour.r, e.haze->colour.g, e.haze->colour.b}}};
+  return j;
 }
+
 }  // namespace
 
 // Every frame's pose, for the sidecar.
@@ -104,7 +91,7 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
     p.scene_m = pos;
     render::Pose pose;
     pose.set_position(pos);
-    const double a = p.heading_deg * 3.14159265358979323846 / 180;
+    const double a = p.heading_deg * kPi / 180;
     const Eigen::Vector3d east = north.cross(up);
     pose.set_direction(std::cos(a) * north + std::sin(a) * east, up);
     // A fixed head turn relative to the flight direction (--yaw/--pitch/--roll).
@@ -121,19 +108,24 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
       {"beeview", "0.1.0"},
       {"track", spec_.track_label},
       {"track_format", spec_.format},
-      {"track_fnv1a64", hex64(fnv1a64(spec_.track_text))},
+      {"track_fnv1a64", fnv1a64_hex(spec_.track_text)},
       {"scene", scene.path},
+      {"scene_triangles", scene.scene->triangle_count()},
+      {"axes", view.axes},
+      {"texture_filter", render::to_string(scene.scene->filter())},
+      {"effects", effects_json(scene.effects)},
       {"fps", spec_.fps},
       {"frame_count", points.size()},
       {"height_above_ground_m", spec_.height_above_ground_m},
       {"samples", sampler_.sample_count()},
       {"sampler", render::to_string(sampler_.kind())},
       {"ommatidia", eye_.size()},
-      {"eye_fnv1a64", hex64(fnv1a64(eye_bytes(eye_)))},
+      {"eye_fnv1a64", eye_checksum(eye_)},
       {"eye_file", view.eye_file},
       {"eye_csv", view.eye_csv},
       {"ommatidium_px", spec_.ommatidium_px},
       {"skydome", scene.skydome != nullptr},
+      {"skydome_fnv1a64", scene.skydome ? skydome_checksum(*scene.skydome, up) : ""},
       {"frames", frames_json(points, georef)}};
   // Only when set, so that flight.json of straight-ahead flights stays as it was.
   if (view.yaw_deg != 0) sidecar_["head_yaw_deg"] = view.yaw_deg;

@@ -54,12 +54,15 @@ ScratchFolder::~ScratchFolder() {
   fs::remove_all(path_, ec);
 }
 
-SeasonJob::SeasonJob(const std::string& manifest, long demo_triangles) {
+SeasonJob::SeasonJob(const std::string& manifest, std::optional<long> demo_triangles) {
   season_ = load_season(manifest);
+  if (demo_triangles && !season_.scene.empty())
+    throw CLI::ValidationError("--demo-triangles", "sizes the demo terrain; " + manifest + " names its own scene (" +
+                                                       season_.scene + ")");
   for (std::size_t i = 0; i < season_.flights.size(); ++i)  // bad tracks fail before the scene load
     specs_.push_back(in_flight(manifest, i, season_.flights[i].name, [&] { return spec_of(season_.flights[i]); }));
   view_.scene = season_.scene;
-  view_.demo_triangles = demo_triangles;
+  view_.demo_triangles = demo_triangles.value_or(render::kDefaultDemoTriangles);
   // Frame counts need only the georeference: every manifest error comes
   // before the scene is generated or read (also with an empty demo cache).
   const std::unique_ptr<geo::GeoReference> georef = load_georeference(view_);
@@ -134,7 +137,7 @@ std::vector<SeasonJob::Problem> SeasonJob::verify() const {
     if (state == FlightJob::SidecarState::kMissing) problems.push_back({job.sidecar_path(), "missing", name});
     if (state == FlightJob::SidecarState::kDiffers)
       problems.push_back({job.sidecar_path(),
-                          "another flight's or other settings' (track, quality, height or eye differ from the manifest)",
+                          "another flight's or other settings' (track, quality, height, eye, scene or effects differ from the manifest)",
                           name});
     for (std::size_t k = 0; k < frames_[f]; ++k) {
       const std::string path = flight_frame_path(specs_[f].out, k);

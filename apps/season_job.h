@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,9 +37,11 @@ class ScratchFolder {
 class SeasonJob {
  public:
   // Loads the manifest, every track (before the scene), the scene and the
-  // eye. demo_triangles: the demo terrain's size when the manifest names no
-  // scene. Throws InputError naming the file and field (and the flight).
-  explicit SeasonJob(const std::string& manifest, long demo_triangles = render::kDefaultDemoTriangles);
+  // eye. demo_triangles (--demo-triangles, empty: not given): the demo
+  // terrain's size; only for a manifest that names no scene. Throws
+  // InputError naming the file and field (and the flight), and
+  // CLI::ValidationError for --demo-triangles with a manifest's own scene.
+  explicit SeasonJob(const std::string& manifest, std::optional<long> demo_triangles = std::nullopt);
   ~SeasonJob();
   SeasonJob(const SeasonJob&) = delete;
   SeasonJob& operator=(const SeasonJob&) = delete;

@@ -2,8 +2,11 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <chrono>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <cstdio>
 #include <limits>
@@ -17,6 +20,8 @@
 namespace beeview::app {
 
 namespace {
+constexpr double kPi = 3.14159265358979323846;
+
 // "ZONE,EASTING,NORTHING,H" (e.g. 32n,491419,5629293,250); throws
 // CLI::ValidationError naming --at-utm (checked while parsing, and used later).
 geo::UtmPosition parse_at_utm(const std::string& text, double& height_m) {
@@ -34,11 +39,6 @@ geo::UtmPosition parse_at_utm(const std::string& text, double& height_m) {
     throw CLI::ValidationError("--at-utm", e.what());
   }
   return u;
-}
-std::string format_number(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
 }
 }  // namespace
 
@@ -198,12 +198,18 @@ void add_view_options(CLI::App* cmd, ViewOptions& o, ViewOptionSet set) {
   }
 }
 
+std::string georeference_sidecar(const ViewOptions& o) {
+  if (!o.georef_file.empty()) return o.georef_file;
+  if (o.scene.empty()) return "<scene>.georef.json";
+  return std::filesystem::path(o.scene).replace_extension("").string() + ".georef.json";
+}
+
 std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o) {
   if (!o.georef_file.empty()) return std::make_unique<geo::GeoReference>(geo::GeoReference::load(o.georef_file));
   if (o.scene.empty())
     return std::make_unique<geo::GeoReference>(
         geo::GeoReference::parse_json(render::kDemoGeoreferenceJson, "<demo scene.georef.json>"));
-  const std::string sidecar = std::filesystem::path(o.scene).replace_extension("").string() + ".georef.json";
+  const std::string sidecar = georeference_sidecar(o);
   if (std::filesystem::exists(sidecar)) return std::make_unique<geo::GeoReference>(geo::GeoReference::load(sidecar));
   return nullptr;
 }
@@ -248,9 +254,7 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
                                    std::pair{!o.at_radar.empty(), "--at-radar"},
                                    std::pair{!std::isnan(o.heading_deg), "--heading"}})
     if (used && !georef)
-      throw CLI::ValidationError(name, "needs a georeferenced scene (" +
-                                           (o.scene.empty() ? std::string("<scene>") : std::filesystem::path(o.scene).replace_extension("").string()) +
-                                           ".georef.json)");
+      throw CLI::ValidationError(name, "needs a georeferenced scene (" + georeference_sidecar(o) + ")");
   if (!o.at_radar.empty() && georef && !georef->radar().has_value())
     throw CLI::ValidationError("--at-radar", "the scene's georeference has no radar position");
   // The species gives the eye and its acceptance angle: with an eye file and
@@ -312,6 +316,8 @@ LoadedScene load_scene(const ViewOptions& o) {
   if (!o.no_skydome && std::filesystem::exists(sky))
     out.skydome = std::make_unique<render::Skydome>(render::load_skydome(sky, up, north));
   if (o.no_skydome) out.effects.skydome = false;
+  if (o.no_skydome && !std::filesystem::exists(sky))
+    out.notes.push_back("--no-skydome changes nothing: the scene has no skydome (" + sky + ")");
   if (!o.skydome.empty()) out.effects.skydome = true;  // an explicit --skydome FILE is meant to be seen
 
   render::SceneOptions so;
@@ -372,6 +378,10 @@ render::CompoundEye make_eye(const ViewOptions& o) {
     try {
       la = render::apply_local_acceptance(eye, acceptance);
     } catch (const InputError& e) {
+      // The angle the user gave, scaled to the other ommatidia, is out of range.
+      if (o.acceptance_deg > 0)
+        throw CLI::ValidationError("--acceptance-deg", "as the local rule's frontal angle it gives, in " + label + ", " +
+                                                           e.reason() + "; give a smaller angle");
       throw InputError(label, e.line(), e.field().empty() ? "--acceptance-rule" : e.field(), e.reason());
     }
     if (o.report)
@@ -519,7 +529,7 @@ std::string describe_pose(const ViewOptions& o, const render::Pose& pose, const 
     const Eigen::Vector3d north = georef->direction_from_heading(0), east = georef->direction_from_heading(90);
     const Eigen::Vector3d level = d - d.dot(up) * up;
     if (level.norm() > 1e-9) {
-      double heading = std::atan2(level.dot(east), level.dot(north)) * 180 / 3.14159265358979323846;
+      double heading = std::atan2(level.dot(east), level.dot(north)) * 180 / kPi;
       if (heading < 0) heading += 360;
       if (heading >= 359.95) heading = 0;
       std::snprintf(buf, sizeof buf, ", heading %.1f deg", heading + 0.0);
@@ -527,6 +537,83 @@ std::string describe_pose(const ViewOptions& o, const render::Pose& pose, const 
     }
   }
   return where;
+}
+
+std::string fnv1a64_hex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string eye_checksum(const render::CompoundEye& eye) {
+  std::string bytes;
+  for (int side = 0; side < 2; ++side) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "offset %.17g %.17g %.17g\n", eye.offset_m(side).x(), eye.offset_m(side).y(),
+                  eye.offset_m(side).z());
+    bytes += buf;
+    for (const auto& om : eye.ommatidia(side)) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %.17g\n", om.azimuth_deg, om.elevation_deg,
+                    om.acceptance_deg, om.origin_m.x(), om.origin_m.y(), om.origin_m.z());
+      bytes += buf;
+    }
+  }
+  return fnv1a64_hex(bytes);
+}
+
+// A changed panorama, sky image or gradient changes the sampled colours;
+// comparing whole textures would need the file names, which the skydome does
+// not keep.
+std::string skydome_checksum(const render::Skydome& sky, const Eigen::Vector3d& up) {
+  std::string bytes;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", sky.centre().x(), sky.centre().y(),
+                sky.centre().z(), sky.radius_m(), sky.bottom_m(), sky.top_m(), sky.heading0_deg());
+  bytes += buf;
+  const Eigen::Vector3d a = up.unitOrthogonal(), b = up.cross(a);
+  for (int i = 0; i < 13; ++i)
+    for (int k = 0; k < 7; ++k) {
+      const double az = 2 * kPi * i / 13, el = kPi * (k - 3) / 8;
+      const Eigen::Vector3d d = std::cos(el) * (std::cos(az) * a + std::sin(az) * b) + std::sin(el) * up;
+      const render::Rgb c = sky.colour(sky.centre(), d);
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", c.r, c.g, c.b);
+      bytes += buf;
+    }
+  return fnv1a64_hex(bytes);
+}
+
+std::string describe_setup(const ViewOptions& o, const LoadedScene& scene, const render::Pose& pose,
+                           const render::CompoundEye& eye, bool textures, bool effects) {
+  double lo = 0, hi = 0;
+  bool first = true;
+  for (int side = 0; side < 2; ++side)
+    for (const auto& om : eye.ommatidia(side)) {
+      lo = first ? om.acceptance_deg : std::min(lo, om.acceptance_deg);
+      hi = first ? om.acceptance_deg : std::max(hi, om.acceptance_deg);
+      first = false;
+    }
+  // Rounded to the printed digits, so that -0.00001 prints as 0.0000.
+  const auto r4 = [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
+    Eigen::Vector3d r = (v * 1e4).array().round() / 1e4;
+    return r + Eigen::Vector3d::Zero();  // + 0: no -0
+  };
+  const Eigen::Vector3d f = r4(pose.forward()), u = r4(pose.up());
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "; forward %.4f,%.4f,%.4f, up %.4f,%.4f,%.4f; eye %zu ommatidia, acceptance %.4g..%.4g deg, checksum %.8s",
+                f.x(), f.y(), f.z(), u.x(), u.y(), u.z(), eye.size(), lo, hi, eye_checksum(eye).c_str());
+  std::string line = describe_pose(o, pose, scene.georef.get()) + buf;
+  if (textures) line += "; " + render::to_string(scene.scene->filter()) + " textures";
+  if (effects) {
+    line += "; effects: " + render::describe(scene.effects);
+    if (scene.skydome && scene.effects.skydome) {
+      const Eigen::Vector3d up = scene.georef ? scene.georef->up() : Eigen::Vector3d(0, 1, 0);
+      line += " (skydome checksum " + skydome_checksum(*scene.skydome, up).substr(0, 8) + ")";
+    }
+  }
+  return line;
 }
 
 }  // namespace beeview::app

@@ -87,6 +87,7 @@ struct LoadedScene {
   bool demo = false;
   render::Effects effects;     // declared by the scene's effects file and the options
   std::string effects_source;  // the effects file used, or empty
+  std::vector<std::string> notes;  // what the user should know (an option that changes nothing here)
 };
 // A renderer for the loaded scene: its skydome and declared effects.
 void configure_renderer(render::Renderer& renderer, const LoadedScene& scene);
@@ -100,6 +101,9 @@ LoadedScene load_scene(const ViewOptions& o);
 // the georef_file or <scene>.georef.json if present; null if there is none.
 // Throws InputError naming the file.
 std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o);
+// The georeference sidecar load_georeference looks for: <scene>.georef.json
+// ("<scene>.georef.json" for the demo), or the georef_file.
+std::string georeference_sidecar(const ViewOptions& o);
 
 // Checks every view option that needs no scene: ranges, the options that
 // exclude each other, and (given the georeference, null if none) whether
@@ -140,5 +144,21 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
 // 5 m above the ground (scene 1.2,250.0,-3.4), heading 135 deg" or the scene
 // coordinates for --position.
 std::string describe_pose(const ViewOptions& o, const render::Pose& pose, const geo::GeoReference* georef);
+
+// FNV-1a 64 of `bytes` as 16 hex digits: a fingerprint (not a cryptographic hash).
+std::string fnv1a64_hex(const std::string& bytes);
+// Fingerprint of an eye: both eyes' offsets and every ommatidium's
+// direction, acceptance angle and origin (16 hex digits).
+std::string eye_checksum(const render::CompoundEye& eye);
+// Fingerprint of a skydome (`up`: the scene's unit up vector): its geometry
+// and its colour seen from its centre in 13 x 7 fixed directions.
+std::string skydome_checksum(const render::Skydome& sky, const Eigen::Vector3d& up);
+
+// One line saying what a benchmark measured, for its report: the pose (as
+// describe_pose, plus the forward and up vectors), the eye (ommatidia,
+// acceptance range, checksum), and (for the commands that use them) the
+// texture lookup and the declared effects.
+std::string describe_setup(const ViewOptions& o, const LoadedScene& scene, const render::Pose& pose,
+                           const render::CompoundEye& eye, bool textures = true, bool effects = true);
 
 }  // namespace beeview::app

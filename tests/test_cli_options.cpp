@@ -129,6 +129,14 @@ TEST(CliOptions, OutputIntoAMissingFolderNamesThePathAndExits2BeforeAnyWork) {
   }
   const CliRun agent = run_cli("render --agent /nonexistent/a.csv", dir.path());
   EXPECT_EQ(first_line(agent.err), "--agent: folder '/nonexistent' does not exist (for '/nonexistent/a.csv')");
+  // A folder that exists but takes no files (/proc: even root cannot create
+  // one there) is the same kind of error: exit 2 naming the option, not 1.
+  for (const std::string cmd : {"render -o /proc/x.png", "flight --out /proc/f", "eye generate -o /proc/x.csv",
+                                "bench effects --out /proc/e", "demo-scene --out /proc/d"}) {
+    const CliRun r = run_cli(cmd, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.err;
+    EXPECT_EQ(first_line(r.err).rfind("--out: cannot write into folder '/proc' (for '/proc/", 0), 0u) << cmd << ": " << r.err;
+  }
 }
 
 // Finding 7 (the loader's side is tested in SceneMtl.*): the warning about an
@@ -316,4 +324,49 @@ TEST(CliOptions, OptionsNothingReadsInACombinationAreErrors) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(first_line(r.err).find("--height-above-ground: every fix of h.csv has its own height"), std::string::npos)
       << r.err;
+}
+
+// Review of the fixes: flight.json did not record the effects, the texture
+// filter or the skydome, so a resumed flight with --haze kept the frames
+// rendered without it. Every setting that changes a frame is in the sidecar.
+TEST(CliOptions, ResumedFlightWithOtherEffectsIsRefused) {
+  TempDir dir;
+  const std::string base = "flight --scene " + demo() + " --track '" + short_track(dir) + "' --quality fast --no-movie --out f ";
+  ASSERT_EQ(run_cli(base, dir.path()).exit_code, 0);
+  const std::string frame0 = read_text(dir.file("f/frames/frame_000000.png"));
+  for (const char* other : {"--haze 50", "--texture-filter nearest", "--no-skydome", "--sun 90,30"}) {
+    const CliRun r = run_cli(base + other, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << other << ": " << r.err;
+    EXPECT_NE(r.err.find("flight.json: the output folder holds frames of a different flight or settings"),
+              std::string::npos)
+        << other << ": " << r.err;
+    EXPECT_EQ(read_text(dir.file("f/frames/frame_000000.png")), frame0) << other;
+  }
+  const CliRun same = run_cli(base, dir.path());  // the same settings resume
+  EXPECT_EQ(same.exit_code, 0) << same.err;
+  const auto sidecar = nlohmann::json::parse(read_text(dir.file("f/flight.json")));
+  EXPECT_EQ(sidecar.at("texture_filter"), "bilinear");
+  EXPECT_EQ(sidecar.at("effects").at("skydome"), true);
+  EXPECT_EQ(sidecar.at("skydome_fnv1a64").get<std::string>().size(), 16u);
+}
+
+// Review of the fixes: season plan/render/verify/slurm and bench season
+// accepted --demo-triangles for a manifest that names its own scene, and
+// ignored it.
+TEST(CliOptions, DemoTrianglesWithAManifestsOwnSceneIsAnError) {
+  TempDir dir;
+  write_text(dir.file("t.csv"), "time_s,x_m,y_m,z_m\n0,0,0.5,0\n1,0.1,0.5,0\n");
+  write_text(dir.file("own.json"), "{\"scene\": \"" + kCanvas + "\", \"flights\": [{\"track\": \"t.csv\", \"format\": \"scene\"}]}");
+  write_text(dir.file("demo.json"), "{\"flights\": [{\"track\": \"demo\", \"fps\": 0.2}]}");
+  for (const char* cmd : {"season plan --calibrate 0", "season verify", "season render", "bench season",
+                          "season slurm --shards 2 -o job.sbatch"}) {
+    const CliRun r = run_cli(std::string(cmd) + " own.json --demo-triangles 20000", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.err;
+    EXPECT_EQ(first_line(r.err), "--demo-triangles: sizes the demo terrain; own.json names its own scene (" + kCanvas + ")")
+        << cmd;
+  }
+  const CliRun demo_plan = run_cli("season plan --calibrate 0 demo.json --demo-triangles 20000", dir.path());
+  EXPECT_EQ(demo_plan.exit_code, 0) << demo_plan.err;
+  const CliRun own_plan = run_cli("season plan --calibrate 0 own.json", dir.path());
+  EXPECT_EQ(own_plan.exit_code, 0) << own_plan.err;
 }

@@ -84,7 +84,7 @@ TEST(CliSeason, FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses) {
   const CliRun changed = run_cli("season verify season.json", four.path());
   EXPECT_EQ(changed.exit_code, 1);
   EXPECT_NE(beeview::test::out_of(four.path())
-                .find("out/circling/flight.json: another flight's or other settings' (track, quality, height or eye "
+                .find("out/circling/flight.json: another flight's or other settings' (track, quality, height, eye, scene or effects "
                       "differ from the manifest)\n"),
             std::string::npos)
       << beeview::test::out_of(four.path());

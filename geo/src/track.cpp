@@ -58,7 +58,7 @@ std::vector<TrackFix> parse_track_csv(const std::string& text, const std::string
     case TrackFormat::Scene: required = {"time_s", "x_m", "y_m", "z_m"}; break;
   }
   if (format != TrackFormat::Scene && !georef)
-    throw InputError(label, 0, "", "a " + to_string(format) + " track needs a georeferenced scene (scene.georef.json)");
+    throw InputError(label, 0, "", "a " + to_string(format) + " track needs a georeferenced scene (a <scene>.georef.json beside it)");
 
   std::istringstream in(text);
   std::string line;

@@ -52,12 +52,37 @@ NO_EFFECT = {
     ("*", "manifest"): "the base run's own input; a missing manifest is checked as an invalid value",
 }
 
+# Values that change nothing on some base runs, because there they are what
+# the base already uses without saying so, and why. Any other value that
+# changes nothing fails, unless the run's messages say why (a note naming the
+# option).
+PARTIAL = {
+    "--acceptance-rule": "constant is the zone-model eye's own rule, and the small .eye file's angles are constant",
+    "--eye-layout": "auto picks rows for zone-model eyes and panels for .eye eyes: one value is each base's own",
+    "--zone3-factor": "continuous is the default profile's (clean) rule",
+    "--no-shadows": "the flat test canvas casts no shadow on itself",
+    "--axes": "left-handed mirrors z: the test canvas lies in the plane z = 0; bench accuracy's errors are masked",
+    "--texture-filter": "bilinear is the default lookup",
+    "--sampler": "disk is the --quality fast preset's pattern",
+}
+
 # Exit codes other than 0 and 2 that a command documents.
 EXIT_CODES = {"season verify": {1: "the season is incomplete (docs/seasons.md)"}}
 
 # Commands whose outputs hold timings: numbers with a fraction are masked and
-# binary files (plots of timings) only count by their presence.
+# binary files (plots of timings) only count by their presence. Lines that say
+# what was measured (the benchmarks' "setup" line: pose, eye, effects) are kept.
 TIMED = {"bench render", "bench accuracy", "bench effects", "bench season", "season plan"}
+TIMING = re.compile(r"\d+:\d\d:\d\d|\d+\.\d+(e[+-]?\d+)?|\d+ MiB")
+
+
+def mask_timings(text):
+    return "\n".join(l if re.search(r"\bsetup\b", l, re.I) else TIMING.sub("#", l) for l in text.split("\n"))
+
+
+# Files that only record the settings of a run (a flight's sidecar): an option
+# that changes nothing else has no effect, however faithfully it is recorded.
+ECHO_FILES = {"flight.json"}
 
 
 class Fixtures:
@@ -75,6 +100,9 @@ class Fixtures:
         self.eye_csv = os.path.join(root, "small.csv")
         with open(self.eye_csv, "w") as f:
             f.write("\n".join(rows[::40]) + "\n")
+        self.eye_csv2 = os.path.join(root, "small2.csv")
+        with open(self.eye_csv2, "w") as f:
+            f.write("\n".join(rows[::37]) + "\n")
         self.eye_file = os.path.join(root, "small.eye")
         run("eye", "export", "--eye", self.eye_csv, "-o", self.eye_file)
         self.species = os.path.join(src, "data", "species", "template.json")
@@ -89,6 +117,11 @@ class Fixtures:
         self.border_table = self.write("wider_border.csv", "\n".join(wider) + "\n")
         self.effects = self.write("haze.effects.json", '{"haze": {"distance_m": 40}}\n')
         self.skydome = os.path.join(root, "demo", "scene.skydome.json")
+        # The demo's skydome turned by 90 degrees: another skydome than the scene's own.
+        with open(self.skydome) as f:
+            sky = json.load(f)
+        sky["heading_deg"] = sky.get("heading_deg", 0) + 90
+        self.skydome2 = self.write("demo/turned.skydome.json", json.dumps(sky) + "\n")
         self.track = self.write("track.csv", "time_s,x_m,y_m,z_m\n0,0,0,0\n1,4,0,-3\n2,8,0,-5\n")
         self.radar_track = self.write("radar.csv", "time_s,x_m,y_m\n0,0,0\n1,3,4\n2,6,7\n")
         self.radar_track2 = self.write("radar2.csv", "time_s,x_m,y_m\n0,0,0\n1,-3,4\n2,-6,7\n")
@@ -115,12 +148,12 @@ class Fixtures:
 def table(fx):
     """Valid values for options whose type says too little (files, vectors, free text)."""
     return {
-        "--scene": [fx.ground], "--eye": [fx.eye_csv], "--eye-file": [fx.eye_file], "--species": [fx.species],
-        "--border-table": [fx.border_table], "--effects": [fx.effects], "--skydome": [fx.skydome],
+        "--scene": [fx.ground], "--eye": [fx.eye_csv2], "--acceptance-deg": ["4"], "--eye-file": [fx.eye_file], "--species": [fx.species],
+        "--border-table": [fx.border_table], "--effects": [fx.effects], "--skydome": [fx.skydome2],
         "--track": [fx.radar_track2], "--against": [os.path.join(fx.src, "data", "eyes", "AM_60186-real.eye")], "--format": ["eye"], "manifest": [fx.manifest],
         "--agent": ["sub/a.csv", "sub/a.npy"], "--movie": ["sub/m.mp4"], "--track-format": ["scene"],
         "--position": ["3,8,-4"], "--at-lla": ["50.8155,8.8786,250"], "--at-utm": ["32n,491420,5629295,250"],
-        "--at-radar": ["10,20", "10,20,6"], "--heading": ["90"], "--direction": ["1,-0.2,0"],
+        "--at-radar": ["10,20", "10,20,6"], "--heading": ["90"], "--direction": ["1,-0.2,0", "0,-1,0"],
         "--look-at": ["20,0,-20"], "--up": ["0.3,1,0"], "--eye-offset": ["0.4,0,0"], "--sun": ["135,35"],
         "--background": ["0.1,0.9,0.2"], "--haze": ["30"], "--eye-scale-m-per-mm": ["0.01"],
         "--name": ["Test bee"], "--credit": ["a test"], "--shard": ["0/2"], "--partition": ["batch"],
@@ -135,13 +168,21 @@ def table(fx):
 # and options taken out of the base run for it.
 def requires(fx):
     return {"--sun-ambient": ["--sun", "135,35"],
-            "--no-shadows": ["--sun", "135,35", "--height-above-ground", "30", "--pitch", "-60"],
+            "--no-shadows": ["--sun", "135,3"],  # a low sun: the trees' and hills' long shadows are in every view
             "--no-effects": ["--scene", fx.demo_fx],
             "--eye-scale-m-per-mm": ["--eye-file", fx.eye_file], "--track-format": ["--track", fx.track],
-            "--distances": ["--position", "0,3,10", "--look-at", "0,2,0"], "--nodes": ["--calibrate", "1"]}
+            "--distances": ["--position", "0,3,10", "--look-at", "0,2,0"], "--nodes": ["--calibrate", "1"],
+            # A plain OBJ has no georeference: the flight's track in scene coordinates.
+            ("flight", "--scene"): ["--track", fx.track, "--track-format", "scene"]}
 
 
 REMOVES = {"--movie": ["--no-movie"], "--demo-triangles": ["--scene"]}
+# Options taken out of the base run and of its reference, because they exclude
+# the option tested: the benchmarks' small --eye CSV excludes the zone model's
+# options and --eye-file.
+EYE_MODEL = ["--eye"]
+REMOVES_FROM_BOTH = {n: EYE_MODEL for n in ("--border", "--border-table", "--profile", "--zone3-factor", "--species",
+                                           "--eye-file", "--eye-scale-m-per-mm")}
 
 
 def bases(fx):
@@ -182,10 +223,12 @@ def bases(fx):
     }
 
 
-# Commands that share the view options with render test only their own ones
-# (and the shared ones with their own meaning); render tests the rest.
+# Commands that share the view options with render: their own options are
+# tested like render's; the shared ones (parsed and checked by the same code,
+# whose boundary and invalid values render tests) only with valid values, for
+# their effect on this command, except those with a meaning of its own.
 SHARED_WITH_RENDER = {"bench render", "bench accuracy", "bench effects", "flight"}
-OWN_MEANING = {"flight": {"--yaw", "--pitch", "--roll"}}
+OWN_MEANING = {"flight": {"--yaw", "--pitch", "--roll", "--height-above-ground"}}
 
 
 def fmt(x):
@@ -201,9 +244,7 @@ def values_for(opt, fx, tab):
     valid, boundary, invalid = [], [], []
     if opt["flag"]:
         return [[]], [], []
-    if name in tab:
-        valid = [[v] for v in tab[name]]
-    elif "choices" in opt:
+    if "choices" in opt:
         valid = [[c] for c in opt["choices"] if c != opt["default"]]
         invalid = [["bogus-value"]]
     elif "range" in opt:
@@ -249,6 +290,8 @@ def values_for(opt, fx, tab):
         invalid.append(["no/such/file.txt"])
     if opt.get("output_file"):
         invalid.append(["no-such-folder/out.png"])
+    if name in tab:  # the table's valid values; the type's boundary and invalid ones stay
+        valid = [[v] for v in tab[name]]
     return valid, boundary, invalid
 
 
@@ -259,6 +302,12 @@ class Runner:
         self.cache = {}
         self.lock = threading.Lock()
         self.key_locks = {}
+
+    def execute(self, argv, cwd, env):
+        """Runs beeview with argv in cwd; returns (returncode, stdout, stderr), a
+        negative returncode for a signal."""
+        p = subprocess.run([self.exe, *argv], cwd=cwd, capture_output=True, text=True, env=env, timeout=300)
+        return p.returncode, p.stdout, p.stderr
 
     def run(self, argv, key):
         """Runs argv once (cached); returns (code, stderr, signature of outputs)."""
@@ -280,8 +329,9 @@ class Runner:
         os.makedirs(os.path.join(work, "logs2"))
         shutil.copy(os.path.join(self.root, "season.json"), work)
         env = dict(os.environ, BEEVIEW_CACHE_DIR=os.path.join(self.root, "cache"))
-        p = subprocess.run([self.exe, *argv], cwd=work, capture_output=True, text=True, env=env, timeout=300)
-        self.count += 1
+        returncode, stdout, stderr = self.execute(argv, work, env)
+        with self.lock:
+            self.count += 1
         timed = key in TIMED
         files = []
         for dirpath, _, names in os.walk(work):
@@ -290,18 +340,20 @@ class Runner:
                 rel = os.path.relpath(path, work)
                 with open(path, "rb") as f:
                     data = f.read()
-                if timed:
+                if n in ECHO_FILES:
+                    data = b"settings"
+                elif timed:
                     if n.endswith((".png", ".jpg")):
                         data = b"binary"
                     else:
-                        data = re.sub(rb"\d+:\d\d:\d\d|\d+\.\d+(e[+-]?\d+)?", b"#", data)
+                        data = mask_timings(data.decode("utf-8", "replace")).encode()
                 files.append((rel, hashlib.sha1(data).hexdigest()))
-        out = p.stdout.replace(work, "<work>")
+        out = stdout.replace(work, "<work>")
         if timed:
-            out = re.sub(r"\d+:\d\d:\d\d|\d+\.\d+(e[+-]?\d+)?|\d+ MiB", "#", out)
+            out = mask_timings(out)
         signature = (tuple(sorted(files)), out)
         shutil.rmtree(work, ignore_errors=True)
-        return (p.returncode, p.stderr, signature)
+        return (returncode, stderr, signature)
 
 
 def without(argv, names):
@@ -316,6 +368,18 @@ def without(argv, names):
         skip = False
         out.append(w)
     return out
+
+
+def value_in(argv, name):
+    """The words after `name` (any spelling) in argv, or None."""
+    for spelling in ALIASES.get(name, {name}):
+        if spelling in argv:
+            i = argv.index(spelling) + 1
+            j = i
+            while j < len(argv) and not (argv[j].startswith("-") and not re.fullmatch(r"-[\d.]", argv[j][:2])):
+                j += 1
+            return argv[i:j]
+    return None
 
 
 def with_extra(argv, extra):
@@ -373,13 +437,16 @@ def main():
             cmd_bases = all_bases[path]
             for opt in cmd["options"]:
                 name = opt["name"]
-                if path in SHARED_WITH_RENDER and name in render_options and name not in OWN_MEANING.get(path, set()):
-                    continue
+                shared = (path in SHARED_WITH_RENDER and name in render_options and
+                          name not in OWN_MEANING.get(path, set()))
                 valid, boundary, invalid = values_for(opt, fx, tab)
+                if shared:
+                    boundary, invalid = [], []
                 if not valid and not opt["flag"] and not opt["positional"]:
                     failures.append(f"{path} {name}: no valid value known (add one to table())")
-                extra = req.get(name, [])
+                extra = req.get((path, name), req.get(name, []))
                 for bname, ref_base in cmd_bases.items():
+                    ref_base = without(ref_base, REMOVES_FROM_BOTH.get(name, []))
                     # The run leaves out what the option replaces; its effect is
                     # measured against the unchanged base.
                     base = without(ref_base, REMOVES.get(name, []))
@@ -392,6 +459,8 @@ def main():
                         continue
                     first = bname == next(iter(cmd_bases))
                     for value in valid:
+                        if not opt["flag"] and value_in(ref_base, name) == value:
+                            continue  # the base's own value: no run can show an effect
                         run_argv = with_option(with_extra(base, extra), name, value)
                         ref_argv = with_extra(ref_base, extra)
                         if opt["flag"] and any(n in ref_base for n in ALIASES.get(name, {name})):
@@ -504,23 +573,27 @@ def main():
                     failures.append(f"{where}: differs from the overriding option alone (order or override broken)")
             if kind == "valid":
                 key = (path, name)
-                effect.setdefault(key, []).append((bname, code, sig != base_sig))
+                # A note naming the option says why it changes nothing here.
+                said = any("note:" in l and name in l for l in err.splitlines())
+                effect.setdefault(key, []).append((bname, code, sig != base_sig or said, " ".join(argv)))
         for (path, name), runs in sorted(effect.items()):
-            accepted = [(b, e) for b, c, e in runs if c == 0]
+            accepted = [(b, e) for b, c, e, _ in runs if c == 0]
             listed = NO_EFFECT.get((path, name)) or NO_EFFECT.get(("*", name))
             if listed and not any(e for _, e in accepted):
                 notes.append(f"{path} {name}: not checked for an effect: {listed}")
             elif not accepted:
-                failures.append(f"{path} {name}: no run accepted any valid value tried ({', '.join(b for b, _, _ in runs)})")
+                failures.append(f"{path} {name}: no run accepted any valid value tried ({', '.join(b for b, *_ in runs)})")
             elif not any(e for _, e in accepted):
                 if (path, name) in NO_EFFECT or ("*", name) in NO_EFFECT:
                     notes.append(f"{path} {name}: no effect, listed: {NO_EFFECT.get((path, name)) or NO_EFFECT[('*', name)]}")
                 else:
                     failures.append(f"{path} {name}: accepted and changed nothing on {', '.join(b for b, _ in accepted)}")
             else:
-                quiet = [b for b, e in accepted if not e]
-                if quiet:
-                    notes.append(f"{path} {name}: some values changed nothing on {', '.join(sorted(set(quiet)))}")
+                quiet = [a for b, c, e, a in runs if c == 0 and not e]
+                if quiet and name in PARTIAL:
+                    notes.append(f"{path} {name}: {len(quiet)} runs changed nothing, listed: {PARTIAL[name]}")
+                elif quiet:
+                    failures.append(f"{path} {name}: accepted and changed nothing in " + "; ".join(quiet))
         for n in notes:
             print("note:", n)
         for f in failures:
