@@ -1,4 +1,4 @@
-// beeview bench season: the measured work of each shard of a season (issue 9).
+// beeview bench season: the measured work of each shard of a season (docs/seasons.md).
 // Every shard is rendered `repeat` times into fresh scratch folders, one after
 // another in one process (rotating the order, so drifts of a shared machine
 // spread over the shards); the report gives each shard's median wall time and

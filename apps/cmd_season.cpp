@@ -1,4 +1,4 @@
-// beeview season: a season of flights as one job (issue 9): plan it, render
+// beeview season: a season of flights as one job (docs/seasons.md): plan it, render
 // one shard of it (resumable, atomic), verify that every frame is there.
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-// A season: many flights rendered as one job (issue 9). The manifest (JSON)
+// A season: many flights rendered as one job (docs/seasons.md). The manifest (JSON)
 // lists the flights; the work items (flight, frame) are split into N shards
 // balanced by estimated cost, deterministically, so any machine computes the
 // same assignment from the manifest alone.

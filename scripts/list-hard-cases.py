@@ -70,7 +70,7 @@ def render():
     parts = [
         "# Hard cases: what the suite covers",
         "",
-        "Every `HardCases` test (issue 7) and the property it asserts: a value, a bound or an exact",
+        "Every `HardCases` test (docs/hard-cases.md) and the property it asserts: a value, a bound or an exact",
         "error. Generated from the tests' own comments by `scripts/list-hard-cases.py`; the test",
         "`HardCases.DocsListEveryCase` fails when this page is out of date. Run them with",
         "`ctest -R HardCases` in the build folder.",

@@ -49,7 +49,7 @@ add_test(NAME HardCases.DocsListEveryCase COMMAND ${BEEVIEW_PYTHON} ${PROJECT_SO
   $<TARGET_FILE:eyemodel_tests> $<TARGET_FILE:render_tests> $<TARGET_FILE:geo_tests> $<TARGET_FILE:cli_tests>)
 
 # A real one-host Slurm cluster renders the demo season through a job array,
-# with a SIGKILL + requeue and a SIGKILL + resubmit (issue 9). Not under the
+# with a SIGKILL + requeue and a SIGKILL + resubmit (docs/seasons.md). Not under the
 # sanitizers (label slurm): the season code it runs is covered by CliSeason.*.
 add_test(NAME Slurm.DemoSeasonJobArrayIsByteIdenticalAndSurvivesKillRequeueAndResubmit
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/season_on_slurm.sh $<TARGET_FILE:beeview> ${PROJECT_SOURCE_DIR})

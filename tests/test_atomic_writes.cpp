@@ -1,4 +1,4 @@
-// Nothing lost (issue 7): every output is written to "<name>.tmp-<host>-<pid>.<n>"
+// Nothing lost (docs/hard-cases.md): every output is written to "<name>.tmp-<host>-<pid>.<n>"
 // and renamed into place, so a killed command leaves the old file or the new
 // one, never half a file; the next write into the folder removes what a
 // killed process left behind.

@@ -108,7 +108,7 @@ TEST(FritschCarlson, IsC1AtEveryKnot) {
   }
 }
 
-// SPEC §1.5: only the slopes at knots 2,3 of B12 (e = -69.7, -60.2) and 8,9 of
+// docs/eyemodel.md (border interpolation): only the slopes at knots 2,3 of B12 (e = -69.7, -60.2) and 8,9 of
 // B34 (e = -9.9, 0.0) get rescaled (1-based knots, i.e. intervals 1 and 7).
 TEST(FritschCarlson, RescalesTheSameIntervalsAsR) {
   EXPECT_EQ(spline_of(honeybee().lateral).rescaled_intervals(), std::vector<int>({1}));
@@ -116,7 +116,7 @@ TEST(FritschCarlson, RescalesTheSameIntervalsAsR) {
 }
 
 // R's monoH.FC overshoots between e = 0 and 9.9 on the frontal border:
-// maximum -14.3448 at e ≈ 7.52, above the data maximum -14.4 (SPEC §1.5).
+// maximum -14.3448 at e ≈ 7.52, above the data maximum -14.4 (docs/eyemodel.md).
 TEST(FritschCarlson, ReproducesRFrontalOvershoot) {
   FritschCarlsonBorder b(honeybee().frontal, -200);
   double best = -1e9, best_e = 0;
@@ -129,7 +129,7 @@ TEST(FritschCarlson, ReproducesRFrontalOvershoot) {
   EXPECT_GT(best, -14.4);
 }
 
-// SPEC §1.5: max |FC - linear| inside the range: 12.39 (B12), 13.21 (B34), as
+// docs/eyemodel.md: max |FC - linear| inside the range: 12.39 (B12), 13.21 (B34), as
 // sampled on a 0.1 degree grid (the continuous maxima are 12.3878 at e = 64.677
 // and 13.2154 at e = 64.858).
 TEST(FritschCarlson, DeviatesFromLinearAsRDoes) {

@@ -87,7 +87,7 @@ TEST(Pose, BadInputIsRejected) {
 
 // Panoramic pixel (x, y) looks at azimuth -hfov/2 + (x + 1/2) dh to the right
 // and elevation vfov/2 - (y + 1/2) dv up, relative to the camera, for any
-// orientation (the thesis applied the rotation twice, SPEC §5.4).
+// orientation (the thesis applied the rotation twice, thesis §5.1.2, Camera; docs/clean-vs-thesis.md).
 TEST(PanoramicCamera, DirectionsFollowTheCameraForAnyOrientation) {
   PanoramicCamera cam;
   cam.width = 72;

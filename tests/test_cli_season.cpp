@@ -1,4 +1,4 @@
-// beeview season (issue 9): a season rendered in shards gives exactly the
+// beeview season (docs/seasons.md): a season rendered in shards gives exactly the
 // frames of one process; verify finds a missing frame; plan counts frames.
 #include <gtest/gtest.h>
 

@@ -23,7 +23,7 @@ std::vector<eye::Direction> directions(const eye::Eye& e) {
 }
 }  // namespace
 
-// SPEC §4.5: the published eye gives 452 x 524 at s = 4 and 112 x 131 at s = 1
+// Thesis §4.3: the published eye gives 452 x 524 at s = 4 and 112 x 131 at s = 1
 // (columns -8..46, rows -65..65).
 TEST(CompoundEye, PublishedEyeHasTheThesisImageSize) {
   const CompoundEye eye(published(), 2.6);
@@ -44,7 +44,7 @@ TEST(CompoundEye, LeftEyeIsTheMirrorOfTheRight) {
 }
 
 // Every ommatidium gets its own square, inside its half of the image, and
-// odd rows (by ROW INDEX, SPEC §4.5 bug fixed) are shifted half a square
+// odd rows (by ROW INDEX; the thesis shifted by elevation sign, docs/clean-vs-thesis.md) are shifted half a square
 // towards the lateral side; checked for an eye with an even number of rows
 // above the equator (the 1.5x species: rows -44..44).
 TEST(CompoundEye, SquaresAreDisjointAndHexOffsetFollowsTheRowIndex) {

@@ -1,4 +1,4 @@
-// Hard cases of the eye model (issue 2, acceptance 4): each either produces a
+// Hard cases of the eye model (docs/hard-cases.md): each either produces a
 // valid eye or a clear error naming the field; none emits NaN.
 #include <gtest/gtest.h>
 
@@ -77,7 +77,7 @@ TEST(HardCases, ConstantsHalvedGiveAValidEyeWithAboutFourTimesTheOmmatidia) {
   }
 }
 
-// SPEC §1.10: all five constants x1.5: rows |e_k| = 45 (1.025^k - 1), k = 0..44,
+// docs/hard-cases.md: all five constants x1.5: rows |e_k| = 45 (1.025^k - 1), k = 0..44,
 // e_44 = 88.3713634634652, where the a = 0 step needs asin(1.70). The thesis
 // routine (NaN ends the row) stores 1119/1072/163/149 points per zone.
 TEST(HardCases, ConstantsTimesOneAndAHalfEndPolarRowsCleanly) {
@@ -196,7 +196,7 @@ TEST(HardCases, DuplicateElevationsAreAClearError) {
   }
 }
 
-// SPEC §1.10 "NULL": the published rules have no angle for zone 3 at a < -45,
+// docs/eyemodel.md (where the published rules are silent), "NULL": the published rules have no angle for zone 3 at a < -45,
 // -50 < e <= 0 and zone 4 at a <= -45, 0 <= e < 50. A frontal border at -80
 // there reaches both regions. Clean profile: a valid eye whose rows run on to
 // the border (> 20 ommatidia beyond -75 deg in each region), the extended

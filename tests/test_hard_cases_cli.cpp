@@ -1,4 +1,4 @@
-// Hard cases of the command line (issue 7): NaN and infinity in every FLOAT
+// Hard cases of the command line (docs/hard-cases.md): NaN and infinity in every FLOAT
 // option of every command and in --at-utm, and vectors that cannot define a
 // direction. Each
 // must be an error naming the option, exit 2, before any work, with no file

@@ -1,4 +1,4 @@
-// Hard cases of the geo library (issue 7): UTM-magnitude coordinates, the
+// Hard cases of the geo library (docs/hard-cases.md): UTM-magnitude coordinates, the
 // antimeridian and the poles, tracks that stand still, have one fix, or whose
 // fixes sit around one long gap, and non-finite geodetic input. Each case
 // states its expected value, bound or error.

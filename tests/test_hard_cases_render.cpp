@@ -1,4 +1,4 @@
-// Hard cases of the renderer (issue 7): each states its expected value, bound
+// Hard cases of the renderer (docs/hard-cases.md): each states its expected value, bound
 // or exact error. Degenerate sample counts and cones, cameras at the poles of
 // their own frame, texture coordinates outside [0, 1], tiny and lopsided
 // textures, degenerate and grazing geometry, non-finite input.

@@ -292,7 +292,7 @@ TEST(Render, BeeEyeAxesMatchThePublishedEye) {
   EXPECT_LE(worst, 1e-6);
 }
 
-// The test canvas of the thesis (SPEC §9), pinhole at (0, 0, 0.5) looking at
+// The test canvas of the thesis (data/test_canvas, thesis §5.2), pinhole at (0, 0, 0.5) looking at
 // -z: the texture appears turned back upright, unmirrored: the top row reads
 // 1..8 left to right and the red "1" cells run down the main diagonal.
 TEST(Render, TestCanvasRendersUprightAndUnmirrored) {

@@ -1,4 +1,4 @@
-// Seasons (issue 9): the manifest and the balanced, deterministic sharding.
+// Seasons (docs/seasons.md): the manifest and the balanced, deterministic sharding.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -83,10 +83,10 @@ TEST(ZoneRoutine, ReproducesPublishedCsv) {
   EXPECT_LE(worst, 1e-9);
 }
 
-// SPEC §1.8: row blocks of the published file.
+// Thesis §4.1.1: row blocks of the published file.
 TEST(ZoneRoutine, ThesisProfileHasPublishedZoneBlocks) {
   const Eye eye = thesis_linear();
-  // Points generated per zone (SPEC: stored 2493/2384/359/314, plus the lost first point).
+  // Points generated per zone (the published file stores 2493/2384/359/314, plus the lost first point).
   EXPECT_EQ(eye.generated_per_zone, (std::array<std::size_t, 4>{2494, 2385, 360, 315}));
   const auto& o = eye.ommatidia;
   // 1..2493 zone 1, 2494 = the padding (0,0), 2495..4832 zone 2, 4833..5159 zone 3, 5160..5440 zone 4.
@@ -100,7 +100,7 @@ TEST(ZoneRoutine, ThesisProfileHasPublishedZoneBlocks) {
   EXPECT_NEAR(o.back().elevation_deg, 86.7712041252757, 1e-12);
 }
 
-// SPEC §1.7: the double walk of the e = 0 row on the frontal side leaves five
+// docs/clean-vs-thesis.md: the double walk of the e = 0 row on the frontal side leaves five
 // negative-azimuth points at e = 0 (two near-duplicate pairs).
 TEST(ZoneRoutine, ThesisProfileWalksFrontalEquatorTwice) {
   std::vector<double> a;
@@ -112,7 +112,7 @@ TEST(ZoneRoutine, ThesisProfileWalksFrontalEquatorTwice) {
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(a[i], expected[i], 5e-4);
 }
 
-// SPEC §1.7: 560 rows removed by `unique` = 449 padding rows + 111 real points.
+// docs/clean-vs-thesis.md: 560 rows removed by `unique` = 449 padding rows + 111 real points.
 TEST(ZoneRoutine, ThesisDeduplicationRemoves449PaddingAnd111RealPoints) {
   ZoneRoutineOptions no_dedup = thesis_profile();
   no_dedup.deduplicate = false;
@@ -127,7 +127,7 @@ TEST(ZoneRoutine, ThesisDeduplicationRemoves449PaddingAnd111RealPoints) {
   EXPECT_EQ(560u - (padding - 1), 111u);
 }
 
-// SPEC §1.9: the monoH.FC variant gives 5420 rows.
+// docs/eyemodel.md (border interpolation): the monoH.FC variant gives 5420 rows.
 TEST(ZoneRoutine, ThesisFritschCarlsonGives5420Rows) {
   const Eye eye = generate_eye(honeybee(), BorderMethod::FritschCarlson, thesis_profile());
   EXPECT_EQ(eye.ommatidia.size(), 5420u);
@@ -265,7 +265,7 @@ TEST(ZoneRoutine, NeighboursInARowAreOneHorizontalAngleApart) {
 }
 
 TEST(ZoneRoutine, RowElevationsFollowClosedForm) {
-  // |e_k| = c (q^k - 1), c = 45, q = 61/60 for the bee (SPEC §1.2).
+  // |e_k| = c (q^k - 1), c = 45, q = 61/60 for the bee (Stürzl et al. 2010; thesis §4.1.1).
   const auto rows = row_elevations_deg(honeybee().angles);
   ASSERT_EQ(rows.size(), 67u);  // k = 0..66; e_67 = 91.2 ends the loop
   for (std::size_t k = 0; k < rows.size(); ++k)

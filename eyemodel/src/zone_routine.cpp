@@ -125,7 +125,7 @@ std::optional<double> horizontal_angle_deg(int zone, double a, double e,
     // Rule for -45 <= a <= 0, -50 < e <= 0, as a function of (|a|, e).
     auto near_equator = [&](double abs_a) {
       if (opt.zone3_factor == Zone3Factor::Thesis)
-        return h_mid + (abs_a / 45) * (h_max - h_mid) * (90 - e) / 40;  // SPEC §1.4 BUG
+        return h_mid + (abs_a / 45) * (h_max - h_mid) * (90 - e) / 40;  // the thesis' zone 3 rule (docs/clean-vs-thesis.md)
       return h_mid + (abs_a / 45) * (h_max - h_mid) * (50 - E) / 50;
     };
     if (a >= -90 && a <= -45 && e <= -50)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A real Slurm cluster on this host renders the demo season (issue 9).
+# A real Slurm cluster on this host renders the demo season (docs/seasons.md).
 #
 # Brings up munged + slurmctld + two slurmd "nodes" (one CPU each) from
 # Debian's packages, on loopback only, everything under one temporary folder,

@@ -21,17 +21,19 @@ namespace beeview::eye {
 // Horizontal-angle factor of zone 3's rule for -45 <= a <= 0, -50 < e <= 0.
 enum class Zone3Factor {
   // (90 - e)/40 with signed e <= 0, i.e. 2.25..3.5: the published R routine
-  // (SPEC §1.4, marked BUG); discontinuous at e = -50.
+  // (the thesis' rule, thesis §4.1.1; docs/clean-vs-thesis.md); discontinuous at e = -50.
   Thesis,
   // (50 - |e|)/50: 1 at the equator, 0 at e = -50, continuous with the next
-  // rule; the reading of an independent transcription (InvertPy, SPEC §1.12).
+  // rule; the reading of an independent transcription (InvertPy; docs/clean-vs-thesis.md).
   Continuous,
 };
 std::string to_string(Zone3Factor f);
 Zone3Factor parse_zone3_factor(const std::string& name);  // "thesis" / "continuous"
 
-// What happens where the published rules give no horizontal angle (SPEC §1.10
-// "NULL": zone 3, a < -45, -50 < e <= 0; zone 4, a <= -45, 0 <= e < 50).
+// What happens where the published rules give no horizontal angle ("NULL":
+// zone 3, a < -45, -50 < e <= 0; zone 4, a <= -45, 0 <= e < 50); see
+// docs/eyemodel.md, "What the clean profile does where the published rules
+// are silent".
 enum class NullRule {
   EndRow,      // the row ends after the point (R would stop with an error)
   Continuous,  // continuous extension along the row (docs/eyemodel.md)

@@ -1,5 +1,5 @@
 // How far a bee view is from a reference view of the same eye: the error
-// measures of `beeview bench accuracy` (issue 6).
+// measures of `beeview bench accuracy` (docs/accuracy/).
 //
 // Per ommatidium the error is the root mean square of its three colour
 // channels' differences, in 0-255 units; over a view (both eyes) the RMSE of
