@@ -9,7 +9,7 @@
 int main(int argc, char** argv) {
   // Loading a large scene grows many big vectors; letting the heap grow in
   // 256 MiB steps (instead of fresh mmaps per allocation) avoids most of the
-  // page faults and makes a 1M-triangle OBJ load ~1.5x faster here.
+  // page faults and makes large OBJ files load faster (docs/renderer.md).
   mallopt(M_TOP_PAD, 256 << 20);
   return beeview::app::run_cli(std::vector<std::string>(argv, argv + argc));
 }

@@ -114,10 +114,9 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef);
 // zone model; acceptance angles by --acceptance-rule / --acceptance-deg;
 // layout by --eye-layout. Reports the local rule's calibration on stderr.
 render::CompoundEye make_eye(const ViewOptions& o);
-// The sampler of --quality, --samples and --sampler. Presets (measured on the
-// demo world, bench accuracy, 2026-12-13): fast = disk 49 (RMSE 1.1/255,
-// 0.018 s per honeybee view), balanced = disk 462 -> 441 traced (0.22/255,
-// 0.097 s; the thesis' setting), accurate = disk 1024 (0.12/255, 0.18 s).
+// The sampler of --quality, --samples and --sampler. Presets: fast = disk
+// 49, balanced = disk 462 (441 traced; the thesis' setting), accurate = disk
+// 1024; their measured error and time are in docs/renderer.md.
 render::Sampler make_sampler(const ViewOptions& o);
 // The highest point of the scene's bounding box along `up` (scene metres).
 double highest_along(const render::Scene& scene, const Eigen::Vector3d& up);
