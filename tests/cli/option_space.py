@@ -50,6 +50,8 @@ NO_EFFECT = {
     ("season verify", "--demo-triangles"): "verify of a season with no frames reports every frame missing on any terrain",
     ("bench season", "--demo-triangles"): "its outputs are timings (masked here); season render shows the effect",
     ("*", "manifest"): "the base run's own input; a missing manifest is checked as an invalid value",
+    ("season render", "--threads"): "frames are the same with any thread count (deterministic rendering, "
+                                    "CliSeason.*); it changes only the time",
 }
 
 # Values that change nothing on some base runs, because there they are what
@@ -72,7 +74,7 @@ EXIT_CODES = {"season verify": {1: "the season is incomplete (docs/seasons.md)"}
 # Commands whose outputs hold timings: numbers with a fraction are masked and
 # binary files (plots of timings) only count by their presence. Lines that say
 # what was measured (the benchmarks' "setup" line: pose, eye, effects) are kept.
-TIMED = {"bench render", "bench accuracy", "bench effects", "bench season", "season plan"}
+TIMED = {"bench render", "bench accuracy", "bench effects", "bench season", "season plan", "season render"}
 TIMING = re.compile(r"\d+:\d\d:\d\d|\d+\.\d+(e[+-]?\d+)?|\d+ MiB")
 
 
@@ -309,18 +311,19 @@ class Runner:
         p = subprocess.run([self.exe, *argv], cwd=cwd, capture_output=True, text=True, env=env, timeout=300)
         return p.returncode, p.stdout, p.stderr
 
-    def run(self, argv, key):
-        """Runs argv once (cached); returns (code, stderr, signature of outputs)."""
-        sig_key = tuple(argv)
+    def run(self, argv, key, salt=0):
+        """Runs argv once (cached; `salt` > 0: another run of the same argv);
+        returns (code, stderr, signature of outputs)."""
+        sig_key = (tuple(argv), salt)
         with self.lock:
             key_lock = self.key_locks.setdefault(sig_key, threading.Lock())
         with key_lock:
             if sig_key not in self.cache:
-                self.cache[sig_key] = self._run(argv, key)
+                self.cache[sig_key] = self._run(argv, key, salt)
             return self.cache[sig_key]
 
-    def _run(self, argv, key):
-        sig_key = tuple(argv)
+    def _run(self, argv, key, salt):
+        sig_key = (tuple(argv), salt)
         # The same folder name in every run of the same argv; outputs that
         # print it have it replaced.
         work = os.path.join(self.root, "runs", hashlib.sha1(repr(sig_key).encode()).hexdigest()[:16])
@@ -339,7 +342,7 @@ class Runner:
                 path = os.path.join(dirpath, n)
                 rel = os.path.relpath(path, work)
                 with open(path, "rb") as f:
-                    data = f.read()
+                    data = f.read().replace(work.encode(), b"<work>")
                 if n in ECHO_FILES:
                     data = b"settings"
                 elif timed:
@@ -500,6 +503,12 @@ def main():
                 ref = only_a if rule["whole"] else a_then_b
                 for argv in (a_then_b, b_then_a):
                     jobs.append((path, f"{a} overrides {b}", "main", argv, "override", ref))
+        # Each command's main base twice: an output that differs between
+        # identical runs (a timing) would make every option look effective.
+        for cmd in tree["commands"]:
+            if not cmd["has_subcommands"] and cmd["path"] in all_bases and (not args.only or cmd["path"] == args.only):
+                base = next(iter(all_bases[cmd["path"]].values()))
+                jobs.append((cmd["path"], "(none)", "main", base, "repeat", None))
         # Pairwise on the demo world: every pair of render options together at least once.
         if not args.only or args.only == "render":
             render_cmd = next(c for c in tree["commands"] if c["path"] == "render")
@@ -535,6 +544,8 @@ def main():
                 base_sig = runner.run(ref, path)[2]
             elif kind == "override":
                 base_sig = runner.run(ref, path)[2]
+            elif kind == "repeat":
+                base_sig = runner.run(argv, path, salt=1)[2]
             return job, code, err, sig, base_sig
 
         results = []
@@ -571,6 +582,9 @@ def main():
                     failures.append(f"{where}: exit {code}:\n    {err.strip()[:300]}")
                 elif sig != base_sig:
                     failures.append(f"{where}: differs from the overriding option alone (order or override broken)")
+            if kind == "repeat" and sig != base_sig:
+                failures.append(f"{where}: two identical runs give different outputs (timings? add the command "
+                                "to TIMED)")
             if kind == "valid":
                 key = (path, name)
                 # A note naming the option says why it changes nothing here.
