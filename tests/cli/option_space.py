@@ -71,15 +71,23 @@ PARTIAL = {
 # Exit codes other than 0 and 2 that a command documents.
 EXIT_CODES = {"season verify": {1: "the season is incomplete (docs/seasons.md)"}}
 
-# Commands whose outputs hold timings: numbers with a fraction are masked and
-# binary files (plots of timings) only count by their presence. Lines that say
-# what was measured (the benchmarks' "setup" line: pose, eye, effects) are kept.
-TIMED = {"bench render", "bench accuracy", "bench effects", "bench season", "season plan", "season render"}
-TIMING = re.compile(r"\d+:\d\d:\d\d|\d+\.\d+(e[+-]?\d+)?|\d+ MiB")
+# Commands whose outputs hold timings: numbers with a fraction (and
+# percentages) are masked in their text, and the images of those marked True
+# (plots of timings) only count by their presence. Lines that say what was
+# measured (the benchmarks' "setup" line: pose, eye, effects) are kept.
+TIMED = {"bench render": False, "bench accuracy": True, "bench effects": False, "bench season": False,
+         "season plan": False, "season render": False}
+TIMING = re.compile(r"\d+:\d\d:\d\d|[+-]?\d+\.\d+(e[+-]?\d+)?|\d+ MiB|[+-]?\d+ %")
+NUMBER = re.compile(r"\d+")
 
 
 def mask_timings(text):
-    return "\n".join(l if re.search(r"\bsetup\b", l, re.I) else TIMING.sub("#", l) for l in text.split("\n"))
+    def mask(line):
+        if re.search(r"\bsetup\b", line, re.I):
+            return line
+        line = TIMING.sub("#", line)
+        return NUMBER.sub("#", line) if re.match(r"\s*memory\b", line) else line  # resident set sizes vary
+    return "\n".join(mask(l) for l in text.split("\n"))
 
 
 # Files that only record the settings of a run (a flight's sidecar): an option
@@ -341,17 +349,18 @@ class Runner:
             for n in sorted(names):
                 path = os.path.join(dirpath, n)
                 rel = os.path.relpath(path, work)
-                with open(path, "rb") as f:
-                    data = f.read().replace(work.encode(), b"<work>")
+                with open(path, "rb") as f:  # the folder's path and name (a Slurm job name) masked
+                    data = f.read().replace(work.encode(), b"<work>").replace(os.path.basename(work).encode(), b"<w>")
                 if n in ECHO_FILES:
                     data = b"settings"
                 elif timed:
                     if n.endswith((".png", ".jpg")):
-                        data = b"binary"
+                        if TIMED[key]:
+                            data = b"binary"
                     else:
                         data = mask_timings(data.decode("utf-8", "replace")).encode()
                 files.append((rel, hashlib.sha1(data).hexdigest()))
-        out = stdout.replace(work, "<work>")
+        out = stdout.replace(work, "<work>").replace(os.path.basename(work), "<w>")
         if timed:
             out = mask_timings(out)
         signature = (tuple(sorted(files)), out)
