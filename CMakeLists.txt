@@ -65,6 +65,7 @@ endif()
 
 enable_testing()
 
+add_subdirectory(core)
 add_subdirectory(eyemodel)
 add_subdirectory(geo)
 add_subdirectory(render)

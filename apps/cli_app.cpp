@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "cli_common.h"
 #include "cli_tree.h"
 

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::app {
 

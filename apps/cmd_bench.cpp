@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/info.h>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
 #include "view_setup.h"

@@ -12,7 +12,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/render/accuracy.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"

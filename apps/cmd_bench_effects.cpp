@@ -9,7 +9,7 @@
 #include <tbb/info.h>
 #include <filesystem>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
 #include "view_setup.h"
@@ -182,7 +182,12 @@ void add_bench_effects(CLI::App& bench) {
                   render::to_string(sampler.kind()).c_str(), rays, tbb::info::default_concurrency(), o->runs);
     md << buf;
     // Which view and eye (the effects are the rows; the scene's own declarations are not used).
-    const std::string setup = describe_setup(o->view, scene, pose, eye, false, false);
+    std::string setup = describe_setup(o->view, scene, pose, eye, false, false);
+    // The skydome its row switches on (--skydome, --no-skydome, the scene's sidecar).
+    setup += scene.skydome ? "; skydome checksum " +
+                                 skydome_checksum(*scene.skydome, scene.georef ? scene.georef->up() : Eigen::Vector3d(0, 1, 0))
+                                     .substr(0, 8)
+                           : "; no skydome";
     md << "Setup: " << setup << ".\n\n";
     std::snprintf(buf, sizeof buf,
                   "Baseline (nothing declared): view %.4f s median (%.4f .. %.4f over all %zu baseline runs); pure "

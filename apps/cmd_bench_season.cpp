@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "cli_common.h"
 #include "season_job.h"
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/border.h"
 #include "cli_common.h"
 

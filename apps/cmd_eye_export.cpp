@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/eye_file.h"
 #include "cli_common.h"
 

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/fitted_border.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "cli_common.h"
 #include "subprocess.h"
 

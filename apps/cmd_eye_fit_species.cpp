@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/eye_alignment.h"
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/eyemodel/species_fit.h"

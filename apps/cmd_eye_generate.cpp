@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "cli_common.h"
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/border.h"
 #include "cli_common.h"
 #include "subprocess.h"

@@ -13,12 +13,12 @@
 #include <memory>
 #include <sstream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/eyemodel/border.h"
 #include "beeview/eyemodel/eye_alignment.h"
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/eyemodel/eye_metrics.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "cli_common.h"
 #include "subprocess.h"
 
@@ -71,7 +71,7 @@ json directions_json(const std::vector<eye::Direction>& d) {
 
 // Median over ommatidia of the median angle to the 6 nearest neighbours (degrees).
 double median_spacing_deg(const std::vector<eye::Direction>& eye) {
-  const auto index = eye::DirectionIndex::from_directions(eye);
+  const auto index = eye::direction_index(eye);
   std::vector<double> m;
   m.reserve(eye.size());
   for (std::size_t i = 0; i < eye.size(); ++i) {

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/geo/track.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
 #include "flight_job.h"

@@ -2,8 +2,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "beeview/atomic_file.h"
-#include "beeview/input_error.h"
+#include "beeview/core/atomic_file.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
 #include "view_setup.h"

@@ -11,8 +11,8 @@
 
 #include <tbb/global_control.h>
 
-#include "beeview/atomic_file.h"
-#include "beeview/input_error.h"
+#include "beeview/core/atomic_file.h"
+#include "beeview/core/input_error.h"
 #include "cli_common.h"
 #include "season_job.h"
 

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <mutex>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/render/demo_scene.h"
 
 namespace beeview::app {

@@ -6,15 +6,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/atomic_file.h"
 #include "beeview/geo/track.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 
 namespace beeview::app {
 namespace {
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 std::string frame_name(std::size_t k) {
   char buf[32];

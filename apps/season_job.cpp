@@ -3,8 +3,8 @@
 #include <chrono>
 #include <filesystem>
 
-#include "beeview/atomic_file.h"
-#include "beeview/input_error.h"
+#include "beeview/core/atomic_file.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 
 #ifndef BEEVIEW_PYTHON_DEFAULT
 #define BEEVIEW_PYTHON_DEFAULT "python3"

@@ -13,14 +13,14 @@
 #include <optional>
 #include <sstream>
 
+#include "beeview/core/angles.h"
 #include "beeview/eyemodel/ommatidia_csv.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "demo_cache.h"
 
 namespace beeview::app {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // "ZONE,EASTING,NORTHING,H" (e.g. 32n,491419,5629293,250); throws
 // CLI::ValidationError naming --at-utm (checked while parsing, and used later).

@@ -1,5 +1,5 @@
 # Eye model: species files, border interpolation, the zone routine, ommatidia CSV.
-# Depends on nlohmann-json, and on Ceres for the fits (fitted border, alignment, species).
+# Depends on core, nlohmann-json, and on Ceres for the fits (fitted border, alignment, species).
 
 # The built-in honeybee is compiled from the shipped species file (one source of truth).
 set(BEEVIEW_HONEYBEE_JSON ${PROJECT_SOURCE_DIR}/data/species/honeybee.json)
@@ -8,12 +8,10 @@ configure_file(src/honeybee_json.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/honeybee_jso
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BEEVIEW_HONEYBEE_JSON})
 
 add_library(beeview_eyemodel STATIC
-  src/input_error.cpp
   src/species.cpp
   src/border.cpp
   src/zone_routine.cpp
   src/ommatidia_csv.cpp
-  src/atomic_file.cpp
   src/eye_file.cpp
   src/fitted_border.cpp
   src/eye_alignment.cpp
@@ -21,4 +19,4 @@ add_library(beeview_eyemodel STATIC
   src/species_fit.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/honeybee_json.cpp)
 target_include_directories(beeview_eyemodel PUBLIC include)
-target_link_libraries(beeview_eyemodel PRIVATE nlohmann_json::nlohmann_json Ceres::ceres Eigen3::Eigen)
+target_link_libraries(beeview_eyemodel PUBLIC beeview::core PRIVATE nlohmann_json::nlohmann_json Ceres::ceres Eigen3::Eigen)

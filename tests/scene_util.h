@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "beeview/render/scene.h"
+#include "beeview/core/angles.h"
 #include "beeview/render/texture.h"
 
 namespace beeview::test {
@@ -16,7 +17,7 @@ namespace beeview::test {
 // Adds a UV sphere of radius r around c (48 x 24 quads) with material
 // `material` to a builder: uv = (longitude / 2 pi, (latitude + pi/2) / pi).
 inline void add_sphere(render::SceneBuilder& sb, const Eigen::Vector3d& c, double r, int material) {
-  constexpr double kPi = 3.14159265358979323846;
+  using beeview::kPi;
   const int nlon = 48, nlat = 24;
   std::vector<double> pos;
   std::vector<float> uv;

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 #include "cli_util.h"
 #include "test_util.h"
 

@@ -9,6 +9,7 @@
 #include "beeview/eyemodel/species.h"
 
 using namespace beeview::eye;
+using beeview::MonotoneCubic;
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/camera.h"
 #include "beeview/render/directions.h"
 

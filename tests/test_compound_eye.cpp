@@ -6,7 +6,7 @@
 
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/compound_eye.h"
 
 using namespace beeview;

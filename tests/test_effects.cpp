@@ -9,7 +9,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/effects.h"
 #include "beeview/render/renderer.h"

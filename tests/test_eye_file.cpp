@@ -5,7 +5,7 @@
 
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "test_util.h"
 
 using namespace beeview;

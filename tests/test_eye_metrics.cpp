@@ -7,18 +7,20 @@
 #include <stdexcept>
 
 #include "beeview/eyemodel/eye_alignment.h"
+#include "beeview/core/angles.h"
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/eyemodel/eye_metrics.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "test_util.h"
 
 using namespace beeview::eye;
+using beeview::DirectionIndex;
 using beeview::InputError;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using beeview::kPi;
 
 std::vector<Direction> directions_of(const Eye& eye) {
   std::vector<Direction> d;
@@ -295,7 +297,7 @@ TEST(EyeAlignment, RealHoneybeeConvergesFromSeveralStarts) {
 // The k-d tree agrees with brute force.
 TEST(EyeMetrics, DirectionIndexMatchesBruteForce) {
   const auto dirs = fibonacci_sphere(3000);
-  const auto index = DirectionIndex::from_directions(dirs);
+  const auto index = direction_index(dirs);
   std::vector<std::array<double, 3>> v;
   for (const auto& d : dirs) v.push_back(direction_to_vector(d));
   for (int q = 0; q < 200; ++q) {

@@ -10,7 +10,8 @@
 #include <set>
 
 #include "beeview/eyemodel/eye_file.h"
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/directions.h"
 #include "beeview/render/renderer.h"
@@ -23,7 +24,7 @@ using namespace beeview::render;
 using beeview::eye::EyeFileOmmatidium;
 
 namespace {
-constexpr double kPi = M_PI;
+using beeview::kPi;
 constexpr double kDeg = kPi / 180;
 
 EyeFileOmmatidium record(Eigen::Vector3d p_mm, Eigen::Vector3d axis, double acceptance_deg, double focal_mm) {

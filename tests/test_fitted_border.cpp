@@ -8,7 +8,7 @@
 
 #include "beeview/eyemodel/fitted_border.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 using namespace beeview::eye;
 

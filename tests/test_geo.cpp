@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "beeview/geo/local_frame.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 using namespace beeview::geo;
 

@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "beeview/geo/georeference.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 using namespace beeview::geo;
 

@@ -10,7 +10,7 @@
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "species_builder.h"
 
 using namespace beeview;

@@ -9,7 +9,7 @@
 
 #include "beeview/geo/georeference.h"
 #include "beeview/geo/track.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "test_util.h"
 
 using namespace beeview::geo;

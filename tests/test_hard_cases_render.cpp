@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/effects.h"

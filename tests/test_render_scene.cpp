@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/renderer.h"
 #include "test_util.h"
 #include "texture_builder.h"
@@ -22,7 +23,7 @@
 using namespace beeview::render;
 
 namespace {
-constexpr double kPi = M_PI;
+using beeview::kPi;
 
 // A smooth colour function of the texture coordinates.
 Rgb smooth(double u, double v) {

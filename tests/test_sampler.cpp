@@ -6,7 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/sampler.h"
 
 using namespace beeview::render;

@@ -5,7 +5,7 @@
 #include <numeric>
 #include <set>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "season.h"
 #include "test_util.h"
 

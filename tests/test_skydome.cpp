@@ -4,14 +4,15 @@
 
 #include <cmath>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
+#include "beeview/core/angles.h"
 #include "beeview/render/renderer.h"
 #include "texture_builder.h"
 
 using namespace beeview::render;
 
 namespace {
-constexpr double kPi = M_PI;
+using beeview::kPi;
 const Eigen::Vector3d kUp(0, 1, 0), kNorth(0, 0, -1);  // beeview's default: x east, y up, z south
 
 Rgb smooth(double u, double v) {  // periodic in u (the panorama is tileable)

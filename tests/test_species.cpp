@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "beeview/eyemodel/species.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "species_builder.h"
 #include "test_util.h"
 

@@ -5,7 +5,7 @@
 
 #include "beeview/eyemodel/species_fit.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 using namespace beeview::eye;
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "beeview/geo/track.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "test_util.h"
 
 using namespace beeview::geo;

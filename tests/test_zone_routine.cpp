@@ -7,7 +7,7 @@
 #include <set>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/eyemodel/zone_routine.h"
 #include "test_util.h"
 

@@ -14,14 +14,13 @@
 #include <thread>
 #include <utility>
 
+#include "beeview/core/angles.h"
 #include "beeview/eyemodel/eye_metrics.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 using Vec3 = std::array<double, 3>;
 
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -74,11 +73,11 @@ SplitEye split_eye(const std::vector<EyeFileOmmatidium>& eye, const std::string&
     const Vec3 u = {d[0] / len, d[1] / len, d[2] / len};
     if (o.position_mm[0] > 0) {
       s.right.push_back(u);
-      s.right_acc_deg.push_back(o.acceptance_rad / kDeg);
+      s.right_acc_deg.push_back(o.acceptance_rad / kDegToRad);
       s.right_record.push_back(i);
     } else {
       s.left.push_back(mirror_x(u));
-      s.left_acc_deg.push_back(o.acceptance_rad / kDeg);
+      s.left_acc_deg.push_back(o.acceptance_rad / kDegToRad);
       s.left_record.push_back(i);
     }
   }
@@ -128,10 +127,10 @@ class SoftObjective {
   SoftObjective(const std::vector<Vec3>* reference, const DirectionIndex* index, double sigma_deg,
                 double cutoff_sigmas, double outlier_weight)
       : ref_(reference), index_(index), w_(outlier_weight) {
-    const double s = sigma_deg * kDeg;
+    const double s = sigma_deg * kDegToRad;
     kappa_ = 1.0 / (s * s);
     cutoff_deg_ = cutoff_sigmas * sigma_deg;
-    cos_cut_ = std::cos(std::min(cutoff_deg_, 180.0) * kDeg);
+    cos_cut_ = std::cos(std::min(cutoff_deg_, 180.0) * kDegToRad);
     k_cut_ = std::exp(kappa_ * (cos_cut_ - 1.0));
     // vMF normaliser on the unit sphere: kappa / (2 pi (1 - exp(-2 kappa))).
     const double denom = 2 * kPi * (-std::expm1(-2 * kappa_));
@@ -294,7 +293,7 @@ class AlignmentFunction final : public ceres::FirstOrderFunction {
 
 // Largest displacement (degrees) of any direction between two parameter vectors.
 double rotation_change_deg(const double* a, const double* b, int n) {
-  if (n == 1) return std::fabs(a[0] - b[0]) / kDeg;
+  if (n == 1) return std::fabs(a[0] - b[0]) / kDegToRad;
   // Relative rotation angle of R(a) R(b)^T, bounded for both the plain and the
   // mirrored parameterisation (the same angle).
   double Ra[9], Rb[9];
@@ -303,7 +302,7 @@ double rotation_change_deg(const double* a, const double* b, int n) {
   double tr = 0;  // trace(Ra^T Rb) = sum of elementwise products
   for (int k = 0; k < 9; ++k) tr += Ra[k] * Rb[k];
   const double c = std::clamp((tr - 1) / 2, -1.0, 1.0);
-  return std::acos(c) / kDeg;
+  return std::acos(c) / kDegToRad;
 }
 
 struct FitResult {
@@ -383,7 +382,7 @@ double wrap_pitch_deg(double deg) {
 std::array<double, 3> direction_to_vector(const Direction& d) {
   if (!std::isfinite(d.azimuth_deg) || !std::isfinite(d.elevation_deg))
     throw InputError("", 0, "direction", "azimuth and elevation must be finite");
-  const double a = d.azimuth_deg * kDeg, e = d.elevation_deg * kDeg;
+  const double a = d.azimuth_deg * kDegToRad, e = d.elevation_deg * kDegToRad;
   return {std::cos(e) * std::sin(a), std::sin(e), -std::cos(e) * std::cos(a)};
 }
 
@@ -392,14 +391,9 @@ Direction vector_to_direction(const std::array<double, 3>& v, double azimuth_min
     throw InputError("", 0, "direction", "vector components must be finite");
   const double horizontal = std::hypot(v[0], v[2]);
   if (!(horizontal > 0) && !(std::fabs(v[1]) > 0)) throw InputError("", 0, "direction", "zero-length vector");
-  const double e = std::atan2(v[1], horizontal) / kDeg;
-  const double a = horizontal > 0 ? std::atan2(v[0], -v[2]) / kDeg : 0.0;
+  const double e = std::atan2(v[1], horizontal) / kDegToRad;
+  const double a = horizontal > 0 ? std::atan2(v[0], -v[2]) / kDegToRad : 0.0;
   return {wrap_deg(a, azimuth_min_deg), e};
-}
-
-double angle_between_deg(const std::array<double, 3>& a, const std::array<double, 3>& b) {
-  const double c = norm(cross(a, b)), d = dot(a, b);
-  return std::atan2(c, d) / kDeg;
 }
 
 double angle_between_deg(const Direction& a, const Direction& b) {
@@ -423,8 +417,8 @@ std::vector<EyeFileOmmatidium> rotate_eye_records_about_x(const std::vector<EyeF
   if (!std::isfinite(pitch_deg)) throw InputError("", 0, "pitch_deg", "must be finite");
   std::vector<EyeFileOmmatidium> out = eye;
   for (auto& o : out) {
-    const Vec3 p = rotate_x({o.position_mm[0], o.position_mm[1], o.position_mm[2]}, pitch_deg * kDeg);
-    const Vec3 d = rotate_x({o.direction[0], o.direction[1], o.direction[2]}, pitch_deg * kDeg);
+    const Vec3 p = rotate_x({o.position_mm[0], o.position_mm[1], o.position_mm[2]}, pitch_deg * kDegToRad);
+    const Vec3 d = rotate_x({o.direction[0], o.direction[1], o.direction[2]}, pitch_deg * kDegToRad);
     o.position_mm = {p[0], p[1], p[2]};
     o.direction = {d[0], d[1], d[2]};
   }
@@ -452,9 +446,9 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye, const std::
   RealSet right_only;
   for (const auto& v : split.right) right_only.x.push_back(v), right_only.mirrored.push_back(0);
   const bool symmetric = out.mirror_asymmetry_deg <= kSymmetricDeg && split.left.size() == split.right.size();
-  double pitch = options.start_pitch_deg * kDeg;
+  double pitch = options.start_pitch_deg * kDegToRad;
   const FitResult f1 = fit(symmetric ? right_only : real, ref, index, options, 1, &pitch);
-  out.pitch_deg = wrap_pitch_deg(pitch / kDeg);
+  out.pitch_deg = wrap_pitch_deg(pitch / kDegToRad);
   {
     // Curvature of the final objective by central differences (h = 0.5 deg)
     // and the Laplace standard error 1 / sqrt(N f'').
@@ -471,12 +465,12 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye, const std::
       }
       return sum / static_cast<double>(used.x.size());
     };
-    const double h = 0.5 * kDeg;
+    const double h = 0.5 * kDegToRad;
     const double f0 = value_at(pitch), fp = value_at(pitch + h), fm = value_at(pitch - h);
     out.pitch_curvature_per_rad2 = (fp - 2 * f0 + fm) / (h * h);
     out.pitch_standard_error_deg =
         out.pitch_curvature_per_rad2 > 0
-            ? 1.0 / std::sqrt(static_cast<double>(used.x.size()) * out.pitch_curvature_per_rad2) / kDeg
+            ? 1.0 / std::sqrt(static_cast<double>(used.x.size()) * out.pitch_curvature_per_rad2) / kDegToRad
             : std::numeric_limits<double>::infinity();
   }
   out.iterations = f1.iterations;
@@ -486,16 +480,16 @@ AlignedEye align_eye_file(const std::vector<EyeFileOmmatidium>& eye, const std::
 
   // The 3-DOF check, from the same pitch start with yaw/roll deliberately off.
   if (options.fit_3dof_check) {
-    double w[3] = {options.start_pitch_deg * kDeg, 3.0 * kDeg, -3.0 * kDeg};
+    double w[3] = {options.start_pitch_deg * kDegToRad, 3.0 * kDegToRad, -3.0 * kDegToRad};
     const FitResult f3 = fit(real, ref, index, options, 3, w);
-    out.rotation_vector_3dof_deg = {w[0] / kDeg, w[1] / kDeg, w[2] / kDeg};
-    out.yaw_roll_3dof_deg = std::hypot(w[1], w[2]) / kDeg;
+    out.rotation_vector_3dof_deg = {w[0] / kDegToRad, w[1] / kDegToRad, w[2] / kDegToRad};
+    out.yaw_roll_3dof_deg = std::hypot(w[1], w[2]) / kDegToRad;
     out.iterations_3dof = f3.iterations;
     out.converged_3dof = f3.converged;
   }
 
   // Aligned directions, mismatch to the reference, mirror asymmetry.
-  const double pr = out.pitch_deg * kDeg;
+  const double pr = out.pitch_deg * kDegToRad;
   std::vector<double> mismatch;
   mismatch.reserve(real.x.size());
   for (std::size_t i = 0; i < split.right.size(); ++i) {
@@ -561,7 +555,7 @@ AlignmentProfile alignment_profile(const std::vector<EyeFileOmmatidium>& eye,
         for (std::size_t k = begin; k < end; ++k) {
           double soft = 0, hard = 0;
           for (const auto& x : real.x) {
-            const Vec3 y = rotate_x(x, pitches_deg[k] * kDeg);
+            const Vec3 y = rotate_x(x, pitches_deg[k] * kDegToRad);
             obj.candidates(y, 0.0, cand);
             soft += obj.loss(y, cand, nullptr);
             const double t = index.nearest(y).second;

@@ -6,11 +6,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 const char* const kFields[8] = {"position_x", "position_y", "position_z", "axis_x",
                                 "axis_y",     "axis_z",     "acceptance_rad", "focal_offset"};
 }  // namespace

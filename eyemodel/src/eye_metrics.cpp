@@ -10,13 +10,12 @@
 #include <string>
 #include <thread>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 using Vec3 = std::array<double, 3>;
 using Arcs = std::vector<std::pair<double, double>>;
 
@@ -30,7 +29,7 @@ double chord2(const Vec3& a, const Vec3& b) {
   return x * x + y * y + z * z;
 }
 // Chord length of an angle (degrees) on the unit sphere: 2 sin(t/2).
-double chord_of_deg(double deg) { return 2.0 * std::sin(std::clamp(deg, 0.0, 180.0) * kDeg / 2.0); }
+double chord_of_deg(double deg) { return 2.0 * std::sin(std::clamp(deg, 0.0, 180.0) * kDegToRad / 2.0); }
 
 double wrap_deg(double x, double lo) {
   double r = std::fmod(x - lo, 360.0);
@@ -158,7 +157,7 @@ Arcs range_arcs(double from_deg, double to_deg) {
 // both degrees) from the latitude circle e; -1 if the cap misses it, 180 if it
 // covers the whole circle.
 double cap_half_width_deg(double e, double ec, double r) {
-  const double ce = std::cos(e * kDeg), cc = std::cos(ec * kDeg);
+  const double ce = std::cos(e * kDegToRad), cc = std::cos(ec * kDegToRad);
   if (ce < 1e-12) {  // a pole: covered iff the pole is in the cap
     const double pole = e > 0 ? 90.0 : -90.0;
     return std::fabs(pole - ec) <= r ? 180.0 : -1.0;
@@ -166,10 +165,10 @@ double cap_half_width_deg(double e, double ec, double r) {
   if (cc < 1e-12) {  // the axis is at a pole: every point of the circle is |e - ec| away
     return std::fabs(e - ec) <= r ? 180.0 : -1.0;
   }
-  const double q = (std::cos(r * kDeg) - std::sin(e * kDeg) * std::sin(ec * kDeg)) / (ce * cc);
+  const double q = (std::cos(r * kDegToRad) - std::sin(e * kDegToRad) * std::sin(ec * kDegToRad)) / (ce * cc);
   if (q <= -1.0) return 180.0;
   if (q >= 1.0) return -1.0;
-  return std::acos(q) / kDeg;
+  return std::acos(q) / kDegToRad;
 }
 
 std::vector<Direction> checked(const std::vector<Direction>& eye) {
@@ -179,130 +178,11 @@ std::vector<Direction> checked(const std::vector<Direction>& eye) {
 
 }  // namespace
 
-// ---------------------------------------------------------------------------
-// DirectionIndex
-
-DirectionIndex::DirectionIndex(std::vector<std::array<double, 3>> unit_vectors) : points_(std::move(unit_vectors)) {
-  for (const auto& p : points_)
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw std::invalid_argument("DirectionIndex: non-finite vector");
-  order_.resize(points_.size());
-  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
-  if (!points_.empty()) {
-    nodes_.reserve(2 * points_.size() / 4 + 2);
-    build(0, points_.size(), 0);
-  }
-}
-
-DirectionIndex DirectionIndex::from_directions(const std::vector<Direction>& directions) {
+DirectionIndex direction_index(const std::vector<Direction>& directions) {
   std::vector<std::array<double, 3>> v;
   v.reserve(directions.size());
   for (const auto& d : directions) v.push_back(direction_to_vector(d));
   return DirectionIndex(std::move(v));
-}
-
-std::size_t DirectionIndex::build(std::size_t begin, std::size_t end, int depth) {
-  const std::size_t id = nodes_.size();
-  nodes_.push_back({-1, 0.0, begin, end, 0, 0});
-  if (end - begin <= 8 || depth > 60) return id;
-  double lo[3] = {2, 2, 2}, hi[3] = {-2, -2, -2};
-  for (std::size_t k = begin; k < end; ++k)
-    for (int c = 0; c < 3; ++c) {
-      lo[c] = std::min(lo[c], points_[order_[k]][c]);
-      hi[c] = std::max(hi[c], points_[order_[k]][c]);
-    }
-  int axis = 0;
-  for (int c = 1; c < 3; ++c)
-    if (hi[c] - lo[c] > hi[axis] - lo[axis]) axis = c;
-  if (!(hi[axis] - lo[axis] > 0)) return id;  // all points equal
-  const std::size_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + static_cast<long>(begin), order_.begin() + static_cast<long>(mid),
-                   order_.begin() + static_cast<long>(end),
-                   [&](std::size_t a, std::size_t b) { return points_[a][axis] < points_[b][axis]; });
-  const double split = points_[order_[mid]][axis];
-  const std::size_t left = build(begin, mid, depth + 1);
-  const std::size_t right = build(mid, end, depth + 1);
-  nodes_[id].axis = axis;
-  nodes_[id].split = split;
-  nodes_[id].left = left;
-  nodes_[id].right = right;
-  return id;
-}
-
-std::vector<std::pair<std::size_t, double>> DirectionIndex::k_nearest(const std::array<double, 3>& v, std::size_t k,
-                                                                       std::size_t exclude) const {
-  std::vector<std::pair<std::size_t, double>> out;
-  if (k == 0 || nodes_.empty()) return out;
-  // Max-heap of (chord^2, index) of the best k so far.
-  std::priority_queue<std::pair<double, std::size_t>> best;
-  auto bound = [&]() { return best.size() < k ? std::numeric_limits<double>::infinity() : best.top().first; };
-  // Depth-first with the near side first: an explicit stack of (node, plane distance^2).
-  std::vector<std::pair<std::size_t, double>> work = {{0, 0.0}};
-  while (!work.empty()) {
-    const auto [id, d2] = work.back();
-    work.pop_back();
-    if (d2 > bound()) continue;
-    const Node& n = nodes_[id];
-    if (n.axis < 0) {
-      for (std::size_t q = n.begin; q < n.end; ++q) {
-        const std::size_t i = order_[q];
-        if (i == exclude) continue;
-        const double c2 = chord2(points_[i], v);
-        if (best.size() < k) {
-          best.push({c2, i});
-        } else if (c2 < best.top().first) {
-          best.pop();
-          best.push({c2, i});
-        }
-      }
-      continue;
-    }
-    const double diff = v[n.axis] - n.split;
-    const std::size_t near = diff < 0 ? n.left : n.right, far = diff < 0 ? n.right : n.left;
-    work.push_back({far, std::max(d2, diff * diff)});
-    work.push_back({near, d2});
-  }
-  while (!best.empty()) {
-    const std::size_t i = best.top().second;
-    best.pop();
-    out.push_back({i, angle_between_deg(points_[i], v)});
-  }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    return a.second < b.second || (a.second == b.second && a.first < b.first);
-  });
-  return out;
-}
-
-std::pair<std::size_t, double> DirectionIndex::nearest(const std::array<double, 3>& v, std::size_t exclude) const {
-  const auto r = k_nearest(v, 1, exclude);
-  if (r.empty()) return {npos, std::numeric_limits<double>::infinity()};
-  return r.front();
-}
-
-void DirectionIndex::within(const std::array<double, 3>& v, double radius_deg, std::vector<std::size_t>& out) const {
-  if (nodes_.empty() || !(radius_deg >= 0)) return;
-  // Chords are monotone in the angle; a relative slack of 1e-12 keeps points
-  // exactly on the circle (rounding) inside.
-  const double rc = chord_of_deg(radius_deg);
-  const double r2 = rc * rc * (1 + 1e-12) + 1e-30;
-  std::vector<std::pair<std::size_t, double>> work = {{0, 0.0}};
-  while (!work.empty()) {
-    const auto [id, d2] = work.back();
-    work.pop_back();
-    if (d2 > r2) continue;
-    const Node& n = nodes_[id];
-    if (n.axis < 0) {
-      for (std::size_t q = n.begin; q < n.end; ++q) {
-        const std::size_t i = order_[q];
-        if (chord2(points_[i], v) <= r2) out.push_back(i);
-      }
-      continue;
-    }
-    const double diff = v[n.axis] - n.split;
-    const std::size_t near = diff < 0 ? n.left : n.right, far = diff < 0 ? n.right : n.left;
-    work.push_back({far, std::max(d2, diff * diff)});
-    work.push_back({near, d2});
-  }
 }
 
 // ---------------------------------------------------------------------------
@@ -362,7 +242,7 @@ double distance_to_polyline_deg(const Direction& p, const std::vector<Direction>
     if (!(fl > 1e-15)) continue;  // x is a pole of the arc's circle: 90 degrees from all of it
     // The foot lies on the minor arc u -> w iff it is on the inner side of both ends.
     if (dot(cross(u, f), n) >= 0 && dot(cross(f, w), n) >= 0)
-      best = std::min(best, std::atan2(std::fabs(h), fl) / kDeg);
+      best = std::min(best, std::atan2(std::fabs(h), fl) / kDegToRad);
   }
   return best;
 }
@@ -426,7 +306,7 @@ std::vector<CoverageCone> coverage_cones(const std::vector<Direction>& eye, cons
     throw std::invalid_argument("coverage_cones: spacing factor must be positive");
   if (eye.size() < static_cast<std::size_t>(o.neighbours) + 1)
     throw std::invalid_argument("coverage_cones: the eye needs at least neighbours + 1 ommatidia");
-  const DirectionIndex index = DirectionIndex::from_directions(eye);
+  const DirectionIndex index = direction_index(eye);
   const std::size_t k = static_cast<std::size_t>(o.neighbours);
   for (std::size_t i = 0; i < eye.size(); ++i) {
     // Coincident directions (< 1e-9 degrees) count as one ommatidium.
@@ -502,12 +382,12 @@ Coverage::Coverage(const std::vector<CoverageCone>& cones, double latitude_step_
   std::vector<ConeTrig> trig(cones.size());
   for (std::size_t i = 0; i < cones.size(); ++i) {
     const auto& c = cones[i];
-    ConeTrig t{c.axis.azimuth_deg, c.axis.elevation_deg, c.half_angle_deg, std::sin(c.axis.elevation_deg * kDeg),
-               std::cos(c.axis.elevation_deg * kDeg), std::cos(c.half_angle_deg * kDeg),
+    ConeTrig t{c.axis.azimuth_deg, c.axis.elevation_deg, c.half_angle_deg, std::sin(c.axis.elevation_deg * kDegToRad),
+               std::cos(c.axis.elevation_deg * kDegToRad), std::cos(c.half_angle_deg * kDegToRad),
                std::numeric_limits<double>::quiet_NaN()};
     if (t.cos_r > 1e-12) {
       const double sv = t.sin_c / t.cos_r;  // widest latitude: sin e* = sin ec / cos r
-      if (std::fabs(sv) <= 1.0) t.e_star = std::asin(sv) / kDeg;
+      if (std::fabs(sv) <= 1.0) t.e_star = std::asin(sv) / kDegToRad;
     }
     trig[i] = t;
   }
@@ -517,7 +397,7 @@ Coverage::Coverage(const std::vector<CoverageCone>& cones, double latitude_step_
     const double q = (t.cos_r - sin_e * t.sin_c) / (cos_e * t.cos_c);
     if (q <= -1.0) return 180.0;
     if (q >= 1.0) return -1.0;
-    return std::acos(q) / kDeg;
+    return std::acos(q) / kDegToRad;
   };
   auto latitude = [&](int k) { return k == bands_ ? 90.0 : -90.0 + k * step_deg_; };
   const std::vector<std::size_t> none;
@@ -525,8 +405,8 @@ Coverage::Coverage(const std::vector<CoverageCone>& cones, double latitude_step_
   auto work = [&](int b_begin, int b_end) {
     for (int b = b_begin; b < b_end; ++b) {
       const double e1 = latitude(b), e2 = latitude(b + 1), em = 0.5 * (e1 + e2);
-      const double s1 = std::sin(e1 * kDeg), c1 = std::cos(e1 * kDeg), s2 = std::sin(e2 * kDeg),
-                   c2 = std::cos(e2 * kDeg), sm = std::sin(em * kDeg), cm = std::cos(em * kDeg);
+      const double s1 = std::sin(e1 * kDegToRad), c1 = std::cos(e1 * kDegToRad), s2 = std::sin(e2 * kDegToRad),
+                   c2 = std::cos(e2 * kDegToRad), sm = std::sin(em * kDegToRad), cm = std::cos(em * kDegToRad);
       Arcs lo, mid, up, edge;
       for (std::size_t i : in_band[b]) {
         const ConeTrig& t = trig[i];
@@ -616,7 +496,7 @@ SolidAngleSr Coverage::solid_angle_sr(double e1, double e2) const {
   SolidAngleSr s;
   for (int b = k1; b < k2; ++b) {
     const double lo = -90.0 + b * step_deg_, hi = (b + 1 == bands_) ? 90.0 : lo + step_deg_;
-    const double w = kDeg * (std::sin(hi * kDeg) - std::sin(lo * kDeg));
+    const double w = kDegToRad * (std::sin(hi * kDegToRad) - std::sin(lo * kDegToRad));
     s.lower += arcs_length(lower_[b]) * w;
     s.value += arcs_length(mid_[b]) * w;
     s.upper += arcs_length(upper_[b]) * w;
@@ -705,7 +585,7 @@ std::vector<DensityBin> density_map(const std::vector<Direction>& eye, double bi
     const double e1 = -90.0 + ie * de, e2 = (ie + 1 == ne) ? 90.0 : e1 + de;
     for (int ia = 0; ia < na; ++ia) {
       const double a1 = az_min + ia * da, a2 = a1 + da;
-      const double sr = (a2 - a1) * kDeg * (std::sin(e2 * kDeg) - std::sin(e1 * kDeg));
+      const double sr = (a2 - a1) * kDegToRad * (std::sin(e2 * kDegToRad) - std::sin(e1 * kDegToRad));
       const std::size_t n = count[static_cast<std::size_t>(ie) * na + ia];
       out.push_back({a1, a2, e1, e2, n, sr, sr > 0 ? static_cast<double>(n) / sr : 0.0});
     }
@@ -726,7 +606,7 @@ std::vector<DensityBand> density_by_elevation(const std::vector<Direction>& eye,
   std::vector<DensityBand> out;
   for (int k = 0; k < nb; ++k) {
     const double e1 = -90.0 + k * band_deg, e2 = (k + 1 == nb) ? 90.0 : e1 + band_deg;
-    const double band_sr = 2 * kPi * (std::sin(e2 * kDeg) - std::sin(e1 * kDeg));
+    const double band_sr = 2 * kPi * (std::sin(e2 * kDegToRad) - std::sin(e1 * kDegToRad));
     const double fov_sr = fov.solid_angle_sr(e1, e2).value;
     out.push_back({e1, e2, count[k], band_sr, fov_sr, fov_sr > 0 ? static_cast<double>(count[k]) / fov_sr : 0.0});
   }

@@ -8,14 +8,14 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 
 namespace {
 
 constexpr int kDegree = 3;
-constexpr double kPi = 3.14159265358979323846;
 // Bounds of the log-step parameters: steps between e^-30 (effectively flat)
 // and e^12 (~1.6e5 degrees, far beyond any border) keep exp() finite.
 constexpr double kLogStepMin = -30.0;

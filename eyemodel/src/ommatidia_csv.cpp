@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "beeview/input_error.h"
-#include "beeview/json_keys.h"
+#include "beeview/core/input_error.h"
+#include "beeview/core/json_keys.h"
 
 namespace beeview::eye {
 

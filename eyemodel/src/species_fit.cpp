@@ -8,15 +8,14 @@
 #include <cmath>
 #include <limits>
 
+#include "beeview/core/angles.h"
 #include "beeview/eyemodel/zone_routine.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Bounds of the fitted constants (degrees).
 constexpr double kLowerBoundDeg = 0.2;
@@ -40,7 +39,7 @@ struct Vec3 {
   double x, y, z;
 };
 Vec3 unit(double a_deg, double e_deg) {
-  const double a = a_deg * kDeg, e = e_deg * kDeg;
+  const double a = a_deg * kDegToRad, e = e_deg * kDegToRad;
   return {std::cos(e) * std::sin(a), std::sin(e), -std::cos(e) * std::cos(a)};
 }
 double dot(const Vec3& p, const Vec3& q) { return p.x * q.x + p.y * q.y + p.z * q.z; }
@@ -167,7 +166,7 @@ std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye) {
   std::vector<LatticeMoments> out(n);
   for (std::size_t oi = 0; oi < n; ++oi) {
     const std::size_t i = order[oi];
-    const double a = eye[i].azimuth_deg * kDeg, e = eye[i].elevation_deg * kDeg;
+    const double a = eye[i].azimuth_deg * kDegToRad, e = eye[i].elevation_deg * kDegToRad;
     const Vec3 east{std::cos(a), 0.0, std::sin(a)};
     const Vec3 north{-std::sin(e) * std::sin(a), std::cos(e), std::sin(e) * std::cos(a)};
     std::vector<Offset> near;
@@ -176,7 +175,7 @@ std::vector<LatticeMoments> lattice_moments(const std::vector<Direction>& eye) {
       const double px = dot(v[j], east), py = dot(v[j], north);
       const double s = std::sqrt(px * px + py * py);
       if (!(s > 0)) return;
-      const double r = std::atan2(s, c) / kDeg;  // great-circle angle, degrees
+      const double r = std::atan2(s, c) / kDegToRad;  // great-circle angle, degrees
       if (r > kSearchRadiusDeg) return;
       near.push_back({r, r * px / s, r * py / s});
     };
@@ -414,7 +413,7 @@ SpeciesFit fit_species(const std::vector<Direction>& eye, double acceptance_deg,
       const int zone = sign > 0 ? (p.elevation_deg >= 0 ? 1 : 2) : (p.elevation_deg <= 0 ? 3 : 4);
       const auto h = horizontal_angle_deg(zone, p.azimuth_deg, p.elevation_deg, sp.angles, opt);
       if (!h) continue;
-      const auto step = azimuth_step_deg(*h / 2, p.elevation_deg, kDeg);
+      const auto step = azimuth_step_deg(*h / 2, p.elevation_deg, kDegToRad);
       if (step) p.azimuth_deg += sign * *step;
     }
   };

@@ -5,15 +5,14 @@
 #include <stdexcept>
 #include <utility>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::eye {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // The published routine's degree-to-radian constant (relative error -5.7e-10).
 constexpr double kTruncatedDegToRad = 0.01745329251;
-constexpr double kDegToRad = kPi / 180.0;
 constexpr std::size_t kMaxRows = 1'000'000;
 
 struct ZoneGeometry {

@@ -7,12 +7,12 @@
 #include <map>
 #include <sstream>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::geo {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string trim(const std::string& v) {
   const auto b = v.find_first_not_of(" \t\r"), e = v.find_last_not_of(" \t\r");
@@ -157,7 +157,7 @@ FlightPath::FlightPath(std::vector<TrackFix> fixes, const Eigen::Vector3d& up, c
     for (int c = 0; c < 3; ++c) {
       std::vector<double> v;
       for (const auto& f : fixes_) v.push_back(f.scene_m[c]);
-      axis_.emplace_back(t, v, eye::MonotoneCubic::Extrema::Flat);
+      axis_.emplace_back(t, v, MonotoneCubic::Extrema::Flat);
     }
   }
 }

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/demo_scene.h"
 #include "beeview/render/image.h"
 #include "bindings.h"

@@ -22,7 +22,7 @@
 
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/geo/georeference.h"
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/demo_scene.h"
 #include "beeview/render/image.h"
 #include "bindings.h"

@@ -3,13 +3,12 @@
 #include <cmath>
 #include <string>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/directions.h"
 
 namespace beeview::render {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 constexpr double kMaxPixels = 1e8;
 
 void require_finite(const Eigen::Vector3d& v, const char* field) {

@@ -7,14 +7,13 @@
 #include <mutex>
 #include <numeric>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 #include "beeview/eyemodel/eye_metrics.h"
 #include "beeview/render/directions.h"
 
 namespace beeview::render {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 // Ray origins and eye offsets: an eye larger than this is a unit mistake
 // (and would leave the float range of the ray kernel).
 constexpr double kMaxEyeExtent_m = 1000.0;
@@ -175,7 +174,7 @@ Eigen::Vector3d CompoundEye::direction(int eye, std::size_t index) const {
 }
 
 namespace {
-// The unit viewing directions of one eye, for eye::DirectionIndex.
+// The unit viewing directions of one eye, for DirectionIndex.
 std::vector<std::array<double, 3>> unit_vectors_of(const CompoundEye& c, int eye) {
   std::vector<std::array<double, 3>> v;
   v.reserve(c.ommatidia(eye).size());
@@ -210,7 +209,7 @@ const std::vector<double>& CompoundEye::interommatidial_angles_deg(int eye) cons
       throw InputError("", 0, "ommatidia",
                        std::string(eye == 0 ? "left" : "right") +
                            " eye: interommatidial angles need at least 2 ommatidia in an eye");
-    const eye::DirectionIndex index(unit_vectors_of(*this, eye));
+    const DirectionIndex index(unit_vectors_of(*this, eye));
     std::vector<double> mean(n), reach(n);
     std::vector<std::array<std::uint32_t, 6>> near(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -306,7 +305,7 @@ const CompoundEye::Panels& CompoundEye::panels(int s) const {
   p->owner.assign(static_cast<std::size_t>(p->width) * p->height, -1);
   for (int e = 0; e < 2; ++e) {
     if (eyes_[e].empty()) continue;
-    const eye::DirectionIndex index(unit_vectors_of(*this, e));
+    const DirectionIndex index(unit_vectors_of(*this, e));
     const double search_deg = worst[e];
     const std::int32_t base = e == 0 ? 0 : static_cast<std::int32_t>(eyes_[0].size());
     for (int y = 0; y < p->height; ++y) {
@@ -318,7 +317,7 @@ const CompoundEye::Panels& CompoundEye::panels(int s) const {
         const double az = p->centre_deg[e] + (ce > 0 ? xd / ce : 0.0);
         const Eigen::Vector3d q = direction_from_angles(az, el);
         const auto [j, angle_deg] = index.nearest({q.x(), q.y(), q.z()});
-        if (j == eye::DirectionIndex::npos || angle_deg > search_deg || angle_deg > cutoff[e][j]) continue;
+        if (j == DirectionIndex::npos || angle_deg > search_deg || angle_deg > cutoff[e][j]) continue;
         p->owner[static_cast<std::size_t>(y) * p->width + p->x0[e] + x] = base + static_cast<std::int32_t>(j);
       }
     }

@@ -10,15 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "beeview/atomic_file.h"
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/atomic_file.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 #include "beeview/render/texture.h"
 
 namespace beeview::render {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Integer hash -> [0, 1).
 inline double hash01(std::int64_t x, std::int64_t y, unsigned seed) {

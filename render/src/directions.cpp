@@ -1,12 +1,11 @@
 #include "beeview/render/directions.h"
+#include "beeview/core/angles.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace beeview::render {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 }  // namespace
 
 Eigen::Vector3d direction_from_angles(double azimuth_deg, double elevation_deg) {

@@ -1,12 +1,14 @@
 #include "beeview/render/effects.h"
 
+#include "beeview/core/angles.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "beeview/input_error.h"
-#include "beeview/json_keys.h"
+#include "beeview/core/input_error.h"
+#include "beeview/core/json_keys.h"
 #include "json_file.h"
 
 namespace beeview::render {
@@ -47,11 +49,10 @@ std::string describe(const Effects& fx) {
 
 Eigen::Vector3d direction_from_heading_elevation(double heading_deg, double elevation_deg, const Eigen::Vector3d& up,
                                                  const Eigen::Vector3d& north) {
-  constexpr double kDeg = 3.14159265358979323846 / 180;
   const Eigen::Vector3d u = up.normalized();
   const Eigen::Vector3d n = (north - north.dot(u) * u).normalized();
   const Eigen::Vector3d e = n.cross(u);  // east = north x up
-  const double h = heading_deg * kDeg, el = elevation_deg * kDeg;
+  const double h = heading_deg * kDegToRad, el = elevation_deg * kDegToRad;
   return (std::cos(el) * (std::cos(h) * n + std::sin(h) * e) + std::sin(el) * u).normalized();
 }
 

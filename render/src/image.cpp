@@ -5,8 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "beeview/atomic_file.h"
-#include "beeview/input_error.h"
+#include "beeview/core/atomic_file.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::render {
 

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::render::detail {
 

@@ -4,7 +4,6 @@
 // Everything here has internal linkage, so the two copies never mix.
 // (No include guard: it is meant to be included more than once.)
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 // Denormals slow Embree's traversal; set flush-to-zero / denormals-are-zero
 // in every thread that traces (cheap: one MXCSR write per task).
@@ -479,7 +478,7 @@ struct Probe {
 // Rotation of an ommatidium's pattern: angle 2π frac((i + 1) φ), φ the golden ratio.
 inline void rotate_frame(OmmatidiumFrame& f, std::size_t index) {
   const double turns = std::fmod(static_cast<double>(index + 1) * 0.6180339887498949, 1.0);
-  const double a = 2 * 3.14159265358979323846 * turns;
+  const double a = 2 * kPi * turns;
   const float c = static_cast<float>(std::cos(a)), s = static_cast<float>(std::sin(a));
   for (int k = 0; k < 3; ++k) {
     const float ea = f.ea[k], ee = f.ee[k];

@@ -1,6 +1,8 @@
 #include "beeview/render/renderer.h"
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+
+#include "beeview/core/input_error.h"
 #include "sky_packet.h"
 
 #if defined(__x86_64__)

@@ -7,12 +7,11 @@
 #include <utility>
 #include <vector>
 
-#include "beeview/input_error.h"
+#include "beeview/core/angles.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::render {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
 constexpr double kGoldenAngle = 2.3999632297286533;  // pi (3 - sqrt 5)
 
 // Roşca (2010) area-preserving map of the square [-1, 1]² onto the disk of

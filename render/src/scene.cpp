@@ -23,7 +23,7 @@
 #endif
 #include <tiny_obj_loader.h>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "beeview/render/camera.h"
 #include "sky_packet.h"
 

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 #include "json_file.h"
 #include "sky_packet.h"
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::render {
 

@@ -170,7 +170,7 @@ def table(fx):
         "--time": ["10"], "--log-dir": ["logs2"], "--job-name": ["bvtest"], "--beeview": ["/usr/bin/true"],
         "--setup": ["module load embree"], "--counts": ["4,16"], "--methods": ["square"], "--distances": ["2,1"],
         "--seed": ["7"], "--from": ["-20"], "--to": ["20"], "--step": ["2"], "--fps": ["2"],
-        "--reference-samples": ["200"], "--demo-triangles": ["10000"], "--triangles": ["12000"],
+        "--reference-samples": ["200"], "--demo-triangles": ["12000"], "--triangles": ["12000"],
     }
 
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview::fuzz {
 

@@ -58,6 +58,8 @@
 // pitch at sigma = 2 (the residual bias of a finite kernel at the eye's edge).
 #pragma once
 
+#include "beeview/core/direction_index.h"
+
 #include <array>
 #include <cstddef>
 #include <string>
@@ -85,7 +87,7 @@ Direction vector_to_direction(const std::array<double, 3>& v, double azimuth_min
 // Great-circle angle between two directions (degrees, [0, 180]); accurate for
 // tiny and near-antipodal angles (atan2 form).
 double angle_between_deg(const Direction& a, const Direction& b);
-double angle_between_deg(const std::array<double, 3>& a, const std::array<double, 3>& b);
+using beeview::angle_between_deg;  // of two vectors (core/direction_index.h)
 
 // The mirror image of directions (a -> -a): a right eye's model directions
 // become the left eye's head-frame directions and vice versa. Output azimuths

@@ -38,6 +38,7 @@
 #include <utility>
 #include <vector>
 
+#include "beeview/core/direction_index.h"
 #include "beeview/eyemodel/eye_alignment.h"
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/eyemodel/species.h"
@@ -45,40 +46,9 @@
 namespace beeview::eye {
 
 // ---------------------------------------------------------------------------
-// Spatial index of unit vectors (a k-d tree over the 3D vectors; angles are
-// monotone in the chord length, so nearest = smallest angle).
-class DirectionIndex {
- public:
-  static constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
-  DirectionIndex() = default;
-  // Vectors need unit length (not checked beyond finiteness: throws
-  // std::invalid_argument for non-finite components).
-  explicit DirectionIndex(std::vector<std::array<double, 3>> unit_vectors);
-  static DirectionIndex from_directions(const std::vector<Direction>& directions);
-
-  std::size_t size() const { return points_.size(); }
-  const std::array<double, 3>& vector(std::size_t i) const { return points_[i]; }
-  // Nearest vector to v (unit) other than `exclude`: {index, angle in
-  // degrees}; {npos, inf} if there is none.
-  std::pair<std::size_t, double> nearest(const std::array<double, 3>& v, std::size_t exclude = npos) const;
-  // The k nearest (fewer if the index is smaller), sorted by angle, without `exclude`.
-  std::vector<std::pair<std::size_t, double>> k_nearest(const std::array<double, 3>& v, std::size_t k,
-                                                        std::size_t exclude = npos) const;
-  // Indices of all vectors within radius_deg (inclusive) of v, appended to out (unsorted).
-  void within(const std::array<double, 3>& v, double radius_deg, std::vector<std::size_t>& out) const;
-
- private:
-  struct Node {
-    int axis;  // 0..2; -1 = leaf
-    double split;
-    std::size_t begin, end;  // range in order_
-    std::size_t left, right;
-  };
-  std::size_t build(std::size_t begin, std::size_t end, int depth);
-  std::vector<std::array<double, 3>> points_;
-  std::vector<std::size_t> order_;
-  std::vector<Node> nodes_;
-};
+// The index of a right eye's ommatidium directions (unit vectors of
+// (azimuth, elevation); core/direction_index.h).
+DirectionIndex direction_index(const std::vector<Direction>& directions);
 
 // ---------------------------------------------------------------------------
 // Outline: the outermost ommatidia of a right eye.

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "beeview/eyemodel/border.h"
+#include "beeview/core/monotone_cubic.h"
 #include "beeview/geo/georeference.h"
 
 namespace beeview::geo {
@@ -77,7 +77,7 @@ class FlightPath {
  private:
   double raw_heading(double t, bool& defined) const;
   std::vector<TrackFix> fixes_;
-  std::vector<eye::MonotoneCubic> axis_;  // x, y, z over time (empty for one fix)
+  std::vector<MonotoneCubic> axis_;  // x, y, z over time (empty for one fix)
   Eigen::Vector3d up_, north_, east_;
   double window_s_;
 };

@@ -119,7 +119,7 @@ class CompoundEye {
 
   // Mean great-circle angle (degrees) from each ommatidium of `eye` to its 6
   // nearest neighbours in the same eye (fewer if the eye has fewer than 7).
-  // Computed once (k-d tree, eye::DirectionIndex; no O(N²) pass) and cached. InputError for an
+  // Computed once (k-d tree, DirectionIndex; no O(N²) pass) and cached. InputError for an
   // eye with fewer than 2 ommatidia.
   const std::vector<double>& interommatidial_angles_deg(int eye) const;
   // Indices (in ommatidia(eye)) of those 6 nearest neighbours; an eye with

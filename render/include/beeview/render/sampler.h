@@ -8,6 +8,8 @@
 // `vogel` gives exactly N. sample_count() is what is traced.
 #pragma once
 
+#include "beeview/core/angles.h"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -43,7 +45,7 @@ class Sampler {
   // sqrt(pattern area / sample_count()) (area π for disk and vogel, 4 for
   // square). Filtered texture lookups use it as their footprint.
   double cell_width() const {
-    return std::sqrt((kind_ == SamplerKind::Square ? 4.0 : 3.14159265358979323846) / sample_count());
+    return std::sqrt((kind_ == SamplerKind::Square ? 4.0 : kPi) / sample_count());
   }
 
  private:

@@ -1,4 +1,4 @@
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 #include <cmath>
 #include <cstdlib>

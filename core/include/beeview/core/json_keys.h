@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "beeview/input_error.h"
+#include "beeview/core/input_error.h"
 
 namespace beeview {
 

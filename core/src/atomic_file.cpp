@@ -1,4 +1,4 @@
-#include "beeview/atomic_file.h"
+#include "beeview/core/atomic_file.h"
 
 #include <fcntl.h>
 #include <signal.h>
