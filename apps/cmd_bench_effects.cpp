@@ -82,7 +82,7 @@ void add_bench_effects(CLI::App& bench) {
       current_eye = &eye;
     };
     render::SunLight sun;
-    sun.direction = render::direction_from_heading_elevation(135, 35, scene.georef ? scene.georef->up() : Eigen::Vector3d(0, 1, 0),
+    sun.direction = render::direction_from_heading_elevation(135, 35, scene_up(scene.georef.get()),
                                                              scene.georef ? scene.georef->direction_from_heading(0)
                                                                           : Eigen::Vector3d(0, 0, -1));
     struct Toggle {
@@ -182,12 +182,7 @@ void add_bench_effects(CLI::App& bench) {
                   render::to_string(sampler.kind()).c_str(), rays, tbb::info::default_concurrency(), o->runs);
     md << buf;
     // Which view and eye (the effects are the rows; the scene's own declarations are not used).
-    std::string setup = describe_setup(o->view, scene, pose, eye, false, false);
-    // The skydome its row switches on (--skydome, --no-skydome, the scene's sidecar).
-    setup += scene.skydome ? "; skydome checksum " +
-                                 skydome_checksum(*scene.skydome, scene.georef ? scene.georef->up() : Eigen::Vector3d(0, 1, 0))
-                                     .substr(0, 8)
-                           : "; no skydome";
+    const std::string setup = describe_setup(o->view, scene, pose, eye, false, false);
     md << "Setup: " << setup << ".\n\n";
     std::snprintf(buf, sizeof buf,
                   "Baseline (nothing declared): view %.4f s median (%.4f .. %.4f over all %zu baseline runs); pure "

@@ -24,7 +24,7 @@ std::string frame_name(std::size_t k) {
 
 geo::FlightPath flight_path(const FlightSpec& spec, const geo::GeoReference* georef) {
   const auto fixes = geo::parse_track_csv(spec.track_text, spec.track_label, geo::parse_track_format(spec.format), georef);
-  const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d up = scene_up(georef);
   const Eigen::Vector3d north = georef ? georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
   return geo::FlightPath(fixes, up, north);
 }
@@ -73,7 +73,7 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
   if (spec_.ommatidium_px < 1 || spec_.ommatidium_px > 64) throw InputError("", 0, "ommatidium_px", "must be in [1, 64]");
   const geo::GeoReference* georef = scene.georef.get();
   const geo::FlightPath path = flight_path(spec_, georef);
-  const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d up = scene_up(georef);
   const Eigen::Vector3d north = georef ? georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
   const std::vector<double> times = path.frame_times(spec_.fps);
 

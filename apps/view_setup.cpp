@@ -198,6 +198,10 @@ void add_view_options(CLI::App* cmd, ViewOptions& o, ViewOptionSet set) {
   }
 }
 
+Eigen::Vector3d scene_up(const geo::GeoReference* georef) {
+  return georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+}
+
 std::string georeference_sidecar(const ViewOptions& o) {
   if (!o.georef_file.empty()) return o.georef_file;
   if (o.scene.empty()) return "<scene>.georef.json";
@@ -282,7 +286,7 @@ LoadedScene load_scene(const ViewOptions& o) {
   // Sidecars next to the scene: <stem>.skydome.json and <stem>.effects.json
   // (the demo's are generated with it).
   const std::filesystem::path stem = std::filesystem::path(out.path).replace_extension("");
-  const Eigen::Vector3d up = out.georef ? out.georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d up = scene_up(out.georef.get());
   const Eigen::Vector3d north = out.georef ? out.georef->direction_from_heading(0) : Eigen::Vector3d(0, 0, -1);
   // Effects: the scene's file, then the command-line overrides.
   const std::string effects_file = !o.effects_file.empty() ? o.effects_file : stem.string() + ".effects.json";
@@ -428,7 +432,7 @@ Eigen::Vector3d above_ground(const render::Scene& scene, const geo::GeoReference
                              const Eigen::Vector3d& p, double height_m, const std::string& field) {
   if (!std::isfinite(height_m) || height_m < 0) throw InputError("", 0, field, "must be a finite height >= 0 m");
   // A ray down the scene's up axis (from the georeference; default +y).
-  const Eigen::Vector3d up = georef ? georef->up() : Eigen::Vector3d(0, 1, 0);
+  const Eigen::Vector3d up = scene_up(georef);
   const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
   const auto d = scene.distance(above, -up);
   if (!d)
@@ -457,7 +461,7 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
     p = vec3(o.position, "--position");
     if (hag_given) {
       std::snprintf(buf, sizeof buf, "--height-above-ground %g replaces the height of --position (%g along the up axis)",
-                    hag, p.dot(georef ? georef->up() : Eigen::Vector3d(0, 1, 0)));
+                    hag, p.dot(scene_up(georef)));
       note(buf);
     }
   } else if (!o.at_lla.empty()) {
@@ -586,14 +590,9 @@ std::string skydome_checksum(const render::Skydome& sky, const Eigen::Vector3d& 
 
 std::string describe_setup(const ViewOptions& o, const LoadedScene& scene, const render::Pose& pose,
                            const render::CompoundEye& eye, bool textures, bool effects) {
-  double lo = 0, hi = 0;
-  bool first = true;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int side = 0; side < 2; ++side)
-    for (const auto& om : eye.ommatidia(side)) {
-      lo = first ? om.acceptance_deg : std::min(lo, om.acceptance_deg);
-      hi = first ? om.acceptance_deg : std::max(hi, om.acceptance_deg);
-      first = false;
-    }
+    for (const auto& om : eye.ommatidia(side)) lo = std::min(lo, om.acceptance_deg), hi = std::max(hi, om.acceptance_deg);
   // Rounded to the printed digits, so that -0.00001 prints as 0.0000.
   const auto r4 = [](const Eigen::Vector3d& v) -> Eigen::Vector3d {
     Eigen::Vector3d r = (v * 1e4).array().round() / 1e4;
@@ -606,13 +605,10 @@ std::string describe_setup(const ViewOptions& o, const LoadedScene& scene, const
                 f.x(), f.y(), f.z(), u.x(), u.y(), u.z(), eye.size(), lo, hi, eye_checksum(eye).c_str());
   std::string line = describe_pose(o, pose, scene.georef.get()) + buf;
   if (textures) line += "; " + render::to_string(scene.scene->filter()) + " textures";
-  if (effects) {
-    line += "; effects: " + render::describe(scene.effects);
-    if (scene.skydome && scene.effects.skydome) {
-      const Eigen::Vector3d up = scene.georef ? scene.georef->up() : Eigen::Vector3d(0, 1, 0);
-      line += " (skydome checksum " + skydome_checksum(*scene.skydome, up).substr(0, 8) + ")";
-    }
-  }
+  if (effects) line += "; effects: " + render::describe(scene.effects);
+  // The skydome loaded (--skydome, the scene's sidecar; none with --no-skydome).
+  line += scene.skydome ? "; skydome checksum " + skydome_checksum(*scene.skydome, scene_up(scene.georef.get())).substr(0, 8)
+                        : "; no skydome";
   return line;
 }
 

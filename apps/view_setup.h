@@ -118,6 +118,8 @@ render::CompoundEye make_eye(const ViewOptions& o);
 // 49, balanced = disk 462 (441 traced; the thesis' setting), accurate = disk
 // 1024; their measured error and time are in docs/renderer.md.
 render::Sampler make_sampler(const ViewOptions& o);
+// The scene's unit up vector: the georeference's, else +y (georef may be null).
+Eigen::Vector3d scene_up(const geo::GeoReference* georef);
 // The highest point of the scene's bounding box along `up` (scene metres).
 double highest_along(const render::Scene& scene, const Eigen::Vector3d& up);
 
@@ -155,8 +157,8 @@ std::string skydome_checksum(const render::Skydome& sky, const Eigen::Vector3d& 
 
 // One line saying what a benchmark measured, for its report: the pose (as
 // describe_pose, plus the forward and up vectors), the eye (ommatidia,
-// acceptance range, checksum), and (for the commands that use them) the
-// texture lookup and the declared effects.
+// acceptance range, checksum), (for the commands that use them) the texture
+// lookup and the declared effects, and the skydome loaded (its checksum).
 std::string describe_setup(const ViewOptions& o, const LoadedScene& scene, const render::Pose& pose,
                            const render::CompoundEye& eye, bool textures = true, bool effects = true);
 

@@ -370,3 +370,16 @@ TEST(CliOptions, DemoTrianglesWithAManifestsOwnSceneIsAnError) {
   const CliRun own_plan = run_cli("season plan --calibrate 0 own.json", dir.path());
   EXPECT_EQ(own_plan.exit_code, 0) << own_plan.err;
 }
+
+// Review of the fixes: flight on a plain OBJ with the default (radar) track
+// format failed naming only the track file and "scene.georef.json"; it names
+// --scene, the sidecar it looked for and the way out.
+TEST(CliOptions, RadarTrackOnAPlainObjNamesTheSceneAndItsSidecar) {
+  TempDir dir;
+  const CliRun r = run_cli("flight --scene '" + kCanvas + "' --track '" + short_track(dir) + "' --no-movie --out f", dir.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(first_line(r.err), "--scene: a radar track (--track-format radar, the default) needs a georeferenced scene, and " +
+                                   kCanvas.substr(0, kCanvas.size() - 4) +
+                                   ".georef.json does not exist; for a track in scene coordinates give --track-format scene");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("f")));
+}

@@ -115,7 +115,7 @@ class PyRenderer {
     renderer_ = std::make_unique<render::Renderer>(*scene_.scene);
     app::configure_renderer(*renderer_, scene_);
     renderer_->set_background(background_);
-    up_hint_ = scene_.georef ? scene_.georef->up() : Eigen::Vector3d(0, 1, 0);
+    up_hint_ = app::scene_up(scene_.georef.get());
   }
 
   // Runs f on the C++ state: GIL released, mutex held (see the file comment).

@@ -22,7 +22,8 @@ alone gives). Pairwise runs on the demo world combine many options at once,
 so that every pair of render options meets at least once, with the same
 properties (no signal, exit 0 or 2 with a named option).
 
-Usage: option_space.py BEEVIEW SOURCE_DIR [--jobs N] [--only COMMAND]
+Usage: option_space.py BEEVIEW SOURCE_DIR [--jobs N] [--only COMMAND] [--show=OPTION,...]
+(--show prints every run of those options: kind, exit code, whether it had an effect.)
 Prints one line per failure and a summary; exits 1 on any failure.
 """
 import argparse
@@ -313,12 +314,6 @@ class Runner:
         self.lock = threading.Lock()
         self.key_locks = {}
 
-    def execute(self, argv, cwd, env):
-        """Runs beeview with argv in cwd; returns (returncode, stdout, stderr), a
-        negative returncode for a signal."""
-        p = subprocess.run([self.exe, *argv], cwd=cwd, capture_output=True, text=True, env=env, timeout=300)
-        return p.returncode, p.stdout, p.stderr
-
     def run(self, argv, key, salt=0):
         """Runs argv once (cached; `salt` > 0: another run of the same argv);
         returns (code, stderr, signature of outputs)."""
@@ -340,7 +335,8 @@ class Runner:
         os.makedirs(os.path.join(work, "logs2"))
         shutil.copy(os.path.join(self.root, "season.json"), work)
         env = dict(os.environ, BEEVIEW_CACHE_DIR=os.path.join(self.root, "cache"))
-        returncode, stdout, stderr = self.execute(argv, work, env)
+        p = subprocess.run([self.exe, *argv], cwd=work, capture_output=True, text=True, env=env, timeout=300)
+        returncode, stdout, stderr = p.returncode, p.stdout, p.stderr  # returncode < 0: a signal
         with self.lock:
             self.count += 1
         timed = key in TIMED
@@ -382,16 +378,22 @@ def without(argv, names):
     return out
 
 
-def value_in(argv, name):
-    """The words after `name` (any spelling) in argv, or None."""
+def option_span(argv, name):
+    """(i, j): argv[i] is `name` (any spelling) and argv[i+1:j] its values; None if absent."""
     for spelling in ALIASES.get(name, {name}):
         if spelling in argv:
-            i = argv.index(spelling) + 1
-            j = i
+            i = argv.index(spelling)
+            j = i + 1
             while j < len(argv) and not (argv[j].startswith("-") and not re.fullmatch(r"-[\d.]", argv[j][:2])):
                 j += 1
-            return argv[i:j]
+            return i, j
     return None
+
+
+def value_in(argv, name):
+    """The words after `name` (any spelling) in argv, or None."""
+    span = option_span(argv, name)
+    return argv[span[0] + 1:span[1]] if span else None
 
 
 def with_extra(argv, extra):
@@ -407,13 +409,8 @@ ALIASES = {}  # option name -> every spelling ("--out" -> {"-o", "--out"}), from
 def with_option(base, name, value):
     """base argv with `name value...` replacing an existing occurrence (any spelling) or appended."""
     argv = list(base)
-    for spelling in ALIASES.get(name, {name}):
-        if spelling in argv:
-            i = argv.index(spelling)
-            j = i + 1
-            while j < len(argv) and not (argv[j].startswith("-") and not re.fullmatch(r"-[\d.]", argv[j][:2])):
-                j += 1
-            del argv[i:j]
+    while (span := option_span(argv, name)) is not None:
+        del argv[span[0]:span[1]]
     return argv + [name] + list(value)
 
 
@@ -423,6 +420,7 @@ def main():
     ap.add_argument("source_dir")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--only")
+    ap.add_argument("--show", default="", help="comma-separated options, e.g. --show=--haze,--sun")
     args = ap.parse_args()
     root = tempfile.mkdtemp(prefix="beeview-options-")
     failures, notes = [], []
@@ -563,6 +561,11 @@ def main():
                 results.append(r)
         effect = {}
         for (path, name, bname, argv, kind, ref), code, err, sig, base_sig in results:
+            if any(o in name.split() for o in args.show.split(",") if o):
+                effect_word = "" if base_sig is None else (" effect" if sig != base_sig else " no effect")
+                first = err.strip().splitlines()[0] if err.strip() else ""
+                print(f"show: {path} [{bname}] {kind}: exit {code}{effect_word}: {' '.join(argv[len(path.split()):])}"
+                      + (f"\n      {first[:160]}" if code == 2 else ""))
             where = f"{path} [{bname}] {' '.join(argv[len(path.split()):])}"
             if code < 0:
                 failures.append(f"{where}: killed by signal {signal.Signals(-code).name}")
