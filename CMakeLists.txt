@@ -18,29 +18,43 @@ endif()
 # (scripts/test-sanitizers.sh): every error aborts the test that hit it.
 set(BEEVIEW_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
 if(BEEVIEW_SANITIZE)
-  # -g1: line tables for the reports' stack traces (full -g doubles the build time).
-  add_compile_options(-fsanitize=${BEEVIEW_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  # Line tables only, for the reports' stack traces (full -g doubles the build time).
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-gline-tables-only)
+  else()
+    add_compile_options(-g1)
+  endif()
+  add_compile_options(-fsanitize=${BEEVIEW_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${BEEVIEW_SANITIZE})
 endif()
 
-# libFuzzer harnesses (tests/fuzz, scripts/fuzz.sh): clang only; instruments
-# the libraries for coverage with ASan + UBSan and builds only them and the
-# harnesses.
-option(BEEVIEW_FUZZ "Build the libFuzzer harnesses (clang) instead of apps and tests" OFF)
+# libFuzzer harnesses (tests/fuzz, scripts/fuzz.sh): clang only. The libraries
+# get libFuzzer's coverage instrumentation (harmless in the other programs:
+# the sanitizer runtime answers its callbacks), so one sanitizer build serves
+# both the test suite and the fuzzers (scripts/test-sanitizers.sh).
+option(BEEVIEW_FUZZ "Also build the libFuzzer harnesses (clang; with BEEVIEW_SANITIZE)" OFF)
 if(BEEVIEW_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "BEEVIEW_FUZZ needs clang (e.g. CXX=clang++-14)")
   endif()
-  # -UNDEBUG: Eigen's and nlohmann's assertions stay on (RelWithDebInfo defines NDEBUG).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
-                      -UNDEBUG)
-  add_link_options(-fsanitize=address,undefined)
+  if(NOT BEEVIEW_SANITIZE)
+    message(FATAL_ERROR "BEEVIEW_FUZZ needs BEEVIEW_SANITIZE (e.g. address,undefined)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+
+# Benchmarks: off under the sanitizers, where their times mean nothing.
+if(BEEVIEW_SANITIZE)
+  set(BEEVIEW_BENCH_DEFAULT OFF)
+else()
+  set(BEEVIEW_BENCH_DEFAULT ON)
+endif()
+option(BEEVIEW_BENCH "Build the Google Benchmark programs (bench/)" ${BEEVIEW_BENCH_DEFAULT})
 
 # The Python package (python/, pybind11): its module links the static
 # libraries, so they are built position-independent. Off under sanitizers
 # and fuzzing (an instrumented module cannot load into Debian's python3).
-if(BEEVIEW_SANITIZE OR BEEVIEW_FUZZ)
+if(BEEVIEW_SANITIZE)
   set(BEEVIEW_PYTHON_DEFAULT OFF)
 else()
   set(BEEVIEW_PYTHON_DEFAULT ON)
@@ -69,14 +83,14 @@ add_subdirectory(core)
 add_subdirectory(eyemodel)
 add_subdirectory(geo)
 add_subdirectory(render)
-if(BEEVIEW_FUZZ)
-  add_subdirectory(apps)  # the command-line fuzzer runs the command line in-process
-  add_subdirectory(tests/fuzz)
-else()
-  add_subdirectory(apps)
+add_subdirectory(apps)
+if(BEEVIEW_BENCH)
   add_subdirectory(bench)
-  add_subdirectory(tests)
-  if(BEEVIEW_PYTHON_PACKAGE)
-    add_subdirectory(python)
-  endif()
+endif()
+add_subdirectory(tests)
+if(BEEVIEW_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+if(BEEVIEW_PYTHON_PACKAGE)
+  add_subdirectory(python)
 endif()

@@ -1,16 +1,12 @@
 #!/usr/bin/env bash
-# Builds beeview with AddressSanitizer + UndefinedBehaviorSanitizer in
-# ./build-asan (Release, -g1) and runs the whole test suite there. Any
-# sanitizer report fails the test that triggered it (-fno-sanitize-recover,
-# halt_on_error). Installs what is missing first, like scripts/test.sh.
+# Runs the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer
+# in the shared sanitizer build (scripts/sanitizer-build.sh: clang, -O1,
+# ./build-san). Any sanitizer report fails the test that triggered it
+# (-fno-sanitize-recover, halt_on_error). Installs what is missing first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
-BUILD_DIR=${BEEVIEW_ASAN_BUILD_DIR:-build-asan}
-if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBEEVIEW_SANITIZE=address,undefined
-fi
-cmake --build "$BUILD_DIR" -j "$(nproc)"
+bash scripts/sanitizer-build.sh
+BUILD_DIR=${BEEVIEW_SAN_BUILD_DIR:-build-san}
 # The bad-input corpus adds fast_unwind_on_malloc=0 for its own runs (full
 # allocation stacks through libraries without frame pointers, so that
 # tests/lsan.supp can name the one third-party leak it suppresses); everywhere

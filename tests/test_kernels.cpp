@@ -53,9 +53,21 @@ Difference compare(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
   }
   return d;
 }
+
+// True when this CPU has every AVX-512 subset the fused kernels use (x86-64-v4).
+bool cpu_has_avx512() {
+#if defined(__x86_64__)
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd");
+#else
+  return false;
+#endif
+}
 }  // namespace
 
 TEST(Kernels, GenericAndAvx512CopiesGiveTheSameColoursForEveryEffectSet) {
+  // Without AVX-512 both runs would be the generic copy, compared with itself.
+  if (!cpu_has_avx512()) GTEST_SKIP() << "this CPU has no AVX-512 (x86-64-v4): there is no second copy to compare";
   const Skydome sky(beeview::test::texture_from(720, 120, stripes), {0, 0, 0}, 500, -20, 80, 0, {0, 1, 0}, {0, 0, -1});
   const CompoundEye eye = wide_eye();
   const Sampler sampler(SamplerKind::Disk, 64);
@@ -77,12 +89,8 @@ TEST(Kernels, GenericAndAvx512CopiesGiveTheSameColoursForEveryEffectSet) {
       const std::vector<Rgb> generic = r.render(eye, sampler, pose);
       r.set_kernels(Renderer::Kernels::Auto);
       const std::vector<Rgb> best = r.render(eye, sampler, pose);
-#if defined(__x86_64__)
-      if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd")) {
-        EXPECT_EQ(r.kernel_name(), "avx512");  // else both runs are the generic copy
-      }
-#endif
+      // Every compiler beeview supports builds the AVX-512 copy (renderer.cpp).
+      ASSERT_EQ(r.kernel_name(), "avx512");
       ASSERT_EQ(generic.size(), best.size());
       // The view is not trivial: sky, ground and sphere all contribute.
       double lo = 1, hi = 0;

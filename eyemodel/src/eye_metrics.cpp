@@ -24,12 +24,6 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-double chord2(const Vec3& a, const Vec3& b) {
-  const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
-  return x * x + y * y + z * z;
-}
-// Chord length of an angle (degrees) on the unit sphere: 2 sin(t/2).
-double chord_of_deg(double deg) { return 2.0 * std::sin(std::clamp(deg, 0.0, 180.0) * kDegToRad / 2.0); }
 
 double wrap_deg(double x, double lo) {
   double r = std::fmod(x - lo, 360.0);

@@ -38,9 +38,14 @@ namespace {
 // ... and for AVX-512 CPUs (x86-64-v4): the 16-lane loops become single
 // instructions. Templates instantiated here from std, Eigen or TBB keep the
 // target of their definitions (compiled for any CPU), so only this file's own
-// functions carry AVX-512 code.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// functions carry AVX-512 code. GCC takes the target for a region of the file;
+// clang takes it as an attribute on every function declared in the region
+// (lambdas included), which has the same effect.
+#if defined(__x86_64__) && defined(__GNUC__)
 #define BEEVIEW_HAVE_AVX512_KERNELS 1
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c,movbe"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("arch=x86-64-v4")
 // GCC 12's AVX-512 headers trip -Wuninitialized on _mm512_undefined_* (a known
@@ -49,6 +54,7 @@ namespace {
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 namespace avx512 {
 namespace {
 #define BEEVIEW_KERNELS_NAME "avx512"
@@ -59,8 +65,12 @@ namespace {
 #undef BEEVIEW_KERNELS_NAME
 }  // namespace
 }  // namespace avx512
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC diagnostic pop
 #pragma GCC pop_options
+#endif
 #endif
 
 namespace {

@@ -41,6 +41,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 
 # Options accepted without a visible effect in these tests, and why.
 NO_EFFECT = {
@@ -310,6 +311,7 @@ class Runner:
     def __init__(self, exe, root):
         self.exe, self.root = exe, root
         self.count = 0
+        self.seconds = {}  # command -> (runs, seconds of wall time)
         self.cache = {}
         self.lock = threading.Lock()
         self.key_locks = {}
@@ -335,10 +337,14 @@ class Runner:
         os.makedirs(os.path.join(work, "logs2"))
         shutil.copy(os.path.join(self.root, "season.json"), work)
         env = dict(os.environ, BEEVIEW_CACHE_DIR=os.path.join(self.root, "cache"))
+        t0 = time.monotonic()
         p = subprocess.run([self.exe, *argv], cwd=work, capture_output=True, text=True, env=env, timeout=300)
         returncode, stdout, stderr = p.returncode, p.stdout, p.stderr  # returncode < 0: a signal
         with self.lock:
             self.count += 1
+            command = " ".join(itertools.takewhile(lambda w: not w.startswith("-"), argv[:2]))
+            runs, secs = self.seconds.get(command, (0, 0.0))
+            self.seconds[command] = (runs + 1, secs + time.monotonic() - t0)
         timed = key in TIMED
         files = []
         for dirpath, _, names in os.walk(work):
@@ -626,6 +632,8 @@ def main():
             print("FAIL:", f)
         print(f"option space: {len(tree['commands'])} commands, {sum(len(c['options']) for c in tree['commands'])} options, "
               f"{len(jobs)} checks, {runner.count} runs")
+        by_time = sorted(runner.seconds.items(), key=lambda kv: -kv[1][1])
+        print("process time by command: " + ", ".join(f"{c} {n} runs {t:.0f} s" for c, (n, t) in by_time))
         print(f"{len(jobs) - len(failures)} passed, {len(failures)} failed")
         return 1 if failures else 0
     finally:
