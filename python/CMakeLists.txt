@@ -19,7 +19,7 @@ pybind11_add_module(beeview_python MODULE NO_EXTRAS
 set_target_properties(beeview_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${BEEVIEW_PYTHON_PACKAGE_DIR})
 target_compile_definitions(beeview_python PRIVATE BEEVIEW_VERSION="${PROJECT_VERSION}")
 target_link_libraries(beeview_python PRIVATE beeview_app_support beeview_render beeview_geo beeview_eyemodel
-  OpenImageIO::OpenImageIO TBB::tbb)
+  TBB::tbb)
 # CLI11 is heavy; view_setup.h includes it.
 target_precompile_headers(beeview_python PRIVATE <CLI/CLI.hpp> <pybind11/pybind11.h> <pybind11/numpy.h>)
 
@@ -35,6 +35,8 @@ endforeach()
 set(BEEVIEW_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
     CACHE PATH "Where cmake --install puts the beeview package (relative to the prefix)")
 install(TARGETS beeview_python LIBRARY DESTINATION ${BEEVIEW_PYTHON_INSTALL_DIR}/beeview)
+# The renderer's OpenImageIO plugin, next to the module that loads it (render/src/image_plugin.h).
+install(TARGETS beeview_oiio LIBRARY DESTINATION ${BEEVIEW_PYTHON_INSTALL_DIR}/beeview)
 foreach(f ${BEEVIEW_PY_SOURCES})
   install(FILES beeview/${f} DESTINATION ${BEEVIEW_PYTHON_INSTALL_DIR}/beeview)
 endforeach()

@@ -39,8 +39,10 @@ target_compile_definitions(geo_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(geo_tests DISCOVERY_TIMEOUT 60)
 
 # Renderer: links OIIO (slow process start), so its cases share few binaries.
-add_executable(render_tests test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp test_kernels.cpp test_uv_plane.cpp test_hard_cases_render.cpp)
-target_link_libraries(render_tests PRIVATE beeview_render OpenImageIO::OpenImageIO GTest::gtest_main)
+add_executable(render_tests test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp)
+target_link_libraries(render_tests PRIVATE beeview_render GTest::gtest_main)
+# test_image_io.cpp checks the PNG and JPEG paths against the OpenImageIO plugin (render/src).
+target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 target_compile_definitions(render_tests PRIVATE ${BEEVIEW_TEST_DEFS})
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 

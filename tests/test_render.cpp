@@ -1,7 +1,6 @@
 // Render basics: ommatidium directions and image output.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <filesystem>
@@ -54,16 +53,12 @@ TEST(Image, WritesAPngThatReadsBackExactly) {
       for (int c = 0; c < 3; ++c) img.at(x, y, c) = (x * 50 + y * 20 + c * 7) / 255.0f;
   const std::string path = (std::filesystem::temp_directory_path() / "beeview_image_test.png").string();
   write_image(img, path);
-  auto in = OIIO::ImageInput::open(path);
-  ASSERT_TRUE(in);
-  EXPECT_EQ(in->spec().width, 5);
-  EXPECT_EQ(in->spec().height, 3);
-  std::vector<unsigned char> px(5 * 3 * 3);
-  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()));
-  in->close();
+  const Image back = read_image(path);  // test_image_io.cpp checks the reader against OpenImageIO
+  ASSERT_EQ(back.width(), 5);
+  ASSERT_EQ(back.height(), 3);
   for (int y = 0; y < 3; ++y)
     for (int x = 0; x < 5; ++x)
-      for (int c = 0; c < 3; ++c) EXPECT_EQ(px[(y * 5 + x) * 3 + c], x * 50 + y * 20 + c * 7);
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(to_byte(back.at(x, y, c)), x * 50 + y * 20 + c * 7);
   std::filesystem::remove(path);
   EXPECT_THROW(write_image(Image(), path), std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists(path));

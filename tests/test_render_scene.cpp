@@ -2,7 +2,6 @@
 // from the ray, the surface and the texture function.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <sys/stat.h>
 

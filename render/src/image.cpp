@@ -1,12 +1,12 @@
 #include "beeview/render/image.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <cmath>
 #include <stdexcept>
 
 #include "beeview/core/atomic_file.h"
 #include "beeview/core/input_error.h"
+#include "image_io.h"
+#include "image_plugin.h"
 
 namespace beeview::render {
 
@@ -23,56 +23,40 @@ unsigned char to_byte(float c) {
 }
 
 Image read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, 0, "", "cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec spec = in->spec();
-  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
-    throw InputError(path, 0, "", "image has no pixels");
-  if (static_cast<double>(spec.width) * spec.height > 1e8) throw InputError(path, 0, "", "image larger than 100 megapixels");
-  // Grey (and grey + alpha) images are spread to r = g = b; alpha is dropped.
-  const int channels = spec.nchannels >= 3 ? 3 : 1;
-  std::vector<unsigned char> px(static_cast<std::size_t>(spec.width) * spec.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, px.data()))
-    throw InputError(path, 0, "", "cannot decode image: " + in->geterror());
-  Image img(spec.width, spec.height);
-  for (std::size_t i = 0; i < img.data().size(); ++i) img.data()[i] = px[channels == 3 ? i : i / 3] / 255.0f;
+  // Grey images are spread to r = g = b; alpha is dropped.
+  const detail::Pixels px = detail::read_pixels(path, "image", 1e8);
+  Image img(px.width, px.height);
+  for (std::size_t i = 0; i < img.data().size(); ++i)
+    img.data()[i] = px.bytes[px.channels == 3 ? i : i / 3] / 255.0f;
   return img;
 }
 
-std::pair<int, int> image_size(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    OIIO::geterror();  // clear
-    return {0, 0};
-  }
-  return {in->spec().width, in->spec().height};
-}
+std::pair<int, int> image_size(const std::string& path) { return detail::pixel_size(path); }
 
 void write_multipage_tiff(const std::vector<std::string>& paths, const std::string& path) {
   if (paths.empty()) throw std::runtime_error(path + ": no pages to write");
+  const detail::ImagePlugin& oiio = detail::image_plugin(path);
   write_via_temporary(path, [&](const std::string& tmp) {
-    auto out = OIIO::ImageOutput::create("tif");
-    if (!out || !out->supports("multiimage")) throw std::runtime_error(path + ": no multi-page TIFF writer");
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-      auto in = OIIO::ImageInput::open(paths[i]);
-      if (!in) throw std::runtime_error(paths[i] + ": cannot read frame: " + OIIO::geterror());
-      OIIO::ImageSpec spec(in->spec().width, in->spec().height, 3, OIIO::TypeDesc::UINT8);
-      std::vector<unsigned char> px(static_cast<std::size_t>(spec.width) * spec.height * 3);
-      if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()))
-        throw std::runtime_error(paths[i] + ": cannot decode frame");
-      spec.attribute("compression", "zip");
-      const auto mode = i == 0 ? OIIO::ImageOutput::Create : OIIO::ImageOutput::AppendSubimage;
-      if (!out->open(tmp, spec, mode) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()))
-        throw std::runtime_error(path + ": writing page " + std::to_string(i) + " failed: " + out->geterror());
-    }
-    if (!out->close()) throw std::runtime_error(path + ": writing failed: " + out->geterror());
+    const std::string why = oiio.write_tiff_pages(
+        tmp, static_cast<int>(paths.size()),
+        [&](int i, int* w, int* h, std::vector<std::uint8_t>* rgb) -> std::string {
+          try {
+            const detail::Pixels px = detail::read_pixels(paths[i], "frame", 1e8);
+            *w = px.width;
+            *h = px.height;
+            rgb->resize(static_cast<std::size_t>(px.width) * px.height * 3);
+            for (std::size_t k = 0; k < rgb->size(); ++k) (*rgb)[k] = px.bytes[px.channels == 3 ? k : k / 3];
+            return {};
+          } catch (const std::exception& e) {
+            return e.what();
+          }
+        });
+    if (!why.empty()) throw std::runtime_error(path + ": " + why);
   });
 }
 
 void check_image_path(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
-  if (ext.empty() || !OIIO::ImageOutput::create(ext))
+  if (!detail::can_write_image(path))
     throw InputError(path, 0, "", "no image writer for this file name (use .png, .jpg, .tif, .exr, .ppm, ...)");
 }
 
@@ -81,17 +65,8 @@ void write_image(const Image& image, const std::string& path) {
     throw std::runtime_error(path + ": cannot write an empty image");
   std::vector<unsigned char> bytes(image.data().size());
   for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = to_byte(image.data()[i]);
-
   write_via_temporary(path, [&](const std::string& tmp) {
-    // The temporary name hides the extension; tell OIIO the format explicitly.
-    const auto dot = path.find_last_of('.');
-    const std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
-    auto out = OIIO::ImageOutput::create(ext.empty() ? path : ext);
-    if (!out) throw std::runtime_error(path + ": no image writer for this extension: " + OIIO::geterror());
-    OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
-    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) ||
-        !out->close())
-      throw std::runtime_error(path + ": writing failed: " + out->geterror());
+    detail::write_pixels(tmp, path, image.width(), image.height(), bytes.data());
   });
 }
 

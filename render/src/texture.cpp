@@ -1,13 +1,12 @@
 #include "beeview/render/texture.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "beeview/core/input_error.h"
+#include "image_io.h"
 
 namespace beeview::render {
 
@@ -37,20 +36,16 @@ Texture Texture::load(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw InputError(path, 0, "", "cannot read texture image: not a regular file");
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, 0, "", "cannot read texture image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int w = spec.width, h = spec.height, nc = spec.nchannels;
-  if (w < 1 || h < 1 || nc < 1) throw InputError(path, 0, "", "texture image is empty");
-  if (static_cast<double>(w) * h > 1.0e9) throw InputError(path, 0, "", "texture image too large");
-  std::vector<std::uint8_t> src(static_cast<std::size_t>(w) * h * nc);
-  // OIIO converts any stored type to UINT8 (clamping float data to [0, 1]).
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, src.data()))
-    throw InputError(path, 0, "", "cannot decode texture image: " + in->geterror());
-  in->close();
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
-  for (std::size_t p = 0; p < static_cast<std::size_t>(w) * h; ++p)
-    for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = src[p * nc + std::min(c, nc >= 3 ? c : 0)];
+  // Other types are converted to 8 bits (float data clamped to [0, 1]).
+  const detail::Pixels px = detail::read_pixels(path, "texture image", 1.0e9);
+  const int w = px.width, h = px.height;
+  std::vector<std::uint8_t> rgb;
+  if (px.channels == 3) {
+    rgb = px.bytes;
+  } else {
+    rgb.resize(static_cast<std::size_t>(w) * h * 3);
+    for (std::size_t p = 0; p < rgb.size(); ++p) rgb[p] = px.bytes[p / 3];
+  }
   return Texture(w, h, std::move(rgb));
 }
 

@@ -32,7 +32,8 @@ class Image {
 unsigned char to_byte(float c);
 
 // Writes the image (8 bit per channel; format from the extension: .png, .jpg,
-// .tif, .ppm, ...) through OpenImageIO, atomically. Throws std::runtime_error
+// .tif, .ppm, ...), atomically: PNG and JPEG through libpng and libjpeg-turbo,
+// the rest through OpenImageIO (docs/architecture.md). Throws std::runtime_error
 // naming the path on failure; an empty image is an error.
 void write_image(const Image& image, const std::string& path);
 
@@ -46,7 +47,7 @@ std::pair<int, int> image_size(const std::string& path);
 // Writes the images as the pages (subimages) of one multi-page TIFF, atomically.
 void write_multipage_tiff(const std::vector<std::string>& image_paths, const std::string& path);
 
-// Checks before any work that `path` has an extension OpenImageIO can write
+// Checks before any work that `path` has an extension beeview can write
 // (throws InputError(path, 0, "", ...) if not).
 void check_image_path(const std::string& path);
 

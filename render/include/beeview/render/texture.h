@@ -37,8 +37,9 @@ class Texture {
  public:
   // width, height >= 1; texels row-major from the top row, RGB bytes.
   Texture(int width, int height, std::vector<std::uint8_t> rgb);
-  // Reads any image OpenImageIO can read (PNG, JPEG, TIFF, EXR, PPM, ...);
-  // grey images are expanded, alpha dropped, float images clamped to [0, 1].
+  // Reads PNG and JPEG (libpng, libjpeg-turbo) and any image OpenImageIO can
+  // read (TIFF, EXR, PPM, ...); texel values as stored: grey images are
+  // expanded, alpha dropped (not composited), float images clamped to [0, 1].
   // Throws InputError(path, 0, "", ...) if it cannot be read.
   static Texture load(const std::string& path);
 
