@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 #include "image_io.h"
 #include "image_plugin.h"
@@ -133,4 +134,33 @@ TEST(ImageIo, OtherFormatsGoThroughThePlugin) {
   EXPECT_TRUE(rgb_bytes(back) == rgb_bytes(img));
   EXPECT_EQ(image_size(tif), std::make_pair(37, 23));
   EXPECT_THROW(check_image_path(dir.path() + "/x.notaformat"), std::exception);
+}
+
+// A truncated JPEG is an error naming what libjpeg found, not a texture with
+// grey filler rows (libjpeg only warns).
+TEST(ImageIo, TruncatedJpegIsAnErrorNotFillerRows) {
+  beeview::test::TempDir dir;
+  const std::string path = dir.path() + "/cut.jpg";
+  write_image(test_image(), path);
+  std::string bytes = bytes_of(path);
+  std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  try {
+    detail::read_pixels(path, "image", 1e8);
+    FAIL() << "a truncated JPEG was read";
+  } catch (const beeview::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot decode image: Premature end of JPEG file"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The format is what the file's first bytes say: a PNG named .jpg still reads.
+TEST(ImageIo, FormatComesFromTheContentNotTheName) {
+  beeview::test::TempDir dir;
+  const Image img = test_image();
+  write_image(img, dir.path() + "/real.png");
+  std::filesystem::copy_file(dir.path() + "/real.png", dir.path() + "/named.jpg");
+  const detail::Pixels px = detail::read_pixels(dir.path() + "/named.jpg", "image", 1e8);
+  EXPECT_EQ(px.width, img.width());
+  EXPECT_TRUE(px.bytes == rgb_bytes(img));
+  EXPECT_EQ(detail::pixel_size(dir.path() + "/named.jpg"), std::make_pair(37, 23));
 }

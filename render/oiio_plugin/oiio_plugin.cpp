@@ -11,15 +11,21 @@ using beeview::render::detail::ImagePlugin;
 
 std::string read(const std::string& path, double max_pixels, int* width, int* height, int* channels,
                  std::vector<std::uint8_t>* bytes) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return OIIO::geterror();
+  // Colours as stored, as for PNG and JPEG: no premultiplication by alpha.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) {
+    const std::string why = OIIO::geterror();
+    return why.empty() ? std::string("not a readable image") : why;
+  }
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) return "no pixels";
   if (static_cast<double>(spec.width) * spec.height > max_pixels) return "too large";
   bytes->resize(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, bytes->data())) {
     const std::string why = in->geterror();
-    return why.empty() ? std::string("cannot decode") : why;
+    return "cannot decode: " + (why.empty() ? std::string("unknown error") : why);
   }
   *width = spec.width;
   *height = spec.height;

@@ -1,5 +1,7 @@
 #include "image_io.h"
 
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "beeview/core/input_error.h"
@@ -8,6 +10,22 @@
 
 namespace beeview::render::detail {
 namespace {
+
+// What the file's first bytes say it is: libpng and libjpeg take their own
+// formats whatever the name; anything else (and a file that cannot be opened)
+// goes to the plugin, whose readers try every format.
+enum class Kind { Png, Jpeg, Other };
+Kind kind_of(const std::string& path) {
+  unsigned char head[8] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return is_png_path(path) ? Kind::Png : is_jpeg_path(path) ? Kind::Jpeg : Kind::Other;  // their messages
+  const std::size_t n = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (n == 8 && std::memcmp(head, png, 8) == 0) return Kind::Png;
+  if (n >= 3 && head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF) return Kind::Jpeg;
+  return Kind::Other;
+}
 
 std::string extension_of(const std::string& path) {
   const auto dot = path.find_last_of('.');
@@ -19,13 +37,17 @@ std::string extension_of(const std::string& path) {
 }  // namespace
 
 Pixels read_pixels(const std::string& path, const std::string& what, double max_pixels) {
-  if (is_png_path(path)) return read_png(path, what, max_pixels);
-  if (Pixels px; is_jpeg_path(path) && read_jpeg(path, what, max_pixels, &px)) return px;
+  const Kind kind = kind_of(path);
+  if (kind == Kind::Png) return read_png(path, what, max_pixels);
+  if (Pixels px; kind == Kind::Jpeg && read_jpeg(path, what, max_pixels, &px)) return px;
   const ImagePlugin& oiio = image_plugin(path);
   Pixels raw;
   const std::string why = oiio.read(path, max_pixels, &raw.width, &raw.height, &raw.channels, &raw.bytes);
+  if (why.empty() && (raw.width < 1 || raw.height < 1)) throw InputError(path, 0, "", "cannot read " + what);
   if (why == "no pixels") throw InputError(path, 0, "", what + " has no pixels");
   if (why == "too large") throw InputError(path, 0, "", what + " too large");
+  if (const std::string tag = "cannot decode: "; why.rfind(tag, 0) == 0)
+    throw InputError(path, 0, "", "cannot decode " + what + ": " + why.substr(tag.size()));
   if (!why.empty()) throw InputError(path, 0, "", "cannot read " + what + ": " + why);
   // Grey + alpha and RGB + alpha: the colour channels, as stored.
   Pixels out;
@@ -41,8 +63,9 @@ Pixels read_pixels(const std::string& path, const std::string& what, double max_
 }
 
 std::pair<int, int> pixel_size(const std::string& path) {
-  if (is_png_path(path)) return png_size(path);
-  if (is_jpeg_path(path)) return jpeg_size(path);
+  const Kind kind = kind_of(path);
+  if (kind == Kind::Png) return png_size(path);
+  if (kind == Kind::Jpeg) return jpeg_size(path);
   return image_plugin(path).size(path);
 }
 

@@ -15,10 +15,19 @@ constexpr const char* kPluginFile = "libbeeview_oiio.so";
 std::vector<std::string> candidates() {
   std::vector<std::string> out;
   if (const char* env = std::getenv("BEEVIEW_OIIO_PLUGIN"); env && *env) out.emplace_back(env);
+  // The file that holds this code: a shared object (the Python module) by
+  // dladdr; the program itself by /proc/self/exe (dladdr gives its argv[0]).
+  std::filesystem::path self;
+  std::error_code ec;
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&candidates), &info) && info.dli_fname && *info.dli_fname) {
-    std::error_code ec;
-    const std::filesystem::path self = std::filesystem::weakly_canonical(info.dli_fname, ec);
+  if (dladdr(reinterpret_cast<void*>(&candidates), &info) && info.dli_fname && info.dli_fname[0] == '/')
+    self = info.dli_fname;
+  if (self.empty() || self == std::filesystem::read_symlink("/proc/self/exe", ec)) {
+    self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) self.clear();
+  }
+  if (!self.empty()) {
+    self = std::filesystem::weakly_canonical(self, ec);
     if (!ec) {
       out.push_back((self.parent_path() / kPluginFile).string());
       out.push_back((self.parent_path().parent_path() / "lib" / "beeview" / kPluginFile).string());

@@ -22,6 +22,7 @@ struct ErrorManager {
   jpeg_error_mgr pub;
   std::jmp_buf jump;
   char message[JMSG_LENGTH_MAX] = "unknown libjpeg error";
+  char warning[JMSG_LENGTH_MAX] = "";  // the first warning
 };
 
 void on_error(j_common_ptr cinfo) {
@@ -29,24 +30,38 @@ void on_error(j_common_ptr cinfo) {
   (*cinfo->err->format_message)(cinfo, err->message);
   std::longjmp(err->jump, 1);
 }
-// Warnings (corrupt data libjpeg could skip) do not stop the read.
-void on_message(j_common_ptr) {}
+// A warning (a truncated file, corrupt data libjpeg papered over) makes the
+// decode fail afterwards, with its text: such a texture is not what was stored.
+void on_message(j_common_ptr cinfo) {
+  auto* err = reinterpret_cast<ErrorManager*>(cinfo->err);
+  if (!err->warning[0]) (*cinfo->err->format_message)(cinfo, err->warning);
+}
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
+// jpeg_create_decompress may fail too (out of memory): under its own setjmp.
+bool create(jpeg_decompress_struct* cinfo, ErrorManager* err) {
+  if (setjmp(err->jump)) return false;
+  jpeg_create_decompress(cinfo);
+  return true;
+}
+
 struct Decoder {
   jpeg_decompress_struct cinfo{};
   ErrorManager err;
+  bool created = false;
   Decoder() {
     cinfo.err = jpeg_std_error(&err.pub);
     err.pub.error_exit = on_error;
     err.pub.output_message = on_message;
-    jpeg_create_decompress(&cinfo);
+    created = create(&cinfo, &err);
   }
-  ~Decoder() { jpeg_destroy_decompress(&cinfo); }
+  ~Decoder() {
+    if (created) jpeg_destroy_decompress(&cinfo);
+  }
   Decoder(const Decoder&) = delete;
   Decoder& operator=(const Decoder&) = delete;
 };
@@ -76,6 +91,7 @@ bool decode(Decoder* d, std::uint8_t* pixels, std::size_t row_bytes) {
 bool encode(jpeg_compress_struct* cinfo, ErrorManager* err, std::FILE* fp, int width, int height,
             const std::uint8_t* rgb) {
   if (setjmp(err->jump)) return false;
+  jpeg_create_compress(cinfo);
   jpeg_stdio_dest(cinfo, fp);
   cinfo->image_width = static_cast<JDIMENSION>(width);
   cinfo->image_height = static_cast<JDIMENSION>(height);
@@ -107,6 +123,7 @@ bool read_jpeg(const std::string& path, const std::string& what, double max_pixe
   File fp(std::fopen(path.c_str(), "rb"));
   if (!fp) throw InputError(path, 0, "", "cannot read " + what + ": Could not open file \"" + path + "\"");
   Decoder d;
+  if (!d.created) throw std::runtime_error(path + ": libjpeg could not start: " + d.err.message);
   bool supported = false;
   if (!read_header(&d, fp.get(), &supported)) throw InputError(path, 0, "", "cannot read " + what + ": " + d.err.message);
   if (!supported) return false;
@@ -121,6 +138,7 @@ bool read_jpeg(const std::string& path, const std::string& what, double max_pixe
   out->bytes.assign(static_cast<std::size_t>(w) * h * channels, 0);
   if (!decode(&d, out->bytes.data(), static_cast<std::size_t>(w) * channels))
     throw InputError(path, 0, "", "cannot decode " + what + ": " + d.err.message);
+  if (d.err.warning[0]) throw InputError(path, 0, "", "cannot decode " + what + ": " + d.err.warning);
   return true;
 }
 
@@ -129,7 +147,7 @@ std::pair<int, int> jpeg_size(const std::string& path) {
   if (!fp) return {0, 0};
   Decoder d;
   bool supported = false;
-  if (!read_header(&d, fp.get(), &supported)) return {0, 0};
+  if (!d.created || !read_header(&d, fp.get(), &supported)) return {0, 0};
   return {static_cast<int>(d.cinfo.image_width), static_cast<int>(d.cinfo.image_height)};
 }
 
@@ -143,11 +161,11 @@ void write_jpeg(const std::string& path, const std::string& shown_path, int widt
   cinfo.err = jpeg_std_error(&err.pub);
   err.pub.error_exit = on_error;
   err.pub.output_message = on_message;
-  jpeg_create_compress(&cinfo);
   const bool ok = encode(&cinfo, &err, fp.get(), width, height, rgb);
-  jpeg_destroy_compress(&cinfo);
+  jpeg_destroy_compress(&cinfo);  // safe on a struct that jpeg_create_compress did not finish (zeroed)
   if (!ok) throw std::runtime_error(shown_path + ": writing failed: " + err.message);
-  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get())) throw std::runtime_error(shown_path + ": writing failed");
+  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get()) || std::fclose(fp.release()) != 0)
+    throw std::runtime_error(shown_path + ": writing failed");
 }
 
 }  // namespace beeview::render::detail

@@ -162,16 +162,17 @@ void write_png(const std::string& path, const std::string& shown_path, int width
   if (width < 1 || height < 1) throw std::runtime_error(shown_path + ": cannot write an empty image");
   File fp(std::fopen(path.c_str(), "wb"));
   if (!fp) throw std::runtime_error(shown_path + ": cannot open for writing");
+  std::vector<png_bytep> rows(static_cast<std::size_t>(height));  // before the structs: nothing throws after them
+  for (int y = 0; y < height; ++y)
+    rows[y] = const_cast<png_bytep>(rgb + static_cast<std::size_t>(y) * width * 3);  // libpng does not write to them
   ErrorSink sink;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_error, on_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
-  std::vector<png_bytep> rows(static_cast<std::size_t>(height));
-  for (int y = 0; y < height; ++y)
-    rows[y] = const_cast<png_bytep>(rgb + static_cast<std::size_t>(y) * width * 3);  // libpng does not write to them
   const bool ok = png && info && write_rows(png, info, fp.get(), width, height, rows.data());
   png_destroy_write_struct(&png, info ? &info : nullptr);
   if (!ok) throw std::runtime_error(shown_path + ": writing failed: " + sink.message);
-  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get())) throw std::runtime_error(shown_path + ": writing failed");
+  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get()) || std::fclose(fp.release()) != 0)
+    throw std::runtime_error(shown_path + ": writing failed");
 }
 
 }  // namespace beeview::render::detail
