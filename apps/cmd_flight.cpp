@@ -150,6 +150,7 @@ void add_flight(CLI::App& app) {
       }
       progress.update(++done, rendered);
     }
+    std::cerr << "beeview: rendered " << rendered << " frames, kept " << (done - rendered) << " already complete\n";
 
     if (!job.complete()) {
       std::cerr << "beeview: frames written; the movie is made when every shard has finished\n";

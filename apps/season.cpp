@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "beeview/core/input_error.h"
+#include "beeview/render/quality.h"
 #include "beeview/core/json_keys.h"
 
 namespace beeview::app {
@@ -115,10 +116,7 @@ Season load_season(const std::string& path) {
 }
 
 double quality_cost(const std::string& quality) {
-  if (quality == "fast") return 49 + kFrameOverheadSamples;
-  if (quality == "accurate") return 1024 + kFrameOverheadSamples;
-  if (quality == "balanced") return 462 + kFrameOverheadSamples;
-  throw InputError("", 0, "quality", "must be fast, balanced or accurate");
+  return render::quality_preset(quality).requested_samples + kFrameOverheadSamples;
 }
 
 std::vector<WorkItem> shard_items(const std::vector<std::size_t>& frames_per_flight,

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "beeview/core/angles.h"
+#include "beeview/render/quality.h"
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/core/input_error.h"
 #include "demo_cache.h"
@@ -155,8 +156,8 @@ void add_view_options(CLI::App* cmd, ViewOptions& o, ViewOptionSet set) {
   if (set.sampling) {
   CLI::Option* quality =
         cmd->add_option("--quality", o.quality,
-                        "acceptance sampling preset: fast = disk 49 rays (RMSE ~1.1/255), balanced = disk 441 "
-                        "(~0.22/255, the thesis' 462), accurate = disk 1024 (~0.12/255); measured in docs/accuracy")
+                        "acceptance sampling preset: " + render::describe_quality_presets() +
+                            "; measured in docs/accuracy")
             ->check(CLI::IsMember({"fast", "balanced", "accurate"}))
             ->capture_default_str();
     cmd->add_option("--samples", o.samples,
@@ -405,19 +406,10 @@ render::CompoundEye make_eye(const ViewOptions& o) {
 }
 
 render::Sampler make_sampler(const ViewOptions& o) {
-  struct Preset {
-    const char* name;
-    const char* sampler;
-    int samples;
-  };
-  static const Preset presets[] = {{"fast", "disk", 49}, {"balanced", "disk", 462}, {"accurate", "disk", 1024}};
-  const Preset* p = nullptr;
-  for (const Preset& q : presets)
-    if (o.quality == q.name) p = &q;
-  if (!p) throw CLI::ValidationError("--quality", "must be fast, balanced or accurate");
-  if (o.samples < 0) throw CLI::ValidationError("--samples", "must be at least 1");
-  const std::string kind = o.sampler.empty() ? p->sampler : o.sampler;
-  return render::Sampler(render::parse_sampler_kind(kind), o.samples > 0 ? o.samples : p->samples);
+  const render::QualityPreset& p = render::quality_preset(o.quality, "--quality");
+  if (o.samples < 0) throw InputError("", 0, "--samples", "must be at least 1");
+  const render::SamplerKind kind = o.sampler.empty() ? p.sampler : render::parse_sampler_kind(o.sampler);
+  return render::Sampler(kind, o.samples > 0 ? o.samples : p.requested_samples);
 }
 
 double highest_along(const render::Scene& scene, const Eigen::Vector3d& up) {

@@ -15,7 +15,9 @@ add_library(beeview_eyemodel STATIC
   src/eye_file.cpp
   src/fitted_border.cpp
   src/eye_alignment.cpp
-  src/eye_metrics.cpp
+  src/eye_outline.cpp
+  src/eye_coverage.cpp
+  src/eye_density.cpp
   src/species_fit.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/honeybee_json.cpp)
 target_include_directories(beeview_eyemodel PUBLIC include)

@@ -24,8 +24,12 @@ add_library(beeview_render STATIC
   src/kernels_avx2.cpp
   src/kernels_avx512.cpp
   src/scene.cpp
+  src/scene_kernels.cpp
+  src/obj_loader.cpp
+  src/uv_plane_fit.cpp
   src/camera.cpp
   src/sampler.cpp
+  src/quality.cpp
   src/compound_eye.cpp
   src/renderer.cpp
   src/demo_scene.cpp

@@ -2,7 +2,7 @@
 """Writes docs/hard-cases.md: every HardCases test and the property it asserts.
 
 The property is the comment block right above each TEST(HardCases, Name) in
-tests/test_hard_cases*.cpp (and the parameterised cases' instances), so the
+tests/<library>/test_hard_cases*.cpp (and the parameterised cases' instances), so the
 page cannot drift from the suite:
 
     python3 scripts/list-hard-cases.py          # rewrite docs/hard-cases.md
@@ -18,10 +18,10 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "hard-cases.md"
 AREAS = [
-    ("test_hard_cases.cpp", "Eye model (zone routine, borders, species and ommatidia files)"),
-    ("test_hard_cases_render.cpp", "Renderer (sampler, cameras, textures, geometry, effects)"),
-    ("test_hard_cases_geo.cpp", "Geo (UTM/UPS, georeference, tracks and flight paths)"),
-    ("test_hard_cases_cli.cpp", "Command line (NaN/inf in every FLOAT option and in --at-utm, zero vectors)"),
+    ("eyemodel/test_hard_cases.cpp", "Eye model (zone routine, borders, species and ommatidia files)"),
+    ("render/test_hard_cases_render.cpp", "Renderer (sampler, cameras, textures, geometry, effects)"),
+    ("geo/test_hard_cases_geo.cpp", "Geo (UTM/UPS, georeference, tracks and flight paths)"),
+    ("cli/test_hard_cases_cli.cpp", "Command line (NaN/inf in every FLOAT option and in --at-utm, zero vectors)"),
 ]
 MIN_CASES = 40
 

@@ -6,45 +6,47 @@ set(BEEVIEW_TEST_DEFS
   BEEVIEW_EXE="$<TARGET_FILE:beeview>"
   BEEVIEW_PYTHON="${BEEVIEW_PYTHON}")
 
-# Eye model: no OIIO in this binary, so each test process starts fast.
-add_executable(eyemodel_tests
-  test_border.cpp
-  test_species.cpp
-  test_zone_routine.cpp
-  test_hard_cases.cpp
-  test_eye_file.cpp
-  test_fitted_border.cpp
-  test_eye_metrics.cpp
-  test_species_fit.cpp)
-target_link_libraries(eyemodel_tests PRIVATE beeview_eyemodel GTest::gtest_main)
-target_compile_definitions(eyemodel_tests PRIVATE ${BEEVIEW_TEST_DEFS})
-gtest_discover_tests(eyemodel_tests DISCOVERY_TIMEOUT 60)
+# One folder and one test program per library (tests/<library>/), the shared
+# helpers in tests/common/.
+function(beeview_test target folder)
+  list(TRANSFORM ARGN PREPEND ${folder}/)
+  add_executable(${target} ${ARGN})
+  target_include_directories(${target} PRIVATE common)
+  target_compile_definitions(${target} PRIVATE ${BEEVIEW_TEST_DEFS})
+  target_link_libraries(${target} PRIVATE GTest::gtest_main)
+  # Its own demo-scene cache, shared by its test processes, never $HOME's.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "BEEVIEW_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache/${target}")
+endfunction()
 
-# The command line, run as a user would (exit codes, files, messages).
-add_executable(cli_tests test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp test_cli_season.cpp)
-target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE ${BEEVIEW_TEST_DEFS})
-add_dependencies(cli_tests beeview)
-gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+# core: input errors, atomic files, JSON helpers, the monotone cubic, the direction index.
+beeview_test(core_tests core test_core.cpp)
+target_link_libraries(core_tests PRIVATE beeview::core)
+
+beeview_test(eyemodel_tests eyemodel test_border.cpp test_species.cpp test_zone_routine.cpp test_hard_cases.cpp
+  test_eye_file.cpp test_fitted_border.cpp test_eye_metrics.cpp test_species_fit.cpp)
+target_link_libraries(eyemodel_tests PRIVATE beeview_eyemodel)
+
+beeview_test(geo_tests geo test_geo.cpp test_georeference.cpp test_track.cpp test_hard_cases_geo.cpp)
+target_link_libraries(geo_tests PRIVATE beeview_geo)
+
+beeview_test(render_tests render test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp
+  test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp
+  test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp)
+target_link_libraries(render_tests PRIVATE beeview_render)
+# The kernels' view of a scene and the image formats are internal (render/src).
+target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
 # What the command line and Python share (apps/ beeview_app_support): seasons.
-add_executable(app_tests test_season.cpp)
-target_link_libraries(app_tests PRIVATE beeview_app_support GTest::gtest_main)
-target_compile_definitions(app_tests PRIVATE ${BEEVIEW_TEST_DEFS})
-gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60)
+beeview_test(app_tests app_support test_season.cpp)
+target_link_libraries(app_tests PRIVATE beeview_app_support)
 
-add_executable(geo_tests test_geo.cpp test_georeference.cpp test_track.cpp test_hard_cases_geo.cpp)
-target_link_libraries(geo_tests PRIVATE beeview_geo GTest::gtest_main)
-target_compile_definitions(geo_tests PRIVATE ${BEEVIEW_TEST_DEFS})
-gtest_discover_tests(geo_tests DISCOVERY_TIMEOUT 60)
-
-# Renderer: links OIIO (slow process start), so its cases share few binaries.
-add_executable(render_tests test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp)
-target_link_libraries(render_tests PRIVATE beeview_render GTest::gtest_main)
-# test_image_io.cpp checks the PNG and JPEG paths against the OpenImageIO plugin (render/src).
-target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
-target_compile_definitions(render_tests PRIVATE ${BEEVIEW_TEST_DEFS})
-gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
+# The command line, run as a user would (exit codes, files, messages).
+beeview_test(cli_tests cli test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp
+  test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp
+  test_cli_season.cpp)
+target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests beeview)
 
 # docs/hard-cases.md lists every HardCases test with the property its comment states.
 add_test(NAME HardCases.DocsListEveryCase COMMAND ${BEEVIEW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/list-hard-cases.py --check

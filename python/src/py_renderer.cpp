@@ -25,6 +25,7 @@
 #include "beeview/core/input_error.h"
 #include "beeview/render/demo_scene.h"
 #include "beeview/render/image.h"
+#include "beeview/render/quality.h"
 #include "bindings.h"
 #include "numpy_util.h"
 #include "view_setup.h"
@@ -42,10 +43,8 @@ Mode parse_mode(const std::string& s) {
 }
 const char* mode_name(Mode m) { return m == Mode::Bee ? "bee" : m == Mode::Panoramic ? "panoramic" : "pinhole"; }
 
-// The preset sample counts of app::make_sampler (for the num_samples getter).
-int preset_samples(const std::string& quality) {
-  return quality == "fast" ? 49 : quality == "accurate" ? 1024 : 462;
-}
+// The preset sample counts (render/quality.h), for the num_samples getter.
+int preset_samples(const std::string& quality) { return render::quality_preset(quality).requested_samples; }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -56,7 +55,7 @@ struct LoadArgs {
   std::string axes = "y-up", border = "linear", profile = "clean";
   std::string effects, skydome, texture_filter, acceptance_rule;
   bool no_effects = false, no_skydome = false;
-  long demo_triangles = 1'000'000;
+  long demo_triangles = render::kDefaultDemoTriangles;
   double eye_scale_m_per_mm = 1e-3;
 };
 
@@ -518,7 +517,7 @@ void bind_renderer(py::module_& m) {
         py::arg("species") = py::none(), py::arg("georef") = py::none(), py::arg("axes") = "y-up",
         py::arg("border") = "linear", py::arg("profile") = "clean", py::arg("effects") = "",
         py::arg("no_effects") = false, py::arg("skydome") = "", py::arg("no_skydome") = false,
-        py::arg("texture_filter") = "", py::arg("acceptance_rule") = "", py::arg("demo_triangles") = 1'000'000,
+        py::arg("texture_filter") = "", py::arg("acceptance_rule") = "", py::arg("demo_triangles") = render::kDefaultDemoTriangles,
         py::arg("eye_scale_m_per_mm") = 1e-3);
   c.def_property("mode", &PyRenderer::mode, &PyRenderer::set_mode, "'bee', 'panoramic' or 'pinhole'");
   c.def_property("position", &PyRenderer::position, &PyRenderer::set_position, "camera position x, y, z (scene metres)");
@@ -552,8 +551,9 @@ void bind_renderer(py::module_& m) {
   c.def_property_readonly("georef", &PyRenderer::georef_copy, "the scene's beeview.geo.GeoReference, or None");
   c.def_property("heading", &PyRenderer::heading, &PyRenderer::set_heading,
                  "viewing heading, degrees clockwise from north in [0, 360) (set: level view)");
-  c.def_property("quality", &PyRenderer::quality, &PyRenderer::set_quality,
-                 "sampling preset 'fast' (49 rays), 'balanced' (462 -> 441), 'accurate' (1024); resets num_samples");
+  static const std::string quality_doc =
+      "sampling preset: " + render::describe_quality_presets() + "; resets num_samples";
+  c.def_property("quality", &PyRenderer::quality, &PyRenderer::set_quality, quality_doc.c_str());
   c.def_property("num_samples", &PyRenderer::num_samples, &PyRenderer::set_num_samples,
                  "rays per ommatidium requested (the sampler traces samples_traced)");
   c.def_property_readonly("samples_traced", &PyRenderer::samples_traced, "rays per ommatidium the sampler traces");

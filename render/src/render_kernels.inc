@@ -280,14 +280,14 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
     while (todo) {
       const unsigned g0 = gid[__builtin_ctz(todo)];
       TextureWrap wrap;
-      const Texture* tex = scene.packet_texture(g0, wrap);
+      const Texture* tex = detail::SceneKernels(scene).packet_texture(g0, wrap);
       if (!tex) break;
       const __mmask16 on = _mm512_mask_cmpeq_epi32_mask(static_cast<__mmask16>(todo), gids,
                                                         _mm512_set1_epi32(static_cast<int>(g0)));
       todo &= ~static_cast<unsigned>(on);
       const __m512 ww = _mm512_maskz_loadu_ps(on, w);
       __m512 u, v;
-      hit_uv_regs(scene.triangle_uv(g0), scene.uv_plane(g0), rh, ww, u, v);
+      hit_uv_regs(detail::SceneKernels(scene).triangle_uv(g0), detail::SceneKernels(scene).uv_plane(g0), rh, ww, u, v);
       lookup_regs(tex->tiles(), tex->width(), tex->height(), tex->tiles_x(), bilinear, wrap == TextureWrap::Repeat, u,
                   v, ww, acc_r, acc_g, acc_b);
     }
@@ -319,11 +319,11 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
     todo &= ~mask;
     for (int l = 0; l < 16; ++l) gw[l] = (mask >> l) & 1u ? (kPerLane ? 1.0f : w[l]) : 0.0f;
     TextureWrap wrap;
-    if (scene.packet_texture(g, wrap)) {
+    if (detail::SceneKernels(scene).packet_texture(g, wrap)) {
       if constexpr (kFiltered)
-        scene.accumulate16_filtered(g, rh, log2_fp, gw, out_r, out_g, out_b);
+        detail::SceneKernels(scene).accumulate16_filtered(g, rh, log2_fp, gw, out_r, out_g, out_b);
       else
-        scene.accumulate16(g, rh, gw, out_r, out_g, out_b);
+        detail::SceneKernels(scene).accumulate16(g, rh, gw, out_r, out_g, out_b);
     } else {
       for (int l = 0; l < 16; ++l)
         if ((mask >> l) & 1u) {
@@ -373,7 +373,7 @@ inline PacketResult shade_packet(const ShadeContext& c, RTCRayHit16& rh, const f
         }
         if (any_lit) {
           for (int l = 0; l < 16; ++l) res.shadow_rays += valid[l] != 0;
-          rtcOccluded16(valid, scene.embree(), ctx, &shadow);
+          rtcOccluded16(valid, detail::SceneKernels(scene).embree(), ctx, &shadow);
           for (int l = 0; l < 16; ++l) light[l] = (valid[l] && shadow.tfar[l] < 0) ? c.ambient : light[l];  // occluded: tfar = -inf
         }
       }
@@ -604,7 +604,7 @@ struct EyeJob {
                     record->oz.push_back(q.rh.ray.org_z[l]), record->dx.push_back(q.rh.ray.dir_x[l]);
                     record->dy.push_back(q.rh.ray.dir_y[l]), record->dz.push_back(q.rh.ray.dir_z[l]);
                   }
-                rtcIntersect16(q.valid, scene.embree(), &ctx, &q.rh);
+                rtcIntersect16(q.valid, detail::SceneKernels(scene).embree(), &ctx, &q.rh);
                 local_rays += static_cast<std::size_t>(used);
               }
               for (int k0 = b0, j = 0; k0 < b1; k0 += 16, ++j) shade(qs[j], k0, std::min(16, n - k0));
@@ -685,7 +685,7 @@ struct CameraJob {
           }
         for (int l = n; l < 16; ++l) p.set_dir(l, 0, 0, -1);
         p.reset(n);
-        rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
+        rtcIntersect16(p.valid, detail::SceneKernels(scene).embree(), &ctx, &p.rh);
         alignas(64) float w[16];
         for (int l = 0; l < 16; ++l) w[l] = l < n ? 1.0f : 0.0f;  // one ray per pixel
         Sums s;
@@ -721,7 +721,7 @@ std::size_t trace_rays(const Scene& scene, const Renderer::Rays& rays) {
         p.set_dir(l, rays.dx[k0 + l], rays.dy[k0 + l], rays.dz[k0 + l]);
       }
       p.reset(m);
-      rtcIntersect16(p.valid, scene.embree(), &ctx, &p.rh);
+      rtcIntersect16(p.valid, detail::SceneKernels(scene).embree(), &ctx, &p.rh);
       for (int l = 0; l < m; ++l) local += p.rh.hit.geomID[l] != RTC_INVALID_GEOMETRY_ID;
     }
     hits += local;

@@ -3,6 +3,7 @@
 #include "beeview/core/angles.h"
 
 #include "beeview/core/input_error.h"
+#include "scene_kernels.h"
 #include "sky_packet.h"
 
 #if defined(__x86_64__)

@@ -2,6 +2,14 @@
 // with weights: a 2D pattern of angular offsets around the ommatidium's axis
 // (in units of the acceptance angle Δρ) and Gaussian weights whose full width
 // at half maximum is Δρ: w(r) ∝ exp(-4 ln2 (r/Δρ)²), normalised to sum 1.
+// The samples are spread evenly over their pattern, so weight x sample density
+// is that Gaussian, normalised over the pattern.
+//
+// Truncation: `disk` and `vogel` cover r <= Δρ, which holds 1 - 2^-4 of the
+// Gaussian: the outer 6.25 % (beyond Δρ) is not sampled. `square` covers the
+// square of half-side Δρ, reaching sqrt(2) Δρ in its corners, and misses
+// 1 - erf(2 sqrt(ln 2))² = 3.7 %. The missing part is dropped, not folded in:
+// the weights are renormalised over what is sampled.
 //
 // Counts: `disk` and `square` lay an n x n grid of cell centres with
 // n = max(1, round(sqrt(N))) for a requested count N (so 462 -> 441 = 21²);

@@ -8,8 +8,6 @@
 // precision; callers always speak world coordinates.
 #pragma once
 
-#include <embree3/rtcore.h>
-
 #include <Eigen/Core>
 #include <array>
 #include <memory>
@@ -22,7 +20,8 @@
 
 namespace beeview::render {
 namespace detail {
-struct SkyLevel;  // one texture level as plain data (sky_packet.h)
+struct SkyLevel;      // one texture level as plain data (sky_packet.h)
+class SceneKernels;   // what the ray kernels read (render/src/scene_kernels.h)
 }
 
 // How the scene file's axes map to beeview's right-handed, y-up world.
@@ -87,7 +86,6 @@ class Scene {
   Scene& operator=(Scene&&) noexcept;
   ~Scene();
 
-  RTCScene embree() const;
   // Local origin (world metres): BVH coordinates are world - origin.
   const Eigen::Vector3d& origin() const;
   // Axis-aligned bounds in world metres; empty scene: min > max.
@@ -126,45 +124,6 @@ class Scene {
   // the textures' mip-maps (once; +1/3 texture memory).
   void set_filter(TextureFilter filter);
 
-  // For the packet kernel: the texture of mesh geom_id if every one of its
-  // triangles has texture coordinates (wrap set too), else nullptr.
-  const Texture* packet_texture(unsigned geom_id, TextureWrap& wrap) const {
-    const Mesh& m = meshes_[geom_id];
-    const Material& mat = materials_[m.material];
-    wrap = mat.wrap;
-    return (m.full_uv && mat.texture >= 0) ? &textures_[mat.texture] : nullptr;
-  }
-  // Per-triangle texture coordinates of mesh geom_id (u0, v0, u1 - u0, v1 - v0,
-  // u2 - u0, v2 - v0 per triangle; empty unless the mesh has a packet_texture).
-  const float* triangle_uv(unsigned geom_id) const { return meshes_[geom_id].triangle_uv.data(); }
-  // The planar mapping of mesh geom_id, or nullptr: 12 floats a_u[3], u_c,
-  // a_v[3], v_c, c[3], 0, with u = a_u . (p - c) + u_c and v likewise, p a
-  // point on the mesh in scene-local metres, c the mesh's centroid there,
-  // a_u, a_v in uv per metre. Exact to 1/256 texel (of the larger side of
-  // level 0) at every corner, evaluated in float as the kernels do.
-  const float* uv_plane(unsigned geom_id) const {
-    const Mesh& m = meshes_[geom_id];
-    return m.uv_plane ? m.uv_plane->data() : nullptr;
-  }
-  // Texture coordinates of 16 hits on mesh geom_id (which must have a
-  // packet_texture): from the hit point (org + tfar dir) on planar-mapped
-  // meshes (uv_plane), else interpolated from the triangle's corners with
-  // Embree's barycentrics. Lanes with w > 0 must be hits on geom_id, with
-  // org, dir (any length), tfar, primID, u, v as rtcIntersect16 left them;
-  // lanes with w <= 0 are ignored (their output is 0). Not clamped to the
-  // triangle: planar uv of a hit just outside an edge (float) extrapolate.
-  void hit_uv16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* su, float* sv) const;
-  // acc[c][l] += w[l] * colour of hit l, for 16 hits on mesh geom_id (which
-  // must have a packet_texture); lanes with w <= 0 are ignored.
-  void accumulate16(unsigned geom_id, const RTCRayHit16& hits, const float* w, float* acc_r, float* acc_g,
-                    float* acc_b) const;
-
-  // Filtered form of accumulate16 (needs set_filter(Filtered)): each hit's
-  // lookup covers 2^log2_footprint_m[l] metres on the surface (trilinear,
-  // mip level from the triangle's texel density).
-  void accumulate16_filtered(unsigned geom_id, const RTCRayHit16& hits, const float* log2_footprint_m, const float* w,
-                             float* acc_r, float* acc_g, float* acc_b) const;
-
   // Colour of a hit: the texture at the interpolated uv, else the material's
   // diffuse colour. (Kd does not tint textures: photogrammetry textures carry
   // their own colour.)
@@ -180,10 +139,11 @@ class Scene {
   const std::vector<Material>& materials() const { return materials_; }
   const std::vector<Texture>& textures() const { return textures_; }
 
-  struct Impl;
+  struct Impl;  // the Embree device and BVH (render/src/scene_impl.h)
 
  private:
   friend class SceneBuilder;
+  friend class detail::SceneKernels;
   struct Mesh {
     std::vector<float> uvs;                  // u, v pairs
     std::vector<std::int32_t> uv_triangles;  // 3 per triangle; empty = no uvs

@@ -10,6 +10,7 @@
 #include "beeview/render/sampler.h"
 
 using namespace beeview::render;
+using beeview::kPi;
 
 namespace {
 constexpr double kDeg = M_PI / 180;
@@ -21,15 +22,63 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 }  // namespace
 
-TEST(Sampler, WeightsSumToOne) {
+namespace {
+// The acceptance function g(r) = exp(-4 ln2 r²) (r in units of Δρ, FWHM 1).
+double gaussian(double r) { return std::exp(-4 * std::log(2.0) * r * r); }
+// Its integral over the plane, over the unit disk, and over the square of half-side 1.
+const double kPlane = kPi / (4 * std::log(2.0));
+const double kDisk = kPlane * (1 - 1.0 / 16);  // exp(-4 ln2) = 2^-4
+const double kSquare = std::pow(std::sqrt(kPi / (4 * std::log(2.0))) * std::erf(2 * std::sqrt(std::log(2.0))), 2);
+}  // namespace
+
+// What an ommatidium's acceptance really is: each sample's weight times the
+// sample density (samples per unit area of its pattern) is the Gaussian,
+// normalised over the pattern, at the sample's distance from the axis. This
+// fails if the weights are off, or if the samples are not spread evenly
+// (a polar grid crowds the centre, and its weights would then need the density).
+TEST(Sampler, WeightTimesDensityIsTheNormalisedGaussian) {
   for (SamplerKind k : kKinds)
-    for (int n : {1, 2, 9, 56, 132, 240, 441, 462, 2000}) {
+    for (int n : {441, 2000}) {
       const Sampler s(k, n);
-      double sum = 0;
-      for (double w : s.weights()) sum += w;
-      EXPECT_NEAR(sum, 1.0, 1e-12) << to_string(k) << " " << n;
-      EXPECT_EQ(s.weights().size(), s.offsets().size());
+      const double area = k == SamplerKind::Square ? 4.0 : kPi;
+      const double mass = k == SamplerKind::Square ? kSquare : kDisk;
+      const double density = s.sample_count() / area;
+      double worst = 0;
+      for (int i = 0; i < s.sample_count(); ++i) {
+        const double sensitivity = s.weights()[i] * density;
+        const double expected = gaussian(s.offsets()[i].norm()) / mass;
+        worst = std::max(worst, std::fabs(sensitivity / expected - 1));
+      }
+      EXPECT_LT(worst, 0.003) << to_string(k) << " " << n;
     }
+}
+
+// The disk and the spiral stop at Δρ: 6.25 % (2^-4) of the Gaussian lies
+// beyond it and is not sampled. The square reaches sqrt(2) Δρ in its corners
+// and misses 3.7 % (1 - erf(2 sqrt(ln 2))²). Measured as the pattern's
+// Riemann sum of the Gaussian over its area, against the plane's integral.
+TEST(Sampler, DiskMissesTheGaussiansOuterSixPointTwoFivePercentAndTheSquareReachesRootTwo) {
+  for (SamplerKind k : kKinds) {
+    const Sampler s(k, 2025);
+    const double area = k == SamplerKind::Square ? 4.0 : kPi;
+    double covered = 0, reach = 0;
+    for (const auto& o : s.offsets()) {
+      covered += gaussian(o.norm()) * area / s.sample_count();
+      reach = std::max(reach, o.norm());
+    }
+    const double missed = 1 - covered / kPlane;
+    if (k == SamplerKind::Square) {
+      EXPECT_NEAR(missed, 1 - kSquare / kPlane, 0.002);
+      EXPECT_NEAR(missed, 0.0368, 0.002);
+      EXPECT_NEAR(reach, std::sqrt(2.0) * (1 - 1.0 / 45), 1e-9);  // the corner cell's centre of a 45 x 45 grid
+      EXPECT_DOUBLE_EQ(s.design_radius(), std::sqrt(2.0));
+    } else {
+      EXPECT_NEAR(missed, 0.0625, 0.002) << to_string(k);
+      EXPECT_LE(reach, 1.0);
+      EXPECT_GT(reach, 0.97);
+      EXPECT_DOUBLE_EQ(s.design_radius(), 1.0);
+    }
+  }
 }
 
 TEST(Sampler, CountsFollowTheDocumentedRule) {

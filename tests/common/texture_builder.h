@@ -5,9 +5,25 @@
 #include <cstdint>
 #include <vector>
 
+#include "beeview/core/angles.h"
 #include "beeview/render/texture.h"
 
 namespace beeview::test {
+
+// A smooth colour function of texture coordinates (u, v), periodic with
+// period 1 in both: every channel varies, none is flat.
+inline render::Rgb smooth_rgb(double u, double v) {
+  return {static_cast<float>(0.5 + 0.35 * std::sin(2 * kPi * u + 0.3)),
+          static_cast<float>(0.5 + 0.35 * std::cos(2 * kPi * v)),
+          static_cast<float>(0.5 + 0.2 * std::sin(2 * kPi * (u + v)))};
+}
+
+// A smooth panorama: periodic in u (it tiles around the horizon), linear
+// and not periodic in v (height on the skydome's wall).
+inline render::Rgb smooth_panorama(double u, double v) {
+  return {static_cast<float>(0.5 + 0.4 * std::sin(2 * kPi * u)), static_cast<float>(0.5 + 0.4 * std::cos(4 * kPi * u) * v),
+          static_cast<float>(0.2 + 0.6 * v)};
+}
 
 // A w x h texture holding f(u, v) at the texel centres (v = 1 at the top row,
 // the OBJ convention), rounded to 8 bits.

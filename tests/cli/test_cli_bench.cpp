@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <regex>
+#include <string>
+
 #include "cli_util.h"
 #include "test_util.h"
 
@@ -29,6 +32,14 @@ TEST(CliBench, AccuracyWritesTablesErrorsFallAndRunsAreDeterministic) {
     EXPECT_GE(few["max_255"].get<double>(), few["p99_255"].get<double>());
     EXPECT_EQ(many["rays_per_view"].get<std::size_t>(), 10928u * many["samples"].get<std::size_t>());
   }
+  // The reference's own error (a second, independent reference) is reported,
+  // and every row below it is marked as not resolved by it.
+  const double own = j["reference"]["own_rmse_255"].get<double>();
+  EXPECT_GT(own, 0.0);
+  EXPECT_LT(own, j["rows"][1]["rmse_255"].get<double>());  // 400 samples resolve disk 64's error
+  for (const auto& row : j["rows"])
+    EXPECT_EQ(row["resolved_by_reference"].get<bool>(), row["rmse_255"].get<double>() >= own) << row["method"];
+  EXPECT_NE(read_text(dir.file("a/accuracy.md")).find("The reference's own error: RMSE "), std::string::npos);
   EXPECT_EQ(j["rows"][0]["samples"], 4);  // disk: 2 x 2
   EXPECT_EQ(j["rows"][3]["samples"], 64);
   const std::string csv = read_text(dir.file("a/accuracy.csv"));
@@ -109,4 +120,56 @@ TEST(CliBench, EffectsTableListsEveryEffectWithTheLimit) {
   EXPECT_NE(md.find("ratio limit/view"), std::string::npos);
   EXPECT_NE(md.find("| A/A (baseline vs baseline) |"), std::string::npos);
   EXPECT_EQ(run_cli("bench effects --scene demo/scene.obj --runs 2", dir.path()).exit_code, 2);
+}
+
+// No --quality preset claims an error below what the reference of
+// docs/accuracy can resolve (its own error), and each claim is that table's
+// measured error for the preset's disk count.
+TEST(CliBench, PresetErrorClaimsAreWhatDocsAccuracyMeasuredAndAboveItsReferencesOwnError) {
+  const auto j = nlohmann::json::parse(read_text(std::string(BEEVIEW_SOURCE_DIR) + "/docs/accuracy/accuracy.json"));
+  const double own = j["reference"]["own_rmse_255"].get<double>();
+  TempDir dir;
+  ASSERT_EQ(run_cli("render --help", dir.path()).exit_code, 0);
+  const std::string help = read_text(dir.file(".stdout"));
+  static const std::regex claim(R"(disk (\d+)[^~]*~(\d+\.\d+)/255)");
+  int claims = 0;
+  for (auto it = std::sregex_iterator(help.begin(), help.end(), claim); it != std::sregex_iterator(); ++it) {
+    const int samples = std::stoi((*it)[1]);
+    const double claimed = std::stod((*it)[2]);
+    ++claims;
+    EXPECT_GE(claimed, own) << "disk " << samples << " claims ~" << claimed << "/255, below the reference's own error";
+    bool measured = false;
+    for (const auto& row : j["rows"])
+      if (row["method"] == "disk" && row["samples"] == samples) {
+        measured = true;
+        EXPECT_NEAR(claimed, row["rmse_255"].get<double>(), 0.05 * claimed + 0.005) << "disk " << samples;
+      }
+    EXPECT_TRUE(measured) << "disk " << samples << " is not in docs/accuracy/accuracy.json";
+  }
+  EXPECT_EQ(claims, 3) << help;
+}
+
+// The claim of adaptive refinement, where docs/renderer.md makes it: on the
+// demo world (here with 300 000 triangles), 16 filtered probes refined where
+// they disagree are more accurate than uniform filtered sampling with about
+// the same rays (56 per ommatidium). Measured: RMSE 0.44 against 0.65/255.
+// (Where a view has no geometric detail the probes resolve, it is not:
+// docs/renderer.md lists the scenes.)
+TEST(CliBench, AdaptiveBeatsUniformSamplingWithTheSameRaysOnTheDemoWorld) {
+  TempDir dir;
+  const auto r = run_cli("bench accuracy --demo-triangles 300000 --runs 1 --counts 16,56 --reference-samples 2000 "
+                         "--methods filtered,adaptive --out acc",
+                         dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("acc/accuracy.json")));
+  const nlohmann::json *uniform = nullptr, *adaptive = nullptr;
+  for (const auto& row : j["rows"]) {
+    if (row["method"] == "filtered" && row["requested_samples"] == 56) uniform = &row;
+    if (row["method"] == "adaptive" && row["requested_samples"] == 16) adaptive = &row;
+  }
+  ASSERT_TRUE(uniform && adaptive) << j.dump();
+  const double rays_ratio = (*adaptive)["rays_per_view"].get<double>() / (*uniform)["rays_per_view"].get<double>();
+  EXPECT_NEAR(rays_ratio, 1.0, 0.06);  // the same rays, to a few percent
+  EXPECT_LT((*adaptive)["rmse_255"].get<double>(), 0.8 * (*uniform)["rmse_255"].get<double>())
+      << "adaptive " << (*adaptive)["rmse_255"] << ", uniform " << (*uniform)["rmse_255"];
 }

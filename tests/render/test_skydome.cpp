@@ -15,10 +15,7 @@ namespace {
 using beeview::kPi;
 const Eigen::Vector3d kUp(0, 1, 0), kNorth(0, 0, -1);  // beeview's default: x east, y up, z south
 
-Rgb smooth(double u, double v) {  // periodic in u (the panorama is tileable)
-  return {static_cast<float>(0.5 + 0.4 * std::sin(2 * kPi * u)), static_cast<float>(0.5 + 0.4 * std::cos(4 * kPi * u) * v),
-          static_cast<float>(0.2 + 0.6 * v)};
-}
+Rgb smooth(double u, double v) { return beeview::test::smooth_panorama(u, v); }
 
 template <class F>
 Texture panorama(int w, int h, F f) {
@@ -33,20 +30,16 @@ Pose looking_north(const Eigen::Vector3d& at) {
   p.set_direction(kNorth);
   return p;
 }
-}  // namespace
 
-// At the centre, a panoramic view of an empty scene is the panorama itself,
-// resampled: heading = azimuth, height on the wall = R tan(elevation).
-TEST(Skydome, ViewFromTheCentreResamplesThePanorama) {
-  const double R = 1000, bottom = -120, top = 150, heading0 = 25;
-  const Skydome sky(panorama(1440, 270, smooth), {0, 5, 0}, R, bottom, top, heading0, kUp, kNorth);
-  const Scene scene = empty_scene();
-  Renderer r(scene);
-  r.set_skydome(&sky);
+// Mean absolute error (0-1) of a panoramic view from the skydome's centre
+// against the panorama itself, resampled: heading = azimuth, height on the
+// wall = R tan(elevation). The wall spans [bottom, top] metres; the view
+// vfov_deg degrees about the horizon.
+double centre_view_error(const Renderer& r, double R, double bottom, double top, double heading0, double vfov_deg) {
   PanoramicCamera cam;
   cam.width = 720;
   cam.hfov_deg = 360;
-  cam.vfov_deg = 12;  // within the wall's +-6.8 degrees
+  cam.vfov_deg = vfov_deg;
   const Image img = r.render(cam, looking_north({0, 5, 0}));
   double sum = 0;
   for (int y = 0; y < cam.height(); ++y)
@@ -56,7 +49,19 @@ TEST(Skydome, ViewFromTheCentreResamplesThePanorama) {
       const Rgb e = smooth((heading - heading0) / 360 - std::floor((heading - heading0) / 360), (h - bottom) / (top - bottom));
       sum += (std::fabs(img.at(x, y, 0) - e.r) + std::fabs(img.at(x, y, 1) - e.g) + std::fabs(img.at(x, y, 2) - e.b)) / 3;
     }
-  EXPECT_LE(sum / (cam.width * cam.height()), 1.0 / 255);
+  return sum / (cam.width * cam.height());
+}
+}  // namespace
+
+// At the centre, a panoramic view of an empty scene is the panorama itself,
+// resampled (centre_view_error).
+TEST(Skydome, ViewFromTheCentreResamplesThePanorama) {
+  const double R = 1000, bottom = -120, top = 150, heading0 = 25;
+  const Skydome sky(panorama(1440, 270, smooth), {0, 5, 0}, R, bottom, top, heading0, kUp, kNorth);
+  const Scene scene = empty_scene();
+  Renderer r(scene);
+  r.set_skydome(&sky);
+  EXPECT_LE(centre_view_error(r, R, bottom, top, heading0, 12), 1.0 / 255);  // within the wall's +-6.8 degrees
   // Above the wall: the sky gradient; straight up: the zenith colour.
   PinholeCamera up;
   up.width = up.height = 1;
@@ -65,6 +70,20 @@ TEST(Skydome, ViewFromTheCentreResamplesThePanorama) {
   zenith.set_direction({0, 1, 0});
   const Image z = r.render(up, zenith);
   EXPECT_NEAR(z.at(0, 0, 2), SkyColours{}.zenith.b, 1e-3);
+}
+
+// The wall's vertical mapping h = R tan(e), over +-40 degrees of elevation,
+// where it is far from linear (tan 40 deg = 0.84, 40 deg = 0.70 rad): a
+// linear mapping h = R e would be off by 0.14 R at the top and bottom.
+TEST(Skydome, WallHeightIsRTanElevationOverFortyDegreesUpAndDown) {
+  const double R = 1000, top = R * std::tan(40 * kPi / 180), bottom = -top, heading0 = -60;
+  const Skydome sky(panorama(1440, 720, smooth), {0, 5, 0}, R, bottom, top, heading0, kUp, kNorth);
+  const Scene scene = empty_scene();
+  Renderer r(scene);
+  r.set_skydome(&sky);
+  const double error = centre_view_error(r, R, bottom, top, heading0, 79);
+  RecordProperty("mae_255", std::to_string(error * 255));
+  EXPECT_LE(error, 0.5 / 255);
 }
 
 TEST(Skydome, ColumnZeroAppearsAtTheConfiguredHeading) {

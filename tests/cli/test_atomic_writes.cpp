@@ -90,12 +90,8 @@ TEST(AtomicWrites, SigkillWhileAnImageIsWrittenKeepsTheOldFileAndTheRerunLeavesN
 
   const std::string cmd = "cd '" + dir.path() + "' && exec '" BEEVIEW_EXE "' render " + scene +
                           " --width 6000 --height 5000 2> /dev/null";
-  const pid_t pid = fork();
+  const pid_t pid = beeview::test::start_in_background(cmd);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Wait for the temporary, stop the process, and kill it only if it is still
   // writing (the rename may have happened in between on a busy machine: retry).
   bool writing = false;
@@ -108,9 +104,7 @@ TEST(AtomicWrites, SigkillWhileAnImageIsWrittenKeepsTheOldFileAndTheRerunLeavesN
     writing = !temporaries_in(dir.path()).empty();
     if (!writing) kill(pid, SIGCONT);
   }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = beeview::test::kill_and_reap(pid);
   ASSERT_TRUE(writing) << "the image's temporary never appeared";
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the render ended before it was killed";
   const std::vector<std::string> left = temporaries_in(dir.path());

@@ -1,7 +1,9 @@
 // Running the beeview executable from tests: exit code, captured output, PNG sizes.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -43,6 +45,25 @@ inline std::pair<int, int> png_size(const std::string& bytes) {
            (static_cast<unsigned char>(bytes[i + 2]) << 8) | static_cast<unsigned char>(bytes[i + 3]);
   };
   return {static_cast<int>(be32(16)), static_cast<int>(be32(20))};
+}
+
+// Starts `command` with /bin/sh in the background (write it with `exec` so that
+// the pid is the program's); returns the pid, or -1 if fork failed.
+inline pid_t start_in_background(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// SIGKILLs the process and reaps it; returns its wait status.
+inline int kill_and_reap(pid_t pid) {
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 // Only the listed files exist in the folder (besides the capture files).

@@ -2,7 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "beeview/eyemodel/border.h"
@@ -203,4 +208,34 @@ TEST(FritschCarlson, FlatExtremaKeepEveryPieceBetweenItsKnotsWhereRsVariantOvers
   // Monotone data are unaffected: the same slopes as R's.
   const std::vector<double> ym = {0, 1, 1.5, 4, 4.2, 9};
   EXPECT_EQ(MonotoneCubic(t, ym, MonotoneCubic::Extrema::Flat).slopes(), MonotoneCubic(t, ym).slopes());
+}
+
+// Against an independent implementation: R's splinefun(method = "monoH.FC"),
+// run by Debian 12's r-base-core on the Seidl border (scripts/make-fc-table.R
+// wrote tests/data/seidl1981_monoH_FC_R.csv), 1201 points per border.
+TEST(FritschCarlson, AgreesWithRsSplinefunToOneInATrillion) {
+  std::ifstream f(std::string(BEEVIEW_TEST_DATA_DIR) + "/seidl1981_monoH_FC_R.csv");
+  ASSERT_TRUE(f) << "tests/data/seidl1981_monoH_FC_R.csv";
+  const FritschCarlsonBorder lateral(honeybee().lateral, 0), frontal(honeybee().frontal, 0);
+  std::map<std::string, int> points;
+  double worst = 0;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("border,", 0) == 0) continue;
+    std::istringstream s(line);
+    std::string border, e_text, a_text;
+    std::getline(s, border, ',');
+    std::getline(s, e_text, ',');
+    std::getline(s, a_text, ',');
+    const double e = std::stod(e_text), a = std::stod(a_text);
+    ASSERT_TRUE(border == "1_2" || border == "3_4") << line;
+    const double ours = (border == "1_2" ? lateral : frontal).azimuth_deg(e);
+    worst = std::max(worst, std::fabs(ours - a));
+    EXPECT_NEAR(ours, a, 1e-12) << "border " << border << " at e = " << e_text;
+    ++points[border];
+  }
+  EXPECT_GE(points["1_2"], 1000);
+  EXPECT_GE(points["3_4"], 1000);
+  char worst_text[32];
+  std::snprintf(worst_text, sizeof worst_text, "%.3g", worst);
+  RecordProperty("max_abs_difference_deg", worst_text);
 }

@@ -183,3 +183,4 @@ TEST(Adaptive, RefinesOnlyWhereProbesDisagreeAndConverges) {
   EXPECT_GT(rmse[1], rmse[2]);
   EXPECT_LT(rmse[2], 1.0);
 }
+

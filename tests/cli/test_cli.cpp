@@ -1,6 +1,7 @@
 // The beeview command line as a user runs it: files, exit codes, messages.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,7 +9,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <filesystem>
+#include <map>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "cli_util.h"
@@ -285,22 +288,39 @@ TEST(Cli, FlightSurvivesSigkillAndShardsAddUpToTheSameFrames) {
   // Start a render and kill it after a few frames.
   const std::string cmd = "cd '" + dir.path() + "' && exec '" BEEVIEW_EXE "' " + flight_args(scene, "track.csv", "killed", 400) +
                           " --no-movie 2> /dev/null";
-  const pid_t pid = fork();
+  const pid_t pid = beeview::test::start_in_background(cmd);
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   for (int i = 0; i < 600 && frame_files(dir.file("killed/frames")).size() < 3; ++i) usleep(20000);
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  beeview::test::kill_and_reap(pid);
   const std::size_t before = frame_files(dir.file("killed/frames")).size();
   EXPECT_GE(before, 1u);
   EXPECT_LT(before, 12u) << "the render finished before it could be killed";
-  // Rerun with the same settings as the reference: completes the frame set.
+  // The complete frames' identities (inode, modification time): a frame
+  // rendered again is a new file, renamed into place.
+  std::map<std::string, std::pair<ino_t, std::int64_t>> kept;
+  for (const auto& f : frame_files(dir.file("killed/frames"))) {
+    if (f.rfind("frame_", 0) != 0 || f.size() < 4 || f.substr(f.size() - 4) != ".png") continue;  // a temporary
+    struct stat st {};
+    ASSERT_EQ(stat(dir.file("killed/frames/" + f).c_str(), &st), 0);
+    kept[f] = {st.st_ino, static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+  }
+  // Rerun with the same settings as the reference: completes the frame set,
+  // rendering only the missing frames.
   const CliRun again = run_cli(flight_args(scene, "track.csv", "killed", 400) + " --no-movie", dir.path());
   ASSERT_EQ(again.exit_code, 0) << again.err;
+  std::size_t complete = 0;  // frames written atomically before the kill: each is complete
+  for (const auto& [f, id] : kept) {
+    struct stat st {};
+    ASSERT_EQ(stat(dir.file("killed/frames/" + f).c_str(), &st), 0);
+    complete += st.st_ino == id.first &&
+                static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec == id.second;
+  }
+  EXPECT_EQ(complete, kept.size()) << "the rerun rendered frames that were already complete";
+  EXPECT_GE(complete, 1u);
+  EXPECT_NE(again.err.find("rendered " + std::to_string(12 - complete) + " frames, kept " + std::to_string(complete) +
+                           " already complete"),
+            std::string::npos)
+      << again.err;
   ASSERT_EQ(run_cli(flight_args(scene, "track.csv", "ref400", 400) + " --no-movie", dir.path()).exit_code, 0);
   const auto killed = frame_files(dir.file("killed/frames")), ref = frame_files(dir.file("ref400/frames"));
   ASSERT_EQ(killed, ref);  // no temporary files left, nothing missing

@@ -25,11 +25,7 @@ namespace {
 using beeview::kPi;
 
 // A smooth colour function of the texture coordinates.
-Rgb smooth(double u, double v) {
-  return {static_cast<float>(0.5 + 0.35 * std::sin(2 * kPi * u + 0.3)),
-          static_cast<float>(0.5 + 0.35 * std::cos(2 * kPi * v)),
-          static_cast<float>(0.5 + 0.2 * std::sin(2 * kPi * (u + v)))};
-}
+Rgb smooth(double u, double v) { return beeview::test::smooth_rgb(u, v); }
 
 // Texture sampled from `smooth` at texel centres (v = 0 at the bottom row).
 Texture smooth_texture(int n) { return beeview::test::texture_from(n, n, smooth); }
@@ -92,7 +88,8 @@ Rgb pixel(const Image& img, int x, int y) { return {img.at(x, y, 0), img.at(x, y
 }  // namespace
 
 // Pinhole view of a textured plane, bilinear lookup of a smooth texture:
-// mean abs error against the texture function <= 0.5/255.
+// mean abs error against the texture function <= 0.3/255. Measured 0.195/255;
+// a lookup half a texel off gives 0.40/255, one texel off 0.76/255.
 TEST(Render, PinholeViewOfTexturedPlaneMatchesGeometry) {
   const Scene scene = plane_scene(-2, 4, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
   Renderer r(scene);
@@ -114,7 +111,7 @@ TEST(Render, PinholeViewOfTexturedPlaneMatchesGeometry) {
     }
   const double mae = sum / (cam.width * cam.height);
   RecordProperty("mae_255", std::to_string(mae * 255));
-  EXPECT_LE(mae, 0.5 / 255);
+  EXPECT_LE(mae, 0.3 / 255);
 }
 
 // Nearest lookup returns exactly the texel the hit point falls in (away from
@@ -526,7 +523,10 @@ TEST(SceneMtl, EveryFileOfAnMtllibRecordIsRead) {
 
 // The bee camera's colours (packet kernels, weights, misses, both eyes) equal
 // a reference built in the test from sample_directions(), ray-plane hits in
-// double precision and Texture::sample.
+// double precision and Texture::sample. The ommatidia that see the plane's
+// edge are included: they are where the weighting of misses matters. A ray
+// that passes within 0.1 mm of the edge may be decided either way (float vs
+// double); its weight is the tolerance it adds.
 TEST(Render, BeeViewEqualsWeightedSumOverItsSampleDirections) {
   const Scene scene = plane_scene(-2, 3, Eigen::Vector3d::Zero(), TextureFilter::Bilinear);
   const Texture tex = smooth_texture(512);
@@ -542,13 +542,13 @@ TEST(Render, BeeViewEqualsWeightedSumOverItsSampleDirections) {
     pose.set_position({0.1, -0.2, 0});
     pose.set_direction({0.05, -0.1, -1});
     const auto colours = r.render(eye, sampler, pose);
-    double worst = 0;
-    int mixed = 0;
+    double worst = 0, worst_partly = 0;
+    int mixed = 0;  // partly covered ommatidia without an ambiguous ray
     for (int e = 0; e < 2; ++e)
       for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i) {
         const auto& o = eye.ommatidia(e)[i];
         const auto sd = sample_directions(sampler, o.azimuth_deg, o.elevation_deg, o.acceptance_deg, e == 0);
-        double er = 0, eg = 0, eb = 0;
+        double er = 0, eg = 0, eb = 0, ambiguous_weight = 0;
         int hits = 0;
         for (std::size_t k = 0; k < sd.size(); ++k) {
           const Eigen::Vector3d d = pose.rotation() * sd[k];
@@ -560,15 +560,24 @@ TEST(Render, BeeViewEqualsWeightedSumOverItsSampleDirections) {
                            TextureFilter::Bilinear, TextureWrap::Clamp);
             ++hits;
           }
+          if (t > 0 && std::max(std::fabs(p.x()), std::fabs(p.y())) > 3 - 1e-4 &&
+              std::max(std::fabs(p.x()), std::fabs(p.y())) < 3 + 1e-4)
+            ambiguous_weight += sampler.weights()[k];
           er += sampler.weights()[k] * c.r, eg += sampler.weights()[k] * c.g, eb += sampler.weights()[k] * c.b;
         }
-        mixed += hits > 0 && hits < static_cast<int>(sd.size());
+        const bool partly = hits > 0 && hits < static_cast<int>(sd.size());
         const Rgb g = colours[(e == 0 ? 0 : eye.ommatidia(0).size()) + i];
-        // Rays near the plane's edge may be decided differently (float vs double).
-        if (hits > 0 && hits < static_cast<int>(sd.size())) continue;
-        worst = std::max({worst, std::fabs(g.r - er), std::fabs(g.g - eg), std::fabs(g.b - eb)});
+        const double error = std::max({std::fabs(g.r - er), std::fabs(g.g - eg), std::fabs(g.b - eb)});
+        EXPECT_LT(error, 1e-4 + ambiguous_weight) << to_string(kind) << " eye " << e << " ommatidium " << i
+                                                  << (partly ? " (partly on the plane)" : "");
+        if (partly && ambiguous_weight == 0) {
+          ++mixed;
+          worst_partly = std::max(worst_partly, error);
+        }
+        worst = std::max(worst, error - ambiguous_weight);
       }
     EXPECT_LT(worst, 1e-4) << to_string(kind);
-    EXPECT_GT(mixed, 0);  // the view does include the plane's edge
+    EXPECT_GT(mixed, 10) << to_string(kind);  // the view does include the plane's edge, with no ray on it
+    EXPECT_LT(worst_partly, 1e-4) << to_string(kind);
   }
 }

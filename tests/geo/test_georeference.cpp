@@ -83,8 +83,10 @@ TEST(GeoReference, DefaultAxesAreEastUpSouth) {
   EXPECT_TRUE(std::isnan(g.heading_deg({0, 1, 0})));
 }
 
-// Acceptance: UTM <-> LLA agrees with GeoConvert on >= 20 points. Runs the tool
-// when it is installed, else compares with the values recorded above.
+// Acceptance: UTM <-> LLA agrees with GeoConvert on >= 20 points, recorded
+// above. Where GeoConvert is installed, the recorded table is cross-checked
+// against it too (the table stays the reference either way, so a machine
+// without the tool tests the same thing).
 TEST(Utm, AgreesWithGeoConvert) {
   ASSERT_GE(sizeof(kGeoConvert) / sizeof(kGeoConvert[0]), 20u);
   std::string live;
@@ -93,9 +95,10 @@ TEST(Utm, AgreesWithGeoConvert) {
     while (fgets(buf, sizeof buf, f)) live += buf;
     pclose(f);
   }
+  if (live.empty()) std::printf("GeoConvert not installed: the recorded table only\n");
   for (const auto& c : kGeoConvert) {
-    UtmCase ref = c;
-    if (!live.empty()) {  // re-run the tool for this point
+    const UtmCase& ref = c;
+    if (!live.empty()) {  // the tool, run again for this point, still gives the recorded values
       char cmd[128];
       std::snprintf(cmd, sizeof cmd, "echo '%.10g %.10g' | GeoConvert -u -p 6", c.lat, c.lon);
       std::string out;
@@ -106,8 +109,11 @@ TEST(Utm, AgreesWithGeoConvert) {
       }
       std::istringstream s(out);
       std::string zone;
-      s >> zone >> ref.easting >> ref.northing;
-      ASSERT_EQ(zone, c.zone);
+      double easting = NAN, northing = NAN;
+      s >> zone >> easting >> northing;
+      EXPECT_EQ(zone, c.zone) << "the recorded table disagrees with GeoConvert at " << c.lat << "," << c.lon;
+      EXPECT_NEAR(easting, c.easting, 1e-6) << "the recorded table disagrees with GeoConvert at " << c.lat << "," << c.lon;
+      EXPECT_NEAR(northing, c.northing, 1e-6) << "the recorded table disagrees with GeoConvert at " << c.lat << "," << c.lon;
     }
     int zone;
     bool north;

@@ -35,11 +35,7 @@ EyeFileOmmatidium record(Eigen::Vector3d p_mm, Eigen::Vector3d axis, double acce
 Eigen::Vector3d dir(double azimuth_deg, double elevation_deg) { return direction_from_angles(azimuth_deg, elevation_deg); }
 
 // A smooth colour function, periodic in u and v (continuous across texture seams).
-Rgb smooth(double u, double v) {
-  return {static_cast<float>(0.5 + 0.35 * std::sin(2 * kPi * u + 0.3)),
-          static_cast<float>(0.5 + 0.35 * std::cos(2 * kPi * v)),
-          static_cast<float>(0.5 + 0.2 * std::sin(2 * kPi * (u + 2 * v)))};
-}
+Rgb smooth(double u, double v) { return beeview::test::smooth_rgb(u, v); }
 
 // The inside of a textured UV sphere of radius r around c (scene_util.h),
 // with the smooth texture: the colour is a continuous function of the direction.

@@ -10,22 +10,15 @@
 #include <embree3/rtcore.h>
 
 #include "beeview/render/scene.h"
+#include "scene_kernels.h"
 #include "scene_util.h"
 #include "texture_builder.h"
 
 using namespace beeview::render;
 
-// The library's planar-uv forms (render/src/scene.cpp, kernels_avx2.cpp), which
-// Scene::hit_uv16 chooses between by CPU: declared here to test all of them on
-// any machine.
-namespace beeview::render {
-void plane_uv16_scalar(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
-                       const float* w, float* su, float* sv);
-#if defined(__x86_64__)
-void plane_uv16_avx2(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
-                     const float* w, float* su, float* sv);
-#endif
-}  // namespace beeview::render
+// The library's planar-uv forms (scene_kernels.h), which SceneKernels::hit_uv16
+// chooses between by CPU, are tested here on any machine.
+using beeview::render::detail::SceneKernels;
 
 namespace {
 Rgb grey(double u, double) { return {static_cast<float>(u), 0.5f, 0.5f}; }
@@ -75,7 +68,7 @@ Agreement compare_with_barycentric(const Scene& scene, double x0, double z0, con
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   const Eigen::Vector3d o = from - scene.origin();
-  const float* tuv = scene.triangle_uv(0);
+  const float* tuv = SceneKernels(scene).triangle_uv(0);
   for (int p = 0; p < 64; ++p) {
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
@@ -94,9 +87,9 @@ Agreement compare_with_barycentric(const Scene& scene, double x0, double z0, con
       rh.hit.geomID[l] = rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
       valid[l] = -1;
     }
-    rtcIntersect16(valid, scene.embree(), &ctx, &rh);
+    rtcIntersect16(valid, SceneKernels(scene).embree(), &ctx, &rh);
     for (int l = 0; l < 16; ++l) w[l] = rh.hit.geomID[l] == 0 ? 1.0f : 0.0f;
-    scene.hit_uv16(0, rh, w, su, sv);
+    SceneKernels(scene).hit_uv16(0, rh, w, su, sv);
     for (int l = 0; l < 16; ++l) {
       if (w[l] == 0) {
         EXPECT_EQ(su[l], 0.0f);
@@ -116,7 +109,7 @@ Agreement compare_with_barycentric(const Scene& scene, double x0, double z0, con
 
 TEST(UvPlane, IsFoundForAnOrthophotoOnHillyTerrain) {
   const Scene scene = terrain(-50, -50, 100, 40);
-  const float* plane = scene.uv_plane(0);
+  const float* plane = SceneKernels(scene).uv_plane(0);
   ASSERT_NE(plane, nullptr);
   // u = (x + 50) / 100 and v = 1 - (z + 50) / 100 in world metres; the plane is
   // anchored at the mesh's centroid c (scene-local: world = local + origin),
@@ -142,7 +135,7 @@ TEST(UvPlane, IsFoundForAFlatGroundWhereHeightGivesNoInformation) {
   sb.add_mesh({-10, 2, -10, 10, 2, -10, 10, 2, 10, -10, 2, 10}, {0, 0, 4, 0, 4, 4, 0, 4}, {0, 2, 1, 0, 3, 2},
               {0, 2, 1, 0, 3, 2}, m);
   const Scene scene = std::move(sb).build(TextureFilter::Bilinear);
-  const float* plane = scene.uv_plane(0);
+  const float* plane = SceneKernels(scene).uv_plane(0);
   ASSERT_NE(plane, nullptr);
   // u = (x + 10) / 5, v = (z + 10) / 5; minimum norm: no slope along y.
   EXPECT_NEAR(plane[0], 0.2, 1e-7);
@@ -164,16 +157,16 @@ TEST(UvPlane, IsNotUsedForAtlasesOrBentMappings) {
   const int t = sb.add_texture(beeview::test::texture_from(64, 64, grey));
   const int m = sb.add_material({"ball", {1, 1, 1}, t, TextureWrap::Repeat});
   beeview::test::add_sphere(sb, {0, 0, 0}, 1.0, m);
-  EXPECT_EQ(std::move(sb).build(TextureFilter::Bilinear).uv_plane(0), nullptr);
+  EXPECT_EQ(SceneKernels(std::move(sb).build(TextureFilter::Bilinear)).uv_plane(0), nullptr);
   // One vertex off by 1/16 texel of a 256 texture (the limit is 1/256 texel).
-  EXPECT_EQ(terrain(-50, -50, 100, 40, 1.0f / (16 * 256)).uv_plane(0), nullptr);
+  EXPECT_EQ(SceneKernels(terrain(-50, -50, 100, 40, 1.0f / (16 * 256))).uv_plane(0), nullptr);
   // ... and within the limit (1/1024 texel): still planar.
-  EXPECT_NE(terrain(-50, -50, 100, 40, 1.0f / (1024 * 256)).uv_plane(0), nullptr);
+  EXPECT_NE(SceneKernels(terrain(-50, -50, 100, 40, 1.0f / (1024 * 256))).uv_plane(0), nullptr);
   // An untextured mesh has no packet texture and no plane.
   SceneBuilder plain;
   const int pm = plain.add_material({"plain", {0.5, 0.5, 0.5}, -1, TextureWrap::Repeat});
   plain.add_mesh({0, 0, 0, 1, 0, 0, 0, 0, 1}, {0, 0, 1, 0, 0, 1}, {0, 1, 2}, {0, 1, 2}, pm);
-  EXPECT_EQ(std::move(plain).build(TextureFilter::Bilinear).uv_plane(0), nullptr);
+  EXPECT_EQ(SceneKernels(std::move(plain).build(TextureFilter::Bilinear)).uv_plane(0), nullptr);
 }
 
 TEST(UvPlane, GivesTheInterpolatedCoordinatesAtEveryHitNearAndFar) {
@@ -185,7 +178,7 @@ TEST(UvPlane, GivesTheInterpolatedCoordinatesAtEveryHitNearAndFar) {
   // Far: a 4 km terrain in UTM-sized coordinates (scene-local floats), hits up
   // to 1.9 km away at grazing angles: within 1/256 texel of a 4096 texture.
   const Scene far_scene = terrain(491000, 5629000, 4000, 200, 0, 4096);
-  ASSERT_NE(far_scene.uv_plane(0), nullptr);
+  ASSERT_NE(SceneKernels(far_scene).uv_plane(0), nullptr);
   const Agreement b = compare_with_barycentric(far_scene, 491000, 5629000, {493000, 60, 5631000}, 1900);
   EXPECT_GT(b.hits, 900);
   EXPECT_LT(b.max_uv_diff, 1.0 / (256 * 4096));
@@ -197,7 +190,7 @@ TEST(UvPlane, StaysExactForASmallMeshFarFromTheSceneOrigin) {
   // distance, not the distance to the origin. Within 1/256 texel of the
   // barycentric uv (unanchored, the plane would be ~0.1 texel off here).
   const Scene scene = terrain(5000, 5000, 2, 4, 0, 1024, /*origin_at_zero=*/true);
-  ASSERT_NE(scene.uv_plane(0), nullptr);
+  ASSERT_NE(SceneKernels(scene).uv_plane(0), nullptr);
   const Agreement a = compare_with_barycentric(scene, 5000, 5000, {5001, 3, 5001}, 0.9);
   EXPECT_GT(a.hits, 900);
   EXPECT_LT(a.max_uv_diff, 1.0 / (256 * 1024));
@@ -208,7 +201,7 @@ TEST(UvPlane, ScalarAvx2AndAvx512FormsGiveTheSameBits) {
   // plain, AVX2 and (through hit_uv16, where the CPU has it) AVX-512 forms of
   // the planar uv agree bit for bit, including the zeroed lanes.
   const Scene scene = terrain(491000, 5629000, 4000, 200, 0, 4096);
-  const float* plane = scene.uv_plane(0);
+  const float* plane = SceneKernels(scene).uv_plane(0);
   ASSERT_NE(plane, nullptr);
   std::uint32_t seed = 12345;
   auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0f; };
@@ -226,7 +219,7 @@ TEST(UvPlane, ScalarAvx2AndAvx512FormsGiveTheSameBits) {
     const float* org[3] = {rh.ray.org_x, rh.ray.org_y, rh.ray.org_z};
     const float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     plane_uv16_scalar(plane, org, dir, rh.ray.tfar, w, s0, v0);
-    scene.hit_uv16(0, rh, w, s1, v1);
+    SceneKernels(scene).hit_uv16(0, rh, w, s1, v1);
     for (int l = 0; l < 16; ++l) {
       EXPECT_EQ(s0[l], s1[l]);
       EXPECT_EQ(v0[l], v1[l]);
