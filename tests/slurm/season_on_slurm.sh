@@ -101,6 +101,10 @@ munge -S "$MUNGE_SOCKET" -n | unmunge -S "$MUNGE_SOCKET" >/dev/null ||
 
 # --- Slurm: one controller, two one-CPU nodes, loopback only ---------------
 HOST=$(hostname -s)
+# slurmctld binds to its host name's address: without one (a bare chroot has
+# no /etc/hosts) every Slurm command would wait minutes for it.
+getent hosts "$HOST" >/dev/null ||
+  fail "Slurm cannot start on this machine: its host name '$HOST' does not resolve (add '127.0.0.1 $HOST' to /etc/hosts)"
 cat >"$SLURM_CONF" <<EOF
 ClusterName=beeviewtest
 SlurmctldHost=$HOST(127.0.0.1)
@@ -134,6 +138,13 @@ SlurmdTimeout=10
 NodeName=n1 NodeHostname=$HOST NodeAddr=127.0.0.1 Port=$((PORT + 1)) CPUs=1 Boards=1 SocketsPerBoard=1 CoresPerSocket=1 ThreadsPerCore=1 RealMemory=1000
 NodeName=n2 NodeHostname=$HOST NodeAddr=127.0.0.1 Port=$((PORT + 2)) CPUs=1 Boards=1 SocketsPerBoard=1 CoresPerSocket=1 ThreadsPerCore=1 RealMemory=1000
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+EOF
+# No cgroups needed (containers, chroots and CI runners often have none): the
+# v1 plugin named outright skips the autodetection that needs /sys/fs/cgroup,
+# and nothing above (linuxproc, task/none, no accounting) creates a cgroup.
+cat >"$(dirname "$SLURM_CONF")/cgroup.conf" <<EOF
+CgroupPlugin=cgroup/v1
+CgroupAutomount=no
 EOF
 slurmctld || fail "Slurm cannot start on this machine: slurmctld did not start"
 slurmd -N n1 && slurmd -N n2 || fail "Slurm cannot start on this machine: slurmd did not start"
