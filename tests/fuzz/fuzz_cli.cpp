@@ -62,11 +62,11 @@ class Input {
   Input(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
   bool empty() const { return i_ >= n_; }
   unsigned byte() { return i_ < n_ ? d_[i_++] : 0; }
-  std::string raw() {  // up to 12 raw bytes
+  std::string raw() {  // up to 12 raw bytes, up to the first NUL: an argv string cannot hold one
     const std::size_t len = std::min<std::size_t>(byte() % 13, n_ - std::min(i_, n_));
     std::string s(reinterpret_cast<const char*>(d_ + i_), len);
     i_ += len;
-    return s;
+    return s.substr(0, s.find('\0'));
   }
 
  private:
