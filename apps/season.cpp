@@ -56,7 +56,7 @@ Season parse_season(const std::string& text, const std::string& label, const std
   if (!doc.is_object()) throw InputError(label, 0, "", "a season manifest must be a JSON object");
   check_json_keys(doc, {"scene", "flights", "frame_cost"}, label, "");
   Season season;
-  for (const char* q : {"fast", "balanced", "accurate"}) season.frame_cost[q] = quality_cost(q);
+  for (const std::string& q : render::quality_names()) season.frame_cost[q] = quality_cost(q);
   season.scene = resolve(string_field(doc, "scene", "", label, "scene"), base_dir);
   const auto flights = doc.find("flights");
   if (flights == doc.end() || !flights->is_array() || flights->empty())

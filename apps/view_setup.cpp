@@ -158,7 +158,7 @@ void add_view_options(CLI::App* cmd, ViewOptions& o, ViewOptionSet set) {
         cmd->add_option("--quality", o.quality,
                         "acceptance sampling preset: " + render::describe_quality_presets() +
                             "; measured in docs/accuracy")
-            ->check(CLI::IsMember({"fast", "balanced", "accurate"}))
+            ->check(CLI::IsMember(render::quality_names()))
             ->capture_default_str();
     cmd->add_option("--samples", o.samples,
                     "rays per ommatidium requested, overrides --quality (disk/square: n² with n = round(sqrt N))")

@@ -25,9 +25,9 @@ unsigned char to_byte(float c) {
 Image read_image(const std::string& path) {
   // Grey images are spread to r = g = b; alpha is dropped.
   const detail::Pixels px = detail::read_pixels(path, "image", 1e8);
+  const std::vector<std::uint8_t> rgb = detail::rgb_bytes(px);
   Image img(px.width, px.height);
-  for (std::size_t i = 0; i < img.data().size(); ++i)
-    img.data()[i] = px.bytes[px.channels == 3 ? i : i / 3] / 255.0f;
+  for (std::size_t i = 0; i < img.data().size(); ++i) img.data()[i] = rgb[i] / 255.0f;
   return img;
 }
 
@@ -44,8 +44,7 @@ void write_multipage_tiff(const std::vector<std::string>& paths, const std::stri
             const detail::Pixels px = detail::read_pixels(paths[i], "frame", 1e8);
             *w = px.width;
             *h = px.height;
-            rgb->resize(static_cast<std::size_t>(px.width) * px.height * 3);
-            for (std::size_t k = 0; k < rgb->size(); ++k) (*rgb)[k] = px.bytes[px.channels == 3 ? k : k / 3];
+            *rgb = detail::rgb_bytes(px);
             return {};
           } catch (const std::exception& e) {
             return e.what();

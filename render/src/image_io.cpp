@@ -1,5 +1,6 @@
 #include "image_io.h"
 
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -11,14 +12,42 @@
 namespace beeview::render::detail {
 namespace {
 
+// The file name's extension without the dot ("" if none: "dir.png/file" has none).
+std::string extension_of(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
+  return path.substr(dot + 1);
+}
+
+// The formats libpng and libjpeg-turbo write, by extension (any case).
+enum class Kind { Png, Jpeg, Other };
+Kind kind_of_name(const std::string& path) {
+  std::string ext = extension_of(path);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == "png" ? Kind::Png : (ext == "jpg" || ext == "jpeg") ? Kind::Jpeg : Kind::Other;
+}
+
+// Grey + alpha and RGB + alpha: the colour channels, as stored.
+Pixels without_alpha(Pixels px) {
+  const int keep = px.channels >= 3 ? 3 : 1;
+  if (keep == px.channels) return px;
+  const std::size_t n = static_cast<std::size_t>(px.width) * px.height;
+  std::vector<std::uint8_t> bytes(n * keep);
+  for (std::size_t p = 0; p < n; ++p)
+    for (int c = 0; c < keep; ++c) bytes[p * keep + c] = px.bytes[p * px.channels + c];
+  px.bytes = std::move(bytes);
+  px.channels = keep;
+  return px;
+}
+
 // What the file's first bytes say it is: libpng and libjpeg take their own
 // formats whatever the name; anything else (and a file that cannot be opened)
 // goes to the plugin, whose readers try every format.
-enum class Kind { Png, Jpeg, Other };
 Kind kind_of(const std::string& path) {
   unsigned char head[8] = {};
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return is_png_path(path) ? Kind::Png : is_jpeg_path(path) ? Kind::Jpeg : Kind::Other;  // their messages
+  if (!f) return kind_of_name(path);  // their messages
   const std::size_t n = std::fread(head, 1, sizeof head, f);
   std::fclose(f);
   static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
@@ -27,18 +56,11 @@ Kind kind_of(const std::string& path) {
   return Kind::Other;
 }
 
-std::string extension_of(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-  return path.substr(dot + 1);
-}
-
 }  // namespace
 
 Pixels read_pixels(const std::string& path, const std::string& what, double max_pixels) {
   const Kind kind = kind_of(path);
-  if (kind == Kind::Png) return read_png(path, what, max_pixels);
+  if (kind == Kind::Png) return without_alpha(read_png(path, what, max_pixels));
   if (Pixels px; kind == Kind::Jpeg && read_jpeg(path, what, max_pixels, &px)) return px;
   const ImagePlugin& oiio = image_plugin(path);
   Pixels raw;
@@ -49,17 +71,14 @@ Pixels read_pixels(const std::string& path, const std::string& what, double max_
   if (const std::string tag = "cannot decode: "; why.rfind(tag, 0) == 0)
     throw InputError(path, 0, "", "cannot decode " + what + ": " + why.substr(tag.size()));
   if (!why.empty()) throw InputError(path, 0, "", "cannot read " + what + ": " + why);
-  // Grey + alpha and RGB + alpha: the colour channels, as stored.
-  Pixels out;
-  out.width = raw.width;
-  out.height = raw.height;
-  out.channels = raw.channels >= 3 ? 3 : 1;
-  if (out.channels == raw.channels) return raw;
-  const std::size_t n = static_cast<std::size_t>(raw.width) * raw.height;
-  out.bytes.resize(n * out.channels);
-  for (std::size_t p = 0; p < n; ++p)
-    for (int c = 0; c < out.channels; ++c) out.bytes[p * out.channels + c] = raw.bytes[p * raw.channels + c];
-  return out;
+  return without_alpha(std::move(raw));
+}
+
+std::vector<std::uint8_t> rgb_bytes(const Pixels& px) {
+  if (px.channels == 3) return px.bytes;
+  std::vector<std::uint8_t> rgb(px.bytes.size() * 3);
+  for (std::size_t k = 0; k < rgb.size(); ++k) rgb[k] = px.bytes[k / 3];
+  return rgb;
 }
 
 std::pair<int, int> pixel_size(const std::string& path) {
@@ -70,15 +89,16 @@ std::pair<int, int> pixel_size(const std::string& path) {
 }
 
 bool can_write_image(const std::string& path) {
-  if (is_png_path(path) || is_jpeg_path(path)) return true;
+  if (kind_of_name(path) != Kind::Other) return true;
   const std::string ext = extension_of(path);
   return !ext.empty() && image_plugin(path).can_write(ext);
 }
 
 void write_pixels(const std::string& tmp_path, const std::string& path, int width, int height,
                   const std::uint8_t* rgb) {
-  if (is_png_path(path)) return write_png(tmp_path, path, width, height, rgb);
-  if (is_jpeg_path(path)) return write_jpeg(tmp_path, path, width, height, rgb);
+  const Kind kind = kind_of_name(path);
+  if (kind == Kind::Png) return write_png(tmp_path, path, width, height, rgb);
+  if (kind == Kind::Jpeg) return write_jpeg(tmp_path, path, width, height, rgb);
   const std::string why = image_plugin(path).write(tmp_path, extension_of(path), width, height, rgb);
   if (!why.empty()) throw std::runtime_error(path + ": " + why);
 }

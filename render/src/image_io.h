@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "png_file.h"
 
@@ -17,6 +18,9 @@ namespace beeview::render::detail {
 // "cannot read <what>: ..." or "cannot decode <what>: ..."; more than
 // max_pixels pixels is an error too.
 Pixels read_pixels(const std::string& path, const std::string& what, double max_pixels);
+
+// The pixels as 8-bit RGB: grey spread to r = g = b.
+std::vector<std::uint8_t> rgb_bytes(const Pixels& pixels);
 
 // Width and height without decoding; {0, 0} if the file is not a readable image.
 std::pair<int, int> pixel_size(const std::string& path);

@@ -15,17 +15,14 @@ constexpr const char* kPluginFile = "libbeeview_oiio.so";
 std::vector<std::string> candidates() {
   std::vector<std::string> out;
   if (const char* env = std::getenv("BEEVIEW_OIIO_PLUGIN"); env && *env) out.emplace_back(env);
-  // The file that holds this code: a shared object (the Python module) by
-  // dladdr; the program itself by /proc/self/exe (dladdr gives its argv[0]).
-  std::filesystem::path self;
+  // The file that holds this code: the program (/proc/self/exe; dladdr gives
+  // only its argv[0]), or the shared object it is in (the Python module).
   std::error_code ec;
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) self.clear();
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&candidates), &info) && info.dli_fname && info.dli_fname[0] == '/')
     self = info.dli_fname;
-  if (self.empty() || self == std::filesystem::read_symlink("/proc/self/exe", ec)) {
-    self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (ec) self.clear();
-  }
   if (!self.empty()) {
     self = std::filesystem::weakly_canonical(self, ec);
     if (!ec) {

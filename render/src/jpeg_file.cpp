@@ -1,6 +1,5 @@
 #include "jpeg_file.h"
 
-#include <cctype>
 #include <csetjmp>
 #include <cstdio>
 #include <memory>
@@ -110,14 +109,6 @@ bool encode(jpeg_compress_struct* cinfo, ErrorManager* err, std::FILE* fp, int w
 }
 
 }  // namespace
-
-bool is_jpeg_path(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos) return false;
-  std::string ext = path.substr(dot + 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == "jpg" || ext == "jpeg";
-}
 
 bool read_jpeg(const std::string& path, const std::string& what, double max_pixels, Pixels* out) {
   File fp(std::fopen(path.c_str(), "rb"));

@@ -15,9 +15,6 @@
 
 namespace beeview::render::detail {
 
-// True if the path's extension is .jpg or .jpeg (any case).
-bool is_jpeg_path(const std::string& path);
-
 // Reads a grey or colour (YCbCr, RGB) JPEG as 1 or 3 channels; returns false,
 // reading nothing, for other colour spaces (CMYK, YCCK). Throws
 // InputError(path, 0, "", ...) like read_png.

@@ -3,7 +3,6 @@
 #include <png.h>
 #include <zlib.h>
 
-#include <cctype>
 #include <csetjmp>
 #include <cstdio>
 #include <memory>
@@ -100,14 +99,6 @@ struct Reader {
 
 }  // namespace
 
-bool is_png_path(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos || path.size() - dot != 4) return false;
-  std::string ext = path.substr(dot + 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == "png";
-}
-
 Pixels read_png(const std::string& path, const std::string& what, double max_pixels) {
   File fp(std::fopen(path.c_str(), "rb"));
   // The messages OpenImageIO gave before (tests/bad_inputs).
@@ -128,19 +119,11 @@ Pixels read_png(const std::string& path, const std::string& what, double max_pix
   std::vector<png_bytep> rows(static_cast<std::size_t>(h.height));
   for (int y = 0; y < h.height; ++y) rows[y] = rows_data.data() + static_cast<std::size_t>(y) * h.row_bytes;
   if (!read_rows(r.png, rows.data())) throw InputError(path, 0, "", "cannot decode " + what + ": " + r.sink.message);
-  // Grey + alpha and RGB + alpha: the colour channels, as stored.
   Pixels out;
   out.width = h.width;
   out.height = h.height;
-  out.channels = h.channels >= 3 ? 3 : 1;
-  const std::size_t n = static_cast<std::size_t>(h.width) * h.height;
-  if (out.channels == h.channels) {
-    out.bytes = std::move(rows_data);
-  } else {
-    out.bytes.resize(n * out.channels);
-    for (std::size_t p = 0; p < n; ++p)
-      for (int c = 0; c < out.channels; ++c) out.bytes[p * out.channels + c] = rows_data[p * h.channels + c];
-  }
+  out.channels = h.channels;
+  out.bytes = std::move(rows_data);
   return out;
 }
 

@@ -10,7 +10,7 @@
 //
 // Pixels are read as stored: no gamma, ICC or alpha conversion. Palette and
 // low-bit-depth images are expanded to 8 bits, 16-bit samples are scaled to 8
-// bits (round(v * 255 / 65535)), alpha is dropped (not composited).
+// bits (round(v * 255 / 65535)); alpha is kept (image_io.h drops it).
 #pragma once
 
 #include <cstdint>
@@ -20,13 +20,10 @@
 
 namespace beeview::render::detail {
 
-// True if the path's extension is .png (any case).
-bool is_png_path(const std::string& path);
-
 // 8-bit pixels of an image file.
 struct Pixels {
   int width = 0, height = 0;
-  int channels = 0;  // 1 (grey) or 3 (RGB)
+  int channels = 0;  // 1 grey, 2 grey + alpha, 3 RGB, 4 RGB + alpha
   std::vector<std::uint8_t> bytes;  // row-major from the top row, `channels` per pixel
 };
 

@@ -15,10 +15,19 @@ const std::array<QualityPreset, 3>& quality_presets() {
   return presets;
 }
 
+std::vector<std::string> quality_names() {
+  std::vector<std::string> names;
+  for (const QualityPreset& p : quality_presets()) names.emplace_back(p.name);
+  return names;
+}
+
 const QualityPreset& quality_preset(const std::string& name, const std::string& field) {
-  for (const QualityPreset& p : quality_presets())
+  std::string names;
+  for (const QualityPreset& p : quality_presets()) {
     if (name == p.name) return p;
-  throw InputError("", 0, field, "must be fast, balanced or accurate, not '" + name + "'");
+    names += std::string(names.empty() ? "" : ", ") + p.name;
+  }
+  throw InputError("", 0, field, "must be one of " + names + ", not '" + name + "'");
 }
 
 std::string describe_quality_presets() {

@@ -4,7 +4,6 @@
 
 #include <cmath>
 
-#include "scene_impl.h"
 #include "sky_packet.h"
 
 namespace beeview::render {
@@ -44,22 +43,6 @@ void plane_uv16_scalar(const float* plane, const float* const org[3], const floa
 }
 
 namespace detail {
-
-RTCScene SceneKernels::embree() const { return scene_.impl_->scene; }
-
-const Texture* SceneKernels::packet_texture(unsigned geom_id, TextureWrap& wrap) const {
-  const Scene::Mesh& m = scene_.meshes_[geom_id];
-  const Material& mat = scene_.materials_[m.material];
-  wrap = mat.wrap;
-  return (m.full_uv && mat.texture >= 0) ? &scene_.textures_[mat.texture] : nullptr;
-}
-
-const float* SceneKernels::triangle_uv(unsigned geom_id) const { return scene_.meshes_[geom_id].triangle_uv.data(); }
-
-const float* SceneKernels::uv_plane(unsigned geom_id) const {
-  const Scene::Mesh& m = scene_.meshes_[geom_id];
-  return m.uv_plane ? m.uv_plane->data() : nullptr;
-}
 
 void SceneKernels::accumulate16_filtered(unsigned geom_id, const RTCRayHit16& hits, const float* log2_footprint_m,
                                   const float* w, float* acc_r, float* acc_g, float* acc_b) const {

@@ -7,6 +7,7 @@
 #include <embree3/rtcore.h>
 
 #include "beeview/render/scene.h"
+#include "scene_impl.h"
 
 namespace beeview::render {
 
@@ -26,19 +27,28 @@ class SceneKernels {
  public:
   explicit SceneKernels(const Scene& scene) : scene_(scene) {}
 
-  RTCScene embree() const;
+  // (The accessors are inline: the kernels call them for every packet.)
+  RTCScene embree() const { return scene_.impl_->scene; }
   // The texture of mesh geom_id if every one of its triangles has texture
   // coordinates (wrap set too), else nullptr.
-  const Texture* packet_texture(unsigned geom_id, TextureWrap& wrap) const;
+  const Texture* packet_texture(unsigned geom_id, TextureWrap& wrap) const {
+    const Scene::Mesh& m = scene_.meshes_[geom_id];
+    const Material& mat = scene_.materials_[m.material];
+    wrap = mat.wrap;
+    return (m.full_uv && mat.texture >= 0) ? &scene_.textures_[mat.texture] : nullptr;
+  }
   // Per-triangle texture coordinates of mesh geom_id (u0, v0, u1 - u0, v1 - v0,
   // u2 - u0, v2 - v0 per triangle; empty unless the mesh has a packet_texture).
-  const float* triangle_uv(unsigned geom_id) const;
+  const float* triangle_uv(unsigned geom_id) const { return scene_.meshes_[geom_id].triangle_uv.data(); }
   // The planar mapping of mesh geom_id, or nullptr: 12 floats a_u[3], u_c,
   // a_v[3], v_c, c[3], 0, with u = a_u . (p - c) + u_c and v likewise, p a
   // point on the mesh in scene-local metres, c the mesh's centroid there,
   // a_u, a_v in uv per metre. Exact to 1/256 texel (of the larger side of
   // level 0) at every corner, evaluated in float as the kernels do.
-  const float* uv_plane(unsigned geom_id) const;
+  const float* uv_plane(unsigned geom_id) const {
+    const Scene::Mesh& m = scene_.meshes_[geom_id];
+    return m.uv_plane ? m.uv_plane->data() : nullptr;
+  }
   // Texture coordinates of 16 hits on mesh geom_id (which must have a
   // packet_texture): from the hit point (org + tfar dir) on planar-mapped
   // meshes (uv_plane), else interpolated from the triangle's corners with

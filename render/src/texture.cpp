@@ -38,15 +38,7 @@ Texture Texture::load(const std::string& path) {
     throw InputError(path, 0, "", "cannot read texture image: not a regular file");
   // Other types are converted to 8 bits (float data clamped to [0, 1]).
   const detail::Pixels px = detail::read_pixels(path, "texture image", 1.0e9);
-  const int w = px.width, h = px.height;
-  std::vector<std::uint8_t> rgb;
-  if (px.channels == 3) {
-    rgb = px.bytes;
-  } else {
-    rgb.resize(static_cast<std::size_t>(w) * h * 3);
-    for (std::size_t p = 0; p < rgb.size(); ++p) rgb[p] = px.bytes[p / 3];
-  }
-  return Texture(w, h, std::move(rgb));
+  return Texture(px.width, px.height, detail::rgb_bytes(px));
 }
 
 namespace {

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "beeview/render/sampler.h"
 
@@ -22,6 +23,9 @@ struct QualityPreset {
 // Every preset, from the cheapest; "balanced" is the default.
 const std::array<QualityPreset, 3>& quality_presets();
 constexpr const char* kDefaultQuality = "balanced";
+
+// The presets' names, cheapest first ("fast", "balanced", "accurate").
+std::vector<std::string> quality_names();
 
 // The preset of this name; throws InputError("", 0, field, ...) naming the
 // valid ones if there is none.
