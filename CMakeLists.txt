@@ -66,6 +66,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BeeviewDependencies)
+include(BeeviewEmbed)
 
 # Debian's interpreter (has numpy/matplotlib); a pyenv python3 without them may
 # come first on PATH. Used for plots and Python tests.
@@ -83,6 +84,7 @@ add_subdirectory(core)
 add_subdirectory(eyemodel)
 add_subdirectory(geo)
 add_subdirectory(render)
+add_subdirectory(session)
 add_subdirectory(apps)
 if(BEEVIEW_BENCH)
   add_subdirectory(bench)

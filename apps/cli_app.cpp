@@ -81,6 +81,10 @@ int run_cli(const std::vector<std::string>& args) {
   } catch (const CLI::ParseError& e) {
     // --help / --version exit 0; every bad option or value exits 2 like bad input files.
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const OptionError& e) {
+    // A value the session library refused: said as CLI11 says its own option errors.
+    app.exit(CLI::ValidationError(e.field(), e.reason()));
+    return 2;
   } catch (const InputError& e) {
     std::cerr << "beeview: error: " << e.what() << "\n";
     return 2;

@@ -15,10 +15,11 @@
 #include <string_view>
 
 #include "beeview/core/input_error.h"
+#include "beeview/session/view_options.h"
 
 namespace beeview::app {
 
-void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile, bool with_all_borders, bool with_border) {
+void add_eye_options(CLI::App* cmd, session::EyeOptions& o, bool with_profile, bool with_all_borders, bool with_border) {
   cmd->add_option("--species", o.species_file, "species JSON file (default: built-in honeybee)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--border-table", o.border_table,
@@ -46,34 +47,8 @@ void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile, bool with_
   }
 }
 
-eye::Species load_species(const EyeOptions& o) {
-  eye::Species s = o.species_file.empty() ? eye::honeybee() : eye::load_species_file(o.species_file);
-  if (!o.border_table.empty()) {
-    eye::BorderTables t = eye::load_border_csv(o.border_table);
-    s.lateral = std::move(t.lateral);
-    s.frontal = std::move(t.frontal);
-  }
-  return s;
-}
-
-std::string eye_source_label(const EyeOptions& o, bool border_data) {
-  if (border_data && !o.border_table.empty()) return o.border_table;
-  return o.species_file.empty() ? "<built-in honeybee>" : o.species_file;
-}
-
-std::string border_points_label(const EyeOptions& o) {
-  if (o.border_table.empty() && o.species_file.empty()) return "Seidl & Kaiser 1981";
-  return "border points of " + std::filesystem::path(eye_source_label(o, true)).filename().string();
-}
-
-eye::BorderMethod border_method(const EyeOptions& o) { return eye::parse_border_method(o.border); }
-
-eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
-  const eye::Zone3Factor factor =
-      !o.zone3_factor.empty() ? eye::parse_zone3_factor(o.zone3_factor)
-      : o.profile == "thesis" ? eye::Zone3Factor::Thesis
-                              : eye::Zone3Factor::Continuous;
-  return eye::profile_by_name(o.profile, factor);
+session::MessageSink stderr_messages() {
+  return [](const std::string& line) { std::fprintf(stderr, "beeview: %s\n", line.c_str()); };
 }
 
 void parse_shard_option(const std::string& text, int& i, int& n) {
@@ -100,19 +75,6 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {
-  if (v.size() != 3) throw CLI::ValidationError(option, "expects three comma-separated numbers x,y,z");
-  for (double x : v)
-    if (!std::isfinite(x)) throw CLI::ValidationError(option, "must be three finite numbers");
-  return {v[0], v[1], v[2]};
-}
-
-std::string format_number(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 CLI::Validator int_in(long long lo, long long hi) {
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   return CLI::Validator(
@@ -133,7 +95,7 @@ CLI::Validator int_in(long long lo, long long hi) {
 
 CLI::Validator number_in(double lo, double hi, bool open_lo, bool open_hi) {
   const std::string range =
-      (open_lo ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + (open_hi ? ")" : "]");
+      (open_lo ? "(" : "[") + session::format_number(lo) + ", " + session::format_number(hi) + (open_hi ? ")" : "]");
   return CLI::Validator(
       [=](std::string& v) {
         double x = 0;
@@ -241,22 +203,5 @@ void declare_override(const CLI::App* cmd, const std::string& option, const std:
 }
 
 const std::vector<OptionRule>& option_rules() { return rules(); }
-
-eye::Eye generate(const EyeOptions& o, const eye::Species& species) {
-  try {
-    return eye::generate_eye(species, border_method(o), routine_options(o));
-  } catch (const InputError& e) {
-    if (!e.file().empty()) throw;
-    // Errors of the border come from --border-table when one is given.
-    const bool border_error = e.field().rfind("border", 0) == 0;
-    throw InputError(eye_source_label(o, border_error), e.line(), e.field(), e.reason());
-  }
-}
-
-std::string zone_summary(const eye::Eye& eye) {
-  const auto n = eye.count_per_zone();
-  return "zone 1: " + std::to_string(n[0]) + ", zone 2: " + std::to_string(n[1]) +
-         ", zone 3: " + std::to_string(n[2]) + ", zone 4: " + std::to_string(n[3]);
-}
 
 }  // namespace beeview::app

@@ -6,42 +6,19 @@
 #include <string>
 #include <vector>
 
-#include "beeview/eyemodel/zone_routine.h"
+#include "beeview/session/eye_options.h"
+#include "beeview/session/messages.h"
 
 namespace beeview::app {
-
-// Options that select an eye: species, border table, border method, profile.
-struct EyeOptions {
-  std::string species_file;  // empty: built-in honeybee
-  std::string border_table;  // optional Seidl-layout CSV replacing the species' border
-  std::string border = "linear";
-  std::string profile = "clean";
-  std::string zone3_factor;  // empty: the profile's default
-};
 
 // Registers --species, --border-table, --border (and --profile, --zone3-factor
 // when with_profile) on cmd; with_all_borders adds "all" to the border names.
 // with_border = false leaves --border out (commands that use every border method).
-void add_eye_options(CLI::App* cmd, EyeOptions& o, bool with_profile, bool with_all_borders = false,
+void add_eye_options(CLI::App* cmd, session::EyeOptions& o, bool with_profile, bool with_all_borders = false,
                      bool with_border = true);
 
-// The species the options name (validated; throws InputError).
-eye::Species load_species(const EyeOptions& o);
-eye::BorderMethod border_method(const EyeOptions& o);
-// How messages name where the eye's data come from: the species file or
-// "<built-in honeybee>"; for the border (border_data) the --border-table file
-// when one is given.
-std::string eye_source_label(const EyeOptions& o, bool border_data);
-eye::ZoneRoutineOptions routine_options(const EyeOptions& o);
-// Where the border points come from, for plot legends and reports: "Seidl &
-// Kaiser 1981" for the built-in honeybee, else the --border-table or species
-// file the user gave.
-std::string border_points_label(const EyeOptions& o);
-// Runs the zone routine for the options; errors name the species file.
-eye::Eye generate(const EyeOptions& o, const eye::Species& species);
-
-// "zone 1: 2493, zone 2: 2338, ..." for messages.
-std::string zone_summary(const eye::Eye& eye);
+// Prints the session library's messages on stderr as "beeview: LINE".
+session::MessageSink stderr_messages();
 
 // Registration of the subcommands (one file each).
 void add_eye_generate(CLI::App& eye);
@@ -67,12 +44,6 @@ double median(std::vector<double> values);
 void parse_shard_option(const std::string& text, int& i, int& n);
 // Monotonic wall-clock time in seconds, for timing work.
 double now_s();
-
-// Parses "x,y,z" option values (three finite numbers); throws CLI::ValidationError.
-Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option);
-
-// x with up to 10 significant digits ("0.5", "1e+12"), for messages.
-std::string format_number(double x);
 
 // Validators for option values, checked while parsing (before any work).
 // Their messages read "--option: must be ..., got 'VALUE'", and their

@@ -12,7 +12,10 @@
 #include "beeview/core/atomic_file.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
-#include "view_setup.h"
+#include "view_options_cli.h"
+#include "beeview/session/pose.h"
+#include "beeview/session/fingerprint.h"
+#include "beeview/session/view_setup.h"
 
 namespace beeview::app {
 namespace {
@@ -46,7 +49,7 @@ void add_bench(CLI::App& app) {
   add_bench_effects(*bench);
   add_bench_season(*bench);
   struct Opts {
-    ViewOptions view;
+    session::ViewOptions view;
     int views = 5;
     std::string json;
     std::string kernels = "auto";
@@ -65,18 +68,18 @@ void add_bench(CLI::App& app) {
   cmd->callback([o]() {
     if (o->views < 1) throw CLI::ValidationError("--views", "must be at least 1");
     // Options and the eye first: errors come before the (slow) scene load.
-    const render::Sampler sampler = make_sampler(o->view);
-    const render::CompoundEye eye = make_eye(o->view);
+    const render::Sampler sampler = session::make_sampler(o->view);
+    const render::CompoundEye eye = session::make_eye(o->view, stderr_messages());
     const auto mem0 = memory_mib();
-    const LoadedScene scene = load_scene(o->view);
+    const session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
     const auto mem_loaded = memory_mib();
     std::vector<std::string> notes;
-    render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    render::Pose pose = session::make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
     notes.insert(notes.begin(), scene.notes.begin(), scene.notes.end());
     for (const std::string& n : notes) std::fprintf(stderr, "beeview: note: %s\n", n.c_str());
-    const std::string setup = describe_setup(o->view, scene, pose, eye);  // the first view's
+    const std::string setup = session::describe_setup(o->view, scene, pose, eye);  // the first view's
     render::Renderer renderer(*scene.scene);
-    configure_renderer(renderer, scene);
+    session::configure_renderer(renderer, scene);
     renderer.set_kernels(o->kernels == "generic" ? render::Renderer::Kernels::Generic : render::Renderer::Kernels::Auto);
     const std::size_t rays_per_view = eye.size() * static_cast<std::size_t>(sampler.sample_count());
     std::fprintf(stderr,

@@ -20,8 +20,11 @@
 #include "beeview/render/accuracy.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
+#include "view_options_cli.h"
+#include "beeview/session/pose.h"
+#include "beeview/session/fingerprint.h"
 #include "subprocess.h"
-#include "view_setup.h"
+#include "beeview/session/view_setup.h"
 
 namespace beeview::app {
 
@@ -247,7 +250,7 @@ std::string markdown_of(const std::vector<Row>& rows, const std::vector<Viewpoin
 
 void add_bench_accuracy(CLI::App& bench) {
   struct Opts {
-    ViewOptions view;
+    session::ViewOptions view;
     std::string out = "accuracy";
     int runs = 5;
     int reference_samples = 9900;
@@ -269,13 +272,13 @@ void add_bench_accuracy(CLI::App& bench) {
   cmd->add_option("--out", o->out, "output folder (created if missing)")->check(output_folder())->capture_default_str();
   cmd->add_option("--runs", o->runs, "timed renders per viewpoint and configuration (median)")->check(int_in(1, 1000))->capture_default_str();
   cmd->add_option("--reference-samples", o->reference_samples, "samples of the Vogel reference")
-      ->check(int_in(100, kMaxSamples))
+      ->check(int_in(100, session::kMaxSamples))
       ->capture_default_str();
   CLI::Option* counts =
       cmd->add_option("--counts", o->counts,
                       "sample counts to sweep (each at most --reference-samples; the default drops those above it)")
           ->delimiter(',')
-          ->check(int_in(1, kMaxSamples))
+          ->check(int_in(1, session::kMaxSamples))
           ->capture_default_str();
   cmd->add_option("--methods", o->methods,
                   "sampling methods: disk, square, vogel (the pattern as is, bilinear lookups); vogel-rotated "
@@ -308,43 +311,43 @@ void add_bench_accuracy(CLI::App& bench) {
     const std::string out_dir = o->out;
 
     if (o->refine_factor < 2) throw CLI::ValidationError("--refine-factor", "must be at least 2");
-    const LoadedScene scene = load_scene(o->view);
-    const render::CompoundEye eye = make_eye(o->view);
+    const session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
+    const render::CompoundEye eye = session::make_eye(o->view, stderr_messages());
     render::Renderer renderer(*scene.scene);
-    configure_renderer(renderer, scene);
+    session::configure_renderer(renderer, scene);
 
     // Viewpoints: the one the options give; on a scene without an explicit
     // position also a low one looking down at the ground close below and one
     // turned by 120 degrees (other trees on the horizon).
     std::vector<Viewpoint> views;
     std::vector<std::string> notes;
-    const render::Pose base = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    const render::Pose base = session::make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
     notes.insert(notes.begin(), scene.notes.begin(), scene.notes.end());
     for (const std::string& n : notes) std::fprintf(stderr, "beeview: note: %s\n", n.c_str());
     if (!o->distances_m.empty()) {
       if (o->view.look_at.empty() || o->view.position.empty())
         throw CLI::ValidationError("--distances", "needs --position and --look-at (the line the viewpoints lie on)");
-      const Eigen::Vector3d target = vec3(o->view.look_at, "--look-at"), from = vec3(o->view.position, "--position");
+      const Eigen::Vector3d target = session::vec3(o->view.look_at, "--look-at"), from = session::vec3(o->view.position, "--position");
       const double len = (from - target).norm();
       if (!(len > 0)) throw CLI::ValidationError("--look-at", "must differ from --position");
       for (double d : o->distances_m) {
         if (!(d > 0) || !std::isfinite(d)) throw CLI::ValidationError("--distances", "each distance must be > 0 m");
-        ViewOptions at = o->view;
+        session::ViewOptions at = o->view;
         const Eigen::Vector3d p = target + (from - target) * (d / len);
         at.position = {p.x(), p.y(), p.z()};
         char name[64];
         std::snprintf(name, sizeof name, "%g m", d);
-        views.push_back({name, make_pose(at, *scene.scene, scene.georef.get())});
+        views.push_back({name, session::make_pose(at, *scene.scene, scene.georef.get())});
       }
     } else {
       views.push_back({"given view", base});
     }
     if (o->distances_m.empty() && o->view.position.empty() && o->view.at_lla.empty() && o->view.at_radar.empty() &&
-        o->view.at_utm.empty()) {
-      ViewOptions low = o->view;
+        !o->view.at_utm) {
+      session::ViewOptions low = o->view;
       low.height_above_ground_m = 0.5;
       low.pitch_deg = o->view.pitch_deg - 40;
-      views.push_back({"0.5 m above ground, 40 deg down", make_pose(low, *scene.scene, scene.georef.get())});
+      views.push_back({"0.5 m above ground, 40 deg down", session::make_pose(low, *scene.scene, scene.georef.get())});
       render::Pose turned = base;
       turned.yaw(120);
       views.push_back({"given view turned by 120 deg", turned});
@@ -369,8 +372,8 @@ void add_bench_accuracy(CLI::App& bench) {
 
     RunInfo info;
     // The scene as the user named it (no machine paths in committed reports).
-    info.scene_name = o->view.scene.empty() ? "demo world (built in)" : o->view.scene;
-    info.setup = describe_setup(o->view, scene, base, eye, false, true);
+    info.scene_name = o->view.scene.value_or("demo world (built in)");
+    info.setup = session::describe_setup(o->view, scene, base, eye, false, true);
     info.ommatidia = eye.size();
     info.runs = o->runs;
     info.refine_factor = o->refine_factor;

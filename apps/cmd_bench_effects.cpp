@@ -12,7 +12,10 @@
 #include "beeview/core/atomic_file.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
-#include "view_setup.h"
+#include "view_options_cli.h"
+#include "beeview/session/pose.h"
+#include "beeview/session/fingerprint.h"
+#include "beeview/session/view_setup.h"
 
 namespace beeview::app {
 namespace {
@@ -35,7 +38,7 @@ struct EffectRow {
 
 void add_bench_effects(CLI::App& bench) {
   struct Opts {
-    ViewOptions view;
+    session::ViewOptions view;
     int runs = 7;
     std::string out;
   };
@@ -52,20 +55,20 @@ void add_bench_effects(CLI::App& bench) {
   cmd->add_option("--out", o->out, "also write effects.md and effects.json into this folder")->check(output_folder());
   cmd->callback([o]() {
     if (o->runs < 3) throw CLI::ValidationError("--runs", "must be at least 3");
-    LoadedScene scene = load_scene(o->view);
+    session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
     if (!scene.skydome)
       std::fprintf(stderr, "beeview bench effects: the scene has no skydome; its row measures nothing\n");
-    const render::Sampler sampler = make_sampler(o->view);
+    const render::Sampler sampler = session::make_sampler(o->view);
     // The baseline eye has one constant acceptance angle (also for --eye-file:
     // the per-ommatidium acceptance row then switches the file's own angles on).
-    ViewOptions constant_opts = o->view;
+    session::ViewOptions constant_opts = o->view;
     constant_opts.acceptance_rule = "constant";
-    const render::CompoundEye eye = make_eye(constant_opts);
-    ViewOptions local_opts = o->view;
+    const render::CompoundEye eye = session::make_eye(constant_opts, stderr_messages());
+    session::ViewOptions local_opts = o->view;
     local_opts.acceptance_rule = "local";
-    const render::CompoundEye local_eye = make_eye(local_opts);
+    const render::CompoundEye local_eye = session::make_eye(local_opts, stderr_messages());
     std::vector<std::string> notes;
-    const render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    const render::Pose pose = session::make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
     notes.insert(notes.begin(), scene.notes.begin(), scene.notes.end());
     for (const std::string& n : notes) std::fprintf(stderr, "beeview: note: %s\n", n.c_str());
     render::Renderer renderer(*scene.scene);
@@ -82,7 +85,7 @@ void add_bench_effects(CLI::App& bench) {
       current_eye = &eye;
     };
     render::SunLight sun;
-    sun.direction = render::direction_from_heading_elevation(135, 35, scene_up(scene.georef.get()),
+    sun.direction = render::direction_from_heading_elevation(135, 35, session::scene_up(scene.georef.get()),
                                                              scene.georef ? scene.georef->direction_from_heading(0)
                                                                           : Eigen::Vector3d(0, 0, -1));
     struct Toggle {
@@ -182,7 +185,7 @@ void add_bench_effects(CLI::App& bench) {
                   render::to_string(sampler.kind()).c_str(), rays, tbb::info::default_concurrency(), o->runs);
     md << buf;
     // Which view and eye (the effects are the rows; the scene's own declarations are not used).
-    const std::string setup = describe_setup(o->view, scene, pose, eye, false, false);
+    const std::string setup = session::describe_setup(o->view, scene, pose, eye, false, false);
     md << "Setup: " << setup << ".\n\n";
     std::snprintf(buf, sizeof buf,
                   "Baseline (nothing declared): view %.4f s median (%.4f .. %.4f over all %zu baseline runs); pure "

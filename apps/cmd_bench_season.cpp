@@ -12,7 +12,7 @@
 
 #include "beeview/core/atomic_file.h"
 #include "cli_common.h"
-#include "season_job.h"
+#include "beeview/session/season_job.h"
 
 namespace beeview::app {
 
@@ -34,10 +34,11 @@ void add_bench_season(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_option("--json", o->json, "also write the figures as JSON")->check(output_file());
   cmd->callback([o]() {
-    SeasonJob job(o->manifest, o->demo_triangles_given ? std::optional(o->demo_triangles) : std::nullopt);
-    const ScratchFolder scratch("bench-season");
+    session::SeasonJob job(o->manifest, o->demo_triangles_given ? std::optional(o->demo_triangles) : std::nullopt,
+                             stderr_messages());
+    const session::ScratchFolder scratch("bench-season");
     std::vector<std::vector<double>> seconds(o->shards);
-    std::vector<SeasonJob::ShardReport> reports(o->shards);
+    std::vector<session::SeasonJob::ShardReport> reports(o->shards);
     for (int r = 0; r < o->repeat; ++r) {
       job.set_output_root(scratch.path() + "/" + std::to_string(r));
       for (int k = 0; k < o->shards; ++k) {

@@ -11,7 +11,7 @@ namespace beeview::app {
 
 void add_eye_border(CLI::App& eye_cmd) {
   struct Opts {
-    EyeOptions eye;
+    session::EyeOptions eye;
     double from = -90, to = 90, step = 1;
     std::string out;
   };
@@ -32,8 +32,8 @@ void add_eye_border(CLI::App& eye_cmd) {
     const double n_steps = std::floor((o->to - o->from) / o->step + 1e-9);
     if (n_steps > 10'000'000) throw CLI::ValidationError("--step", "more than 10^7 rows requested");
 
-    const eye::Species s = load_species(o->eye);
-    const auto method = border_method(o->eye);
+    const eye::Species s = session::load_species(o->eye);
+    const auto method = session::border_method(o->eye);
     auto lateral = eye::make_border(s.lateral, method, s.lateral_outside_deg);
     auto frontal = eye::make_border(s.frontal, method, s.frontal_outside_deg);
     std::string csv = "elevation,lateral,frontal\n";

@@ -10,7 +10,7 @@ namespace beeview::app {
 
 void add_eye_export(CLI::App& eye_cmd) {
   struct Opts {
-    EyeOptions eye;
+    session::EyeOptions eye;
     std::string format = "eye", eye_csv;
     DefaultOutput out{"eye.eye"};
     double radius_mm = 1.0, focal_offset_mm = 0.27, separation_mm = 2.6, acceptance_deg = 0;
@@ -38,12 +38,12 @@ void add_eye_export(CLI::App& eye_cmd) {
   add_default_output(cmd, o->out, "output file");
   cmd->callback([o]() {
     o->out.check();
-    const eye::Species species = load_species(o->eye);
+    const eye::Species species = session::load_species(o->eye);
     std::vector<eye::Direction> dirs;
     if (!o->eye_csv.empty()) {
       dirs = eye::load_ommatidia_csv(o->eye_csv);
     } else {
-      for (const auto& om : generate(o->eye, species).ommatidia) dirs.push_back({om.azimuth_deg, om.elevation_deg});
+      for (const auto& om : session::generate(o->eye, species).ommatidia) dirs.push_back({om.azimuth_deg, om.elevation_deg});
     }
     const double acceptance = o->acceptance_deg > 0 ? o->acceptance_deg : species.acceptance_deg;
     const auto records = eye::eye_file_from_directions(dirs, acceptance, o->radius_mm, o->focal_offset_mm, o->separation_mm);

@@ -104,7 +104,7 @@ std::string side_markdown(const std::string& name, const eye::BorderTable& table
 
 void add_eye_fit_border(CLI::App& eye_cmd) {
   struct Opts {
-    EyeOptions eye;
+    session::EyeOptions eye;
     std::string out = "fitted_border.json";
     std::string report;
     std::string table;
@@ -146,8 +146,8 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
           if (std::filesystem::weakly_canonical(paths[a]) == std::filesystem::weakly_canonical(paths[b]))
             throw CLI::ValidationError("-o/--report/--table/--plot", "two outputs name the same file: " + paths[a]);
     }
-    const eye::Species s = load_species(o->eye);
-    const std::string label = eye_source_label(o->eye, true);
+    const eye::Species s = session::load_species(o->eye);
+    const std::string label = session::eye_source_label(o->eye, true);
     eye::BorderFitOptions fo;
     fo.loss_scale_deg = o->loss_scale_deg;
     std::cerr << "beeview: fitting the lateral and frontal borders (" << fo.penalty_grid.size()
@@ -235,7 +235,7 @@ void add_eye_fit_border(CLI::App& eye_cmd) {
       plot_tmp = plot_dir.path() + "/border.png";
       run_python_script(kPlotBorderScript, plot_dir.path(),
                         {plot_dir.path(), plot_tmp, "Eye border of " + s.name + ": linear, Fritsch-Carlson, fitted",
-                         border_points_label(o->eye)});
+                         session::border_points_label(o->eye)});
     }
     std::vector<OutputFile> outputs = {{o->out, j.dump(2) + "\n", ""}, {report, md, ""}};
     if (!o->table.empty()) outputs.push_back({o->table, csv, ""});

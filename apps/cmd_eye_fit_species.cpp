@@ -113,7 +113,7 @@ void add_eye_fit_species(CLI::App& eye_cmd) {
           fmt(fit.rms_relative_residual, 4) + "; Ceres " + std::to_string(fit.iterations) + " iterations, " +
           (fit.converged ? "converged" : "NOT converged") + ".\n\n";
     md += "The fitted species regenerates " + std::to_string(regenerated.ommatidia.size()) +
-          " ommatidia per eye (" + zone_summary(regenerated) + "). Acceptance angle (median of the file): " +
+          " ommatidia per eye (" + session::zone_summary(regenerated) + "). Acceptance angle (median of the file): " +
           fmt(acceptance, 3) + " deg. Border: the eye's outline in 5 deg elevation bands (" +
           std::to_string(fit.species.lateral.points.size()) + " lateral, " +
           std::to_string(fit.species.frontal.points.size()) + " frontal points).\n\n";

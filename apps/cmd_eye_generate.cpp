@@ -10,7 +10,7 @@ namespace beeview::app {
 
 void add_eye_generate(CLI::App& eye_cmd) {
   struct Opts {
-    EyeOptions eye;
+    session::EyeOptions eye;
     std::string out;
     bool force = false;
   };
@@ -34,11 +34,11 @@ void add_eye_generate(CLI::App& eye_cmd) {
         throw CLI::ValidationError("--out", "default output '" + out +
                                                 "' exists; pass -o FILE or --force to replace it");
     }
-    const eye::Species species = load_species(o->eye);
+    const eye::Species species = session::load_species(o->eye);
     const eye::Eye result =
-        generate(o->eye, species);
+        session::generate(o->eye, species);
     write_file_atomic(out, eye::format_ommatidia_csv(result.ommatidia));
-    std::cerr << "beeview: wrote " << result.ommatidia.size() << " ommatidia (" << zone_summary(result)
+    std::cerr << "beeview: wrote " << result.ommatidia.size() << " ommatidia (" << session::zone_summary(result)
               << ") of " << species.name << ", " << o->eye.profile << " profile, " << o->eye.border
               << " border, to " << out << "\n";
   });

@@ -15,7 +15,7 @@ extern const char* const kPlotEyeScript;
 
 void add_eye_plot(CLI::App& eye_cmd) {
   struct Opts {
-    EyeOptions eye;
+    session::EyeOptions eye;
     DefaultOutput out{"eye.png"};
   };
   auto o = std::make_shared<Opts>();
@@ -25,9 +25,9 @@ void add_eye_plot(CLI::App& eye_cmd) {
   add_default_output(cmd, o->out, "output PNG");
   cmd->callback([o]() {
     o->out.check();
-    const eye::Species s = load_species(o->eye);
-    const auto method = border_method(o->eye);
-    const eye::Eye result = generate(o->eye, s);
+    const eye::Species s = session::load_species(o->eye);
+    const auto method = session::border_method(o->eye);
+    const eye::Eye result = session::generate(o->eye, s);
 
     TemporaryDirectory dir;
     char buf[160];
@@ -62,10 +62,10 @@ void add_eye_plot(CLI::App& eye_cmd) {
 
     const std::string title = s.name + ", " + o->eye.border + " border, " + o->eye.profile + " profile";
     write_via_temporary(o->out.path, [&](const std::string& tmp) {
-      run_python_script(kPlotEyeScript, dir.path(), {dir.path(), tmp, title, border_points_label(o->eye)});
+      run_python_script(kPlotEyeScript, dir.path(), {dir.path(), tmp, title, session::border_points_label(o->eye)});
     });
     std::cerr << "beeview: wrote " << o->out.path << " (" << result.ommatidia.size() << " ommatidia, "
-              << zone_summary(result) << ")\n";
+              << session::zone_summary(result) << ")\n";
   });
 }
 

@@ -304,7 +304,7 @@ void commit_outputs(const std::string& dir, const std::vector<OutputFile>& files
 
 void add_eye_validate(CLI::App& eye_cmd) {
   struct Opts {
-    EyeOptions eye;
+    session::EyeOptions eye;
     std::string against;
     std::string out = "validation";
   };
@@ -327,7 +327,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     if (fs::exists(o->out) && !fs::is_directory(o->out))
       throw InputError(o->out, 0, "--out", "exists and is not a folder");
-    const eye::Species species = load_species(o->eye);
+    const eye::Species species = session::load_species(o->eye);
     // The real eye is read first: bad input fails before any work.
     std::vector<eye::EyeFileOmmatidium> records;
     if (!o->against.empty()) records = eye::load_eye_file(o->against);
@@ -340,7 +340,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
     for (const auto& name : methods) {
       std::cerr << "beeview: validating the " << name << " border ... (" << fmt("%.1f", elapsed()) << " s)\n";
       // Errors of the border fit concern the table: name its file.
-      const std::string species_label = eye_source_label(o->eye, true);
+      const std::string species_label = session::eye_source_label(o->eye, true);
       const auto method = eye::parse_border_method(name);
       // The borders are built once (the fitted one runs a Ceres fit) and drive
       // both the zone routine and the plotted curve.
@@ -349,7 +349,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
       try {
         lat = eye::make_border(species.lateral, method, species.lateral_outside_deg);
         fro = eye::make_border(species.frontal, method, species.frontal_outside_deg);
-        e = eye::generate_eye(species, *lat, *fro, routine_options(o->eye));
+        e = eye::generate_eye(species, *lat, *fro, session::routine_options(o->eye));
       } catch (const InputError& err) {
         if (!err.file().empty()) throw;
         throw InputError(species_label, err.line(), err.field(), err.reason());
@@ -446,7 +446,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
     pj["models"] = json::array();
     for (const auto& r : models) pj["models"].push_back(plot_json(r));
     pj["border_points"] = {{"lateral", json::array()}, {"frontal", json::array()}};
-    pj["border_label"] = border_points_label(o->eye);
+    pj["border_label"] = session::border_points_label(o->eye);
     for (const auto& p : species.lateral.points) pj["border_points"]["lateral"].push_back({p.elevation_deg, p.azimuth_deg});
     for (const auto& p : species.frontal.points) pj["border_points"]["frontal"].push_back({p.elevation_deg, p.azimuth_deg});
     if (real) pj["real"] = plot_json(*real);
@@ -456,7 +456,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
     std::cerr << "beeview: plotting ... (" << fmt("%.1f", elapsed()) << " s)\n";
     run_python_script(kPlotValidateScript, tmp.path(), {tmp.path(), tmp.path()});
 
-    std::vector<OutputFile> files = {{"validation.md", markdown(species.name, border_points_label(o->eye), o->eye.profile, models, real.get(),
+    std::vector<OutputFile> files = {{"validation.md", markdown(species.name, session::border_points_label(o->eye), o->eye.profile, models, real.get(),
                                                                 aligned.get(), pngs),
                                       ""},
                                      {"validation.json", validation_json, ""}};

@@ -13,9 +13,10 @@
 #include "beeview/core/input_error.h"
 #include "beeview/render/renderer.h"
 #include "cli_common.h"
-#include "flight_job.h"
+#include "view_options_cli.h"
+#include "beeview/session/flight_job.h"
 #include "subprocess.h"
-#include "view_setup.h"
+#include "beeview/session/view_setup.h"
 
 namespace beeview::app {
 
@@ -45,7 +46,7 @@ class Progress {
 
 void add_flight(CLI::App& app) {
   struct Opts {
-    ViewOptions view;
+    session::ViewOptions view;
     std::string track, format = "radar", out = "flight", movie, tiff, shard = "0/1";
     double fps = 0, height_m = 0;  // FlightSpec's defaults
     CLI::Option* height_opt = nullptr;
@@ -62,7 +63,7 @@ void add_flight(CLI::App& app) {
   ViewOptionSet set;
   set.pose = false;
   add_view_options(cmd, o->view, set);
-  const FlightSpec defaults;
+  const session::FlightSpec defaults;
   o->height_m = defaults.height_above_ground_m;
   o->fps = defaults.fps;
   o->ommatidium_px = defaults.ommatidium_px;
@@ -98,9 +99,9 @@ void add_flight(CLI::App& app) {
     }
 
     // The track first: bad input is reported before the (slow) scene load.
-    FlightSpec spec;
-    spec.track_text = kDemoTrackCsv;
-    spec.track_label = kDemoTrackLabel;
+    session::FlightSpec spec;
+    spec.track_text = session::kDemoTrackCsv;
+    spec.track_label = session::kDemoTrackLabel;
     if (!o->track.empty()) {
       spec.track_text = read_text_file(o->track);
       spec.track_label = o->track;
@@ -110,14 +111,14 @@ void add_flight(CLI::App& app) {
     spec.height_above_ground_m = o->height_m;
     spec.ommatidium_px = o->ommatidium_px;
     spec.out = o->out;
-    const std::unique_ptr<geo::GeoReference> georef = load_georeference(o->view);
-    check_view_options(o->view, georef.get());
+    const std::unique_ptr<geo::GeoReference> georef = session::load_georeference(o->view);
+    session::check_view_options(o->view, georef.get());
     if (!georef && spec.format != "scene")
       throw CLI::ValidationError("--scene", "a " + spec.format + " track (--track-format " + spec.format +
                                                 (o->format_opt->count() ? "" : ", the default") +
-                                                ") needs a georeferenced scene, and " + georeference_sidecar(o->view) +
+                                                ") needs a georeferenced scene, and " + session::georeference_sidecar(o->view) +
                                                 " does not exist; for a track in scene coordinates give --track-format scene");
-    count_flight_frames(spec, georef.get());  // parses the track: errors name its file and line
+    session::count_flight_frames(spec, georef.get());  // parses the track: errors name its file and line
     if (o->height_opt->count() > 0) {
       bool any_without = false;
       for (const auto& fix : geo::parse_track_csv(spec.track_text, spec.track_label, geo::parse_track_format(spec.format),
@@ -127,15 +128,15 @@ void add_flight(CLI::App& app) {
         throw CLI::ValidationError("--height-above-ground", "every fix of " + spec.track_label +
                                                                 " has its own height; the option applies to fixes without one");
     }
-    const render::Sampler sampler = make_sampler(o->view);
-    const render::CompoundEye eye = make_eye(o->view);
-    const LoadedScene scene = load_scene(o->view);
+    const render::Sampler sampler = session::make_sampler(o->view);
+    const render::CompoundEye eye = session::make_eye(o->view, stderr_messages());
+    const session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
     for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
-    const FlightJob job(spec, scene, eye, sampler, o->view);
+    const session::FlightJob job(spec, scene, eye, sampler, o->view);
 
     render::Renderer renderer(*scene.scene);
-    configure_renderer(renderer, scene);
+    session::configure_renderer(renderer, scene);
     std::vector<std::size_t> mine;
     for (std::size_t k = static_cast<std::size_t>(shard_i); k < job.frame_count(); k += static_cast<std::size_t>(shard_n))
       mine.push_back(k);

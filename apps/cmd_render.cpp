@@ -6,7 +6,10 @@
 #include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
-#include "view_setup.h"
+#include "beeview/session/pose.h"
+#include "beeview/session/view_setup.h"
+#include "cli_common.h"
+#include "view_options_cli.h"
 
 namespace beeview::app {
 
@@ -22,7 +25,7 @@ bool agent_is_npy(const std::string& path) {
 
 void add_render(CLI::App& app) {
   struct Opts {
-    ViewOptions view;
+    session::ViewOptions view;
     std::string camera = "bee";
     int ommatidium_px = 4;
     int width = 0, height = 0;
@@ -99,7 +102,7 @@ void add_render(CLI::App& app) {
                                            "from the aspect ratio)");
     const bool npy_agent = !o->agent.empty() && agent_is_npy(o->agent);
     render::check_image_path(out);
-    const Eigen::Vector3d bg = vec3(o->background, "--background");
+    const Eigen::Vector3d bg = session::vec3(o->background, "--background");
     // Check everything that can be checked before the (slow) scene load.
     render::PinholeCamera pin;
     render::PanoramicCamera pano;
@@ -119,25 +122,25 @@ void add_render(CLI::App& app) {
     } catch (const InputError& e) {
       throw CLI::ValidationError("--" + e.field(), e.reason());
     }
-    const std::unique_ptr<geo::GeoReference> georef = load_georeference(o->view);
-    check_view_options(o->view, georef.get());
-    const render::Sampler sampler = make_sampler(o->view);
-    const render::CompoundEye eye = make_eye(o->view);
+    const std::unique_ptr<geo::GeoReference> georef = session::load_georeference(o->view);
+    session::check_view_options(o->view, georef.get());
+    const render::Sampler sampler = session::make_sampler(o->view);
+    const render::CompoundEye eye = session::make_eye(o->view, stderr_messages());
 
-    const LoadedScene scene = load_scene(o->view);
+    const session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
     std::cerr << "beeview: loaded " << scene.path << " (" << scene.scene->triangle_count() << " triangles, "
               << scene.load_s << " s)\n";
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
     for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
     std::vector<std::string> notes;
-    const render::Pose pose = make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    const render::Pose pose = session::make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
     if (o->background_opt->count() && scene.skydome && scene.effects.skydome)
       notes.push_back("--background is not seen: the skydome takes every ray that misses the scene (--no-skydome "
                       "shows the background)");
     for (const std::string& n : notes) std::cerr << "beeview: note: " << n << "\n";
     render::Renderer renderer(*scene.scene);
     renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});
-    configure_renderer(renderer, scene);
+    session::configure_renderer(renderer, scene);
 
     render::Image image;
     std::string agent;
@@ -161,7 +164,7 @@ void add_render(CLI::App& app) {
       std::cerr << "beeview: wrote " << o->agent << " (" << eye.size() << " ommatidia)\n";
     }
     std::cerr << "beeview: wrote " << out << " (" << image.width() << "x" << image.height() << ", " << o->camera
-              << " camera at " << describe_pose(o->view, pose, scene.georef.get());
+              << " camera at " << session::describe_pose(o->view, pose, scene.georef.get());
     if (o->camera == "bee")
       std::cerr << ", " << eye.size() << " ommatidia x " << sampler.sample_count() << " " << render::to_string(sampler.kind()) << " samples";
     std::cerr << ")\n";

@@ -14,7 +14,7 @@
 #include "beeview/core/atomic_file.h"
 #include "beeview/core/input_error.h"
 #include "cli_common.h"
-#include "season_job.h"
+#include "beeview/session/season_job.h"
 
 namespace beeview::app {
 namespace {
@@ -71,8 +71,8 @@ void add_season(CLI::App& app) {
   plan->add_option("--shards", o->shards, "also list the shards of an N-task job (items, flights, cost, estimate)")
       ->check(int_in(1, 1'000'000));
   plan->callback([o]() {
-    const SeasonJob job(o->manifest, o->demo());
-    const Season& season = job.season();
+    const session::SeasonJob job(o->manifest, o->demo(), stderr_messages());
+    const session::Season& season = job.season();
     std::map<std::string, double> seconds_per_frame;
     if (o->calibrate > 0) seconds_per_frame = job.calibrate(o->calibrate);
     std::printf("%-24s %8s %8s %9s %12s\n", "flight", "fps", "frames", "quality", "estimate");
@@ -99,7 +99,7 @@ void add_season(CLI::App& app) {
     if (o->shards > 0) {
       std::printf("%-8s %8s %8s %12s %12s\n", "shard", "frames", "flights", "cost", "estimate");
       for (int i = 0; i < o->shards; ++i) {
-        const std::vector<WorkItem> items = job.shard(i, o->shards);
+        const std::vector<session::WorkItem> items = job.shard(i, o->shards);
         std::set<std::size_t> flights;
         double cost = 0, s = 0;
         for (const auto& w : items) {
@@ -126,7 +126,7 @@ void add_season(CLI::App& app) {
     std::unique_ptr<tbb::global_control> threads;
     if (o->threads > 0)
       threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, o->threads);
-    const SeasonJob job(o->manifest, o->demo());
+    const session::SeasonJob job(o->manifest, o->demo(), stderr_messages());
     const auto r = job.render_shard(si, sn, [&](std::size_t done, std::size_t total) {
       if (done % 10 == 0 || done == total)
         std::cerr << "beeview: shard " << o->shard << ": " << done << "/" << total << " frames\n";
@@ -155,8 +155,8 @@ void add_season(CLI::App& app) {
   slurm->add_option("-o,--output", o->output, "the script to write (e.g. job.sbatch)")->check(output_file())->required();
   slurm->callback([o]() {
     namespace fs = std::filesystem;
-    const SeasonJob l(o->manifest, o->demo());  // a bad manifest fails here, not on the cluster
-    SlurmJob job;
+    const session::SeasonJob l(o->manifest, o->demo(), stderr_messages());  // a bad manifest fails here, not on the cluster
+    session::SlurmJob job;
     job.manifest = fs::absolute(o->manifest).lexically_normal().string();
     job.beeview = o->beeview.empty() ? fs::read_symlink("/proc/self/exe").string()
                                      : fs::absolute(o->beeview).lexically_normal().string();
@@ -179,7 +179,7 @@ void add_season(CLI::App& app) {
     if (o->demo_triangles_given) job.demo_triangles = o->demo_triangles;
     std::string text;
     try {
-      text = slurm_script(job);
+      text = session::slurm_script(job);
     } catch (const InputError& e) {  // name the option the value came from
       std::string option = e.field();
       std::replace(option.begin(), option.end(), '_', '-');
@@ -205,7 +205,7 @@ void add_season(CLI::App& app) {
   CLI::App* verify = season->add_subcommand("verify", "Report every missing or invalid frame; exit 1 if any");
   common(verify);
   verify->callback([o]() {
-    const SeasonJob job(o->manifest, o->demo());
+    const session::SeasonJob job(o->manifest, o->demo(), stderr_messages());
     const auto problems = job.verify();
     for (const auto& p : problems) std::printf("%s: %s\n", p.path.c_str(), p.what.c_str());
     if (!problems.empty())

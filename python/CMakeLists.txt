@@ -18,10 +18,9 @@ pybind11_add_module(beeview_python MODULE NO_EXTRAS
   src/py_season.cpp)
 set_target_properties(beeview_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${BEEVIEW_PYTHON_PACKAGE_DIR})
 target_compile_definitions(beeview_python PRIVATE BEEVIEW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(beeview_python PRIVATE beeview_app_support beeview_render beeview_geo beeview_eyemodel
+target_link_libraries(beeview_python PRIVATE beeview_session beeview_render beeview_geo beeview_eyemodel
   TBB::tbb)
-# CLI11 is heavy; view_setup.h includes it.
-target_precompile_headers(beeview_python PRIVATE <CLI/CLI.hpp> <pybind11/pybind11.h> <pybind11/numpy.h>)
+target_precompile_headers(beeview_python PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h>)
 
 # The pure-Python part of the package, copied next to the module (a change
 # re-runs the copy at the next build).

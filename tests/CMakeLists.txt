@@ -37,9 +37,9 @@ target_link_libraries(render_tests PRIVATE beeview_render)
 # The kernels' view of a scene and the image formats are internal (render/src).
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
-# What the command line and Python share (apps/ beeview_app_support): seasons.
-beeview_test(app_tests app_support test_season.cpp)
-target_link_libraries(app_tests PRIVATE beeview_app_support)
+# What the command line and Python share (session/): view options, seasons.
+beeview_test(session_tests session test_season.cpp test_view_options.cpp)
+target_link_libraries(session_tests PRIVATE beeview_session)
 
 # The command line, run as a user would (exit codes, files, messages).
 beeview_test(cli_tests cli test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp

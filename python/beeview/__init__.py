@@ -106,7 +106,7 @@ class Renderer(_core.Renderer):
 
     def __init__(self, scene=None, eye=None, species=None, georef=None, *, axes="y-up", border="linear",
                  profile="clean", effects=None, skydome=None, acceptance_rule=None, eye_scale_m_per_mm=1e-3,
-                 demo_triangles=1_000_000, **settings):
+                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, **settings):
         unknown = sorted(set(settings) - set(SETTINGS))
         if unknown:
             raise TypeError(f"Renderer() got unknown settings {unknown}; valid settings: {', '.join(SETTINGS)}")
@@ -118,8 +118,8 @@ class Renderer(_core.Renderer):
                 eye_directions = eye
         if not isinstance(demo_triangles, int) or isinstance(demo_triangles, bool):
             raise TypeError(f"demo_triangles: expects an int, not {type(demo_triangles).__name__}")
-        if not (10_000 <= demo_triangles <= 50_000_000):
-            raise ValueError("demo_triangles: must be in [10000, 50000000]")
+        if not (_core.MIN_DEMO_TRIANGLES <= demo_triangles <= _core.MAX_DEMO_TRIANGLES):
+            raise ValueError(f"demo_triangles: must be in [{_core.MIN_DEMO_TRIANGLES}, {_core.MAX_DEMO_TRIANGLES}]")
         texture_filter = settings.pop("texture_filter", None)
         if texture_filter is not None and not isinstance(texture_filter, str):
             raise TypeError(f"texture_filter: expects a str, not {type(texture_filter).__name__}")

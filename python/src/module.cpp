@@ -2,21 +2,34 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include <CLI/CLI.hpp>
+#include <cstdio>
 #include <string>
 
 #include "beeview/core/input_error.h"
 #include "beeview/render/demo_scene.h"
 #include "beeview/render/image.h"
 #include "bindings.h"
-#include "demo_cache.h"
+#include "beeview/session/demo_cache.h"
 #include "numpy_util.h"
 
 namespace beeview::python {
 
+std::string demo_triangles_range() {
+  return "must be in [" + std::to_string(render::kMinDemoTriangles) + ", " + std::to_string(render::kMaxDemoTriangles) + "]";
+}
+
+session::MessageSink stderr_messages() {
+  return [](const std::string& line) { std::fprintf(stderr, "beeview: %s\n", line.c_str()); };
+}
+
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "beeview: see through an insect's compound eyes (C++ core)";
   m.attr("__version__") = BEEVIEW_VERSION;
+  // The demo terrain's size: the default and the accepted range (render/demo_scene.h).
+  m.attr("DEFAULT_DEMO_TRIANGLES") = render::kDefaultDemoTriangles;
+  m.attr("MIN_DEMO_TRIANGLES") = render::kMinDemoTriangles;
+  m.attr("MAX_DEMO_TRIANGLES") = render::kMaxDemoTriangles;
 
   // Bad input -> beeview.InputError (a ValueError) with the C++ message and
   // its parts (file, line, field, reason) as attributes.
@@ -31,9 +44,6 @@ PYBIND11_MODULE(_core, m) {
       err.attr("field") = e.field();
       err.attr("reason") = e.reason();
       PyErr_SetObject(input_error.ptr(), err.ptr());
-    } catch (const CLI::Error& e) {
-      // The shared set-up validates with the command line's messages.
-      PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
 
@@ -49,9 +59,9 @@ PYBIND11_MODULE(_core, m) {
       "demo_scene",
       [](long triangles) {
         if (triangles < render::kMinDemoTriangles || triangles > render::kMaxDemoTriangles)
-          throw py::value_error("triangles: must be in [10000, 50000000]");
+          throw py::value_error("triangles: " + demo_triangles_range());
         py::gil_scoped_release nogil;
-        return app::ensure_demo_scene(triangles);
+        return session::ensure_demo_scene(triangles, stderr_messages());
       },
       py::arg("triangles") = render::kDefaultDemoTriangles,
       "path of the cached demo terrain's OBJ (georeferenced), generated on first use (progress on stderr)");

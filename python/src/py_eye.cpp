@@ -12,16 +12,16 @@
 #include "beeview/eyemodel/species.h"
 #include "beeview/eyemodel/zone_routine.h"
 #include "bindings.h"
-#include "cli_common.h"
+#include "beeview/session/eye_options.h"
 #include "numpy_util.h"
 
 namespace beeview::python {
 namespace {
 
-app::EyeOptions eye_options(const std::optional<std::string>& species, const std::optional<std::string>& border_table,
+session::EyeOptions eye_options(const std::optional<std::string>& species, const std::optional<std::string>& border_table,
                             const std::string& border, const std::string& profile,
                             const std::optional<std::string>& zone3_factor) {
-  app::EyeOptions o;
+  session::EyeOptions o;
   o.species_file = species.value_or("");
   o.border_table = border_table.value_or("");
   eye::parse_border_method(border);  // InputError naming the accepted names
@@ -60,11 +60,11 @@ void bind_eye(py::module_& m) {
       "generate",
       [](std::optional<std::string> species, std::string border, std::string profile,
          std::optional<std::string> border_table, std::optional<std::string> zone3_factor, bool with_zones) -> py::object {
-        const app::EyeOptions o = eye_options(species, border_table, border, profile, zone3_factor);
+        const session::EyeOptions o = eye_options(species, border_table, border, profile, zone3_factor);
         eye::Eye e;
         {
           py::gil_scoped_release nogil;  // the fitted border runs Ceres (about a second)
-          e = app::generate(o, app::load_species(o));
+          e = session::generate(o, session::load_species(o));
         }
         std::vector<double> v;
         v.reserve(2 * e.ommatidia.size());
@@ -95,10 +95,10 @@ void bind_eye(py::module_& m) {
   m.def(
       "load_species",
       [](std::optional<std::string> path, std::optional<std::string> border_table) {
-        app::EyeOptions o;
+        session::EyeOptions o;
         o.species_file = path.value_or("");
         o.border_table = border_table.value_or("");
-        const eye::Species s = app::load_species(o);
+        const eye::Species s = session::load_species(o);
         py::dict d;
         d["name"] = s.name;
         d["source"] = s.source;
@@ -125,8 +125,8 @@ void bind_eye(py::module_& m) {
          std::optional<std::string> species, std::optional<std::string> border_table) {
         if (side != "lateral" && side != "frontal")
           throw py::value_error("side: must be 'lateral' or 'frontal', not '" + side + "'");
-        const app::EyeOptions o = eye_options(species, border_table, method, "clean", std::nullopt);
-        const eye::Species s = app::load_species(o);
+        const session::EyeOptions o = eye_options(species, border_table, method, "clean", std::nullopt);
+        const eye::Species s = session::load_species(o);
         const bool lateral = side == "lateral";
         std::unique_ptr<eye::BorderFunction> f;
         {

@@ -7,12 +7,12 @@
 #include <string>
 
 #include "bindings.h"
-#include "season_job.h"
+#include "beeview/session/season_job.h"
 
 namespace beeview::python {
 namespace {
 
-py::dict report_dict(const app::SeasonJob::ShardReport& r) {
+py::dict report_dict(const session::SeasonJob::ShardReport& r) {
   py::dict d;
   d["items"] = r.items, d["flights"] = r.flights, d["rendered"] = r.rendered, d["kept"] = r.kept;
   d["cost"] = r.cost, d["seconds"] = r.seconds;
@@ -22,13 +22,13 @@ py::dict report_dict(const app::SeasonJob::ShardReport& r) {
 }  // namespace
 
 void bind_season(py::module_& m) {
-  using app::SeasonJob;
+  using session::SeasonJob;
   py::class_<SeasonJob> s(m, "Season",
                           "A season manifest loaded for work: its scene, eye, flights, frames and shards "
                           "(docs/seasons.md).");
   s.def(py::init([](const std::string& manifest, long demo_triangles) {
           py::gil_scoped_release nogil;
-          return std::make_unique<SeasonJob>(manifest, demo_triangles);
+          return std::make_unique<SeasonJob>(manifest, demo_triangles, stderr_messages());
         }),
         py::arg("manifest"), py::arg("demo_triangles") = render::kDefaultDemoTriangles,
         "loads the manifest, its tracks, the scene and the eye; InputError names the file and field");
@@ -104,11 +104,11 @@ void bind_season(py::module_& m) {
       [](const std::string& manifest, int shards, const std::string& beeview, const std::string& log_dir,
          int cpus_per_task, const std::string& partition, const std::string& time, const std::string& job_name,
          int max_running, long demo_triangles, const std::vector<std::string>& setup) {
-        app::SlurmJob job;
+        session::SlurmJob job;
         job.manifest = manifest, job.shards = shards, job.beeview = beeview, job.log_dir = log_dir;
         job.cpus_per_task = cpus_per_task, job.partition = partition, job.time = time, job.job_name = job_name;
         job.max_running = max_running, job.demo_triangles = demo_triangles, job.setup = setup;
-        return app::slurm_script(job);
+        return session::slurm_script(job);
       },
       py::arg("manifest"), py::arg("shards"), py::arg("beeview"), py::arg("log_dir"), py::arg("cpus_per_task") = 2,
       py::arg("partition") = "", py::arg("time") = "", py::arg("job_name") = "beeview", py::arg("max_running") = 0,

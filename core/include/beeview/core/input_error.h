@@ -31,6 +31,15 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
+// A bad value of an option the user gave (a command-line option, or the
+// Python keyword that stands for it): InputError with no file or line, whose
+// field is the option's name ("--samples"). The command line prints it the way
+// it prints its own option errors; Python sees an InputError.
+class OptionError : public InputError {
+ public:
+  OptionError(const std::string& option, const std::string& message) : InputError("", 0, option, message) {}
+};
+
 // Reads a whole file; throws InputError(path, 0, "", "cannot open ...").
 std::string read_text_file(const std::string& path);
 

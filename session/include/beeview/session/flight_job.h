@@ -14,9 +14,9 @@
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/renderer.h"
 #include "beeview/render/sampler.h"
-#include "view_setup.h"
+#include "beeview/session/view_setup.h"
 
-namespace beeview::app {
+namespace beeview::session {
 
 // The built-in demo flight (data/tracks/demo_flight.csv) and its label.
 extern const char* const kDemoTrackCsv;
@@ -79,4 +79,4 @@ class FlightJob {
   nlohmann::json sidecar_;
 };
 
-}  // namespace beeview::app
+}  // namespace beeview::session

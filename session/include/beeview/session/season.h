@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace beeview::app {
+namespace beeview::session {
 
 inline constexpr double kMaxHeightAboveGround_m = 10000;
 
@@ -96,4 +96,4 @@ struct SlurmJob {
 // ("shards", "time", ...) for values Slurm or the shell would reject.
 std::string slurm_script(const SlurmJob& job);
 
-}  // namespace beeview::app
+}  // namespace beeview::session

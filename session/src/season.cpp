@@ -1,4 +1,4 @@
-#include "season.h"
+#include "beeview/session/season.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "beeview/render/quality.h"
 #include "beeview/core/json_keys.h"
 
-namespace beeview::app {
+namespace beeview::session {
 namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -218,4 +218,4 @@ std::string slurm_script(const SlurmJob& job) {
   return s.str();
 }
 
-}  // namespace beeview::app
+}  // namespace beeview::session

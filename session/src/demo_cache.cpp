@@ -1,16 +1,15 @@
-#include "demo_cache.h"
-
+#include "beeview/session/demo_cache.h"
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
+#include <cstdio>
 #include <mutex>
 
 #include "beeview/core/atomic_file.h"
 #include "beeview/render/demo_scene.h"
 
-namespace beeview::app {
+namespace beeview::session {
 namespace fs = std::filesystem;
 
 std::string demo_scene_dir(long triangles) {
@@ -27,7 +26,7 @@ std::string demo_scene_dir(long triangles) {
   return base + "/demo-scene-v3-" + std::to_string(triangles);
 }
 
-std::string ensure_demo_scene(long triangles) {
+std::string ensure_demo_scene(long triangles, const MessageSink& messages) {
   const std::string dir = demo_scene_dir(triangles);
   const std::string obj = dir + "/scene.obj";
   if (fs::exists(obj)) return obj;
@@ -36,7 +35,7 @@ std::string ensure_demo_scene(long triangles) {
   static std::mutex building;
   std::lock_guard<std::mutex> lock(building);
   if (fs::exists(obj)) return obj;
-  std::cerr << "beeview: generating the demo scene (" << triangles << " triangles) in " << dir << " ...\n";
+  if (messages) messages("generating the demo scene (" + std::to_string(triangles) + " triangles) in " + dir + " ...");
   const auto t0 = std::chrono::steady_clock::now();
   // Built in "<dir>.tmp-<host>-<pid>.<n>" and renamed into place; a build killed
   // half-way leaves that folder, which the next build removes.
@@ -58,8 +57,12 @@ std::string ensure_demo_scene(long triangles) {
     throw;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cerr << "beeview: demo scene ready (" << s << " s)\n";
+  if (messages) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "demo scene ready (%g s)", s);  // as an ostream prints a double
+    messages(buf);
+  }
   return obj;
 }
 
-}  // namespace beeview::app
+}  // namespace beeview::session

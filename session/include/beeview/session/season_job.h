@@ -14,11 +14,12 @@
 
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/sampler.h"
-#include "flight_job.h"
-#include "season.h"
-#include "view_setup.h"
+#include "beeview/session/flight_job.h"
+#include "beeview/session/season.h"
+#include "beeview/session/messages.h"
+#include "beeview/session/view_setup.h"
 
-namespace beeview::app {
+namespace beeview::session {
 
 // A fresh folder under the system's temporary folder (beeview-<what>.tmp-...),
 // created now and removed with everything in it when this goes out of scope.
@@ -39,9 +40,11 @@ class SeasonJob {
   // Loads the manifest, every track (before the scene), the scene and the
   // eye. demo_triangles (--demo-triangles, empty: not given): the demo
   // terrain's size; only for a manifest that names no scene. Throws
-  // InputError naming the file and field (and the flight), and
-  // CLI::ValidationError for --demo-triangles with a manifest's own scene.
-  explicit SeasonJob(const std::string& manifest, std::optional<long> demo_triangles = std::nullopt);
+  // InputError naming the file and field (and the flight), and OptionError
+  // for --demo-triangles with a manifest's own scene. `messages` hears about
+  // the demo scene's generation.
+  explicit SeasonJob(const std::string& manifest, std::optional<long> demo_triangles = std::nullopt,
+                     const MessageSink& messages = {});
   ~SeasonJob();
   SeasonJob(const SeasonJob&) = delete;
   SeasonJob& operator=(const SeasonJob&) = delete;
@@ -95,4 +98,4 @@ class SeasonJob {
   std::vector<double> costs_;
 };
 
-}  // namespace beeview::app
+}  // namespace beeview::session

@@ -6,14 +6,14 @@
 #include <set>
 
 #include "beeview/core/input_error.h"
-#include "season.h"
+#include "beeview/session/season.h"
 #include "test_util.h"
 
-using beeview::app::parse_season;
-using beeview::app::quality_cost;
-using beeview::app::Season;
-using beeview::app::shard_items;
-using beeview::app::WorkItem;
+using beeview::session::parse_season;
+using beeview::session::quality_cost;
+using beeview::session::Season;
+using beeview::session::shard_items;
+using beeview::session::WorkItem;
 
 TEST(Season, ParsesAManifestWithDefaultsAndResolvesPaths) {
   const Season s = parse_season(R"({"scene": "terrain/scene.obj", "flights": [
@@ -131,7 +131,7 @@ TEST(Season, TheAssignmentIsDeterministic) {
 }
 
 TEST(Season, SlurmScriptIsAJobArrayWithTheShardCountFixedAndQuotedPaths) {
-  beeview::app::SlurmJob job;
+  beeview::session::SlurmJob job;
   job.manifest = "/lab/season 2013/it's.json";
   job.beeview = "/opt/beeview/bin/beeview";
   job.log_dir = "/scratch/logs";
@@ -142,7 +142,7 @@ TEST(Season, SlurmScriptIsAJobArrayWithTheShardCountFixedAndQuotedPaths) {
   job.job_name = "beeview-2013";
   job.max_running = 20;
   job.setup = {"module load embree"};
-  const std::string s = beeview::app::slurm_script(job);
+  const std::string s = beeview::session::slurm_script(job);
   EXPECT_EQ(s.rfind("#!/bin/bash\n", 0), 0u);
   for (const char* line : {"#SBATCH --job-name=beeview-2013\n", "#SBATCH --array=0-99%20\n", "#SBATCH --requeue\n",
                            "#SBATCH --cpus-per-task=8\n", "#SBATCH --partition=cpu\n", "#SBATCH --time=1-12:00:00\n",
@@ -155,7 +155,7 @@ TEST(Season, SlurmScriptIsAJobArrayWithTheShardCountFixedAndQuotedPaths) {
   job.partition = job.time = "";
   job.max_running = 0;
   job.demo_triangles = 20000;
-  const std::string t = beeview::app::slurm_script(job);
+  const std::string t = beeview::session::slurm_script(job);
   EXPECT_NE(t.find("#SBATCH --array=0-99\n"), std::string::npos);
   EXPECT_EQ(t.find("--partition"), std::string::npos);
   EXPECT_EQ(t.find("--time"), std::string::npos);
@@ -164,10 +164,10 @@ TEST(Season, SlurmScriptIsAJobArrayWithTheShardCountFixedAndQuotedPaths) {
 
 TEST(Season, SlurmScriptRejectsWhatSlurmOrTheShellWouldMisread) {
   auto message = [](auto change) {
-    beeview::app::SlurmJob job;
+    beeview::session::SlurmJob job;
     job.manifest = "/s/season.json", job.beeview = "/b/beeview", job.log_dir = "/s/logs", job.job_name = "bv";
     change(job);
-    return beeview::test::error_message([&] { beeview::app::slurm_script(job); });
+    return beeview::test::error_message([&] { beeview::session::slurm_script(job); });
   };
   EXPECT_EQ(message([](auto& j) { j.time = "1h"; }),
             "time: must be a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS), not '1h'");

@@ -1,4 +1,4 @@
-#include "flight_job.h"
+#include "beeview/session/flight_job.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,8 +11,10 @@
 #include "beeview/geo/track.h"
 #include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
+#include "beeview/session/fingerprint.h"
+#include "beeview/session/pose.h"
 
-namespace beeview::app {
+namespace beeview::session {
 namespace {
 namespace fs = std::filesystem;
 
@@ -121,8 +123,8 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
       {"sampler", render::to_string(sampler_.kind())},
       {"ommatidia", eye_.size()},
       {"eye_fnv1a64", eye_checksum(eye_)},
-      {"eye_file", view.eye_file},
-      {"eye_csv", view.eye_csv},
+      {"eye_file", view.eye_file.value_or("")},
+      {"eye_csv", view.eye_csv.value_or("")},
       {"ommatidium_px", spec_.ommatidium_px},
       {"skydome", scene.skydome != nullptr},
       {"skydome_fnv1a64", scene.skydome ? skydome_checksum(*scene.skydome, up) : ""},
@@ -184,4 +186,4 @@ bool FlightJob::complete() const {
   return true;
 }
 
-}  // namespace beeview::app
+}  // namespace beeview::session

@@ -1,4 +1,4 @@
-#include "season_job.h"
+#include "beeview/session/season_job.h"
 
 #include <chrono>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
 
-namespace beeview::app {
+namespace beeview::session {
 namespace {
 namespace fs = std::filesystem;
 
@@ -54,14 +54,14 @@ ScratchFolder::~ScratchFolder() {
   fs::remove_all(path_, ec);
 }
 
-SeasonJob::SeasonJob(const std::string& manifest, std::optional<long> demo_triangles) {
+SeasonJob::SeasonJob(const std::string& manifest, std::optional<long> demo_triangles, const MessageSink& messages) {
   season_ = load_season(manifest);
   if (demo_triangles && !season_.scene.empty())
-    throw CLI::ValidationError("--demo-triangles", "sizes the demo terrain; " + manifest + " names its own scene (" +
-                                                       season_.scene + ")");
+    throw OptionError("--demo-triangles",
+                      "sizes the demo terrain; " + manifest + " names its own scene (" + season_.scene + ")");
   for (std::size_t i = 0; i < season_.flights.size(); ++i)  // bad tracks fail before the scene load
     specs_.push_back(in_flight(manifest, i, season_.flights[i].name, [&] { return spec_of(season_.flights[i]); }));
-  view_.scene = season_.scene;
+  if (!season_.scene.empty()) view_.scene = season_.scene;
   view_.demo_triangles = demo_triangles.value_or(render::kDefaultDemoTriangles);
   // Frame counts need only the georeference: every manifest error comes
   // before the scene is generated or read (also with an empty demo cache).
@@ -69,8 +69,8 @@ SeasonJob::SeasonJob(const std::string& manifest, std::optional<long> demo_trian
   for (std::size_t i = 0; i < specs_.size(); ++i)
     frames_.push_back(in_flight(manifest, i, season_.flights[i].name,
                                 [&] { return count_flight_frames(specs_[i], georef.get()); }));
-  scene_ = load_scene(view_);
-  eye_ = std::make_unique<render::CompoundEye>(make_eye(view_));
+  scene_ = load_scene(view_, messages);
+  eye_ = std::make_unique<render::CompoundEye>(make_eye(view_, messages));
   for (std::size_t i = 0; i < specs_.size(); ++i) {
     const SeasonFlight& f = season_.flights[i];
     costs_.push_back(season_.frame_cost.at(f.quality));
@@ -180,4 +180,4 @@ void SeasonJob::set_output_root(const std::string& root) {
     specs_[f].out = season_.flights[f].out = (fs::path(root) / season_.flights[f].name).string();
 }
 
-}  // namespace beeview::app
+}  // namespace beeview::session

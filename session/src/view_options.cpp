@@ -1,0 +1,110 @@
+#include "beeview/session/view_options.h"
+
+#include <cmath>
+#include <filesystem>
+#include <cstdio>
+#include <sstream>
+#include <utility>
+
+#include "beeview/core/input_error.h"
+#include "beeview/render/camera.h"
+
+namespace beeview::session {
+
+geo::UtmPosition parse_at_utm(const std::string& text, double& height_m) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (parts.size() != 4) throw OptionError("--at-utm", "expects ZONE,EASTING,NORTHING,H");
+  geo::UtmPosition u{};
+  try {
+    geo::parse_utm_zone(parts[0], u.zone, u.north);
+    u.easting_m = parse_number(parts[1], "", 0, "easting");
+    u.northing_m = parse_number(parts[2], "", 0, "northing");
+    height_m = parse_number(parts[3], "", 0, "height");
+  } catch (const InputError& e) {
+    throw OptionError("--at-utm", e.what());
+  }
+  return u;
+}
+
+Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {
+  if (v.size() != 3) throw OptionError(option, "expects three comma-separated numbers x,y,z");
+  for (double x : v)
+    if (!std::isfinite(x)) throw OptionError(option, "must be three finite numbers");
+  return {v[0], v[1], v[2]};
+}
+
+std::string format_number(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+std::string georeference_sidecar(const ViewOptions& o) {
+  if (o.georef_file) return *o.georef_file;
+  if (!o.scene) return "<scene>.georef.json";
+  return std::filesystem::path(*o.scene).replace_extension("").string() + ".georef.json";
+}
+
+void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
+  const int given = !o.position.empty() + !o.at_lla.empty() + o.at_utm.has_value() + !o.at_radar.empty();
+  if (given > 1) throw OptionError("--position", "give one of --position, --at-lla, --at-utm, --at-radar");
+  if (!o.direction.empty() && vec3(o.direction, "--direction").norm() == 0)
+    throw OptionError("--direction", "must not be the zero vector");
+  if (vec3(o.up, "--up").norm() == 0) throw OptionError("--up", "must not be the zero vector");
+  // An --up the user gave must define a roll; the default +y hint falls back
+  // to another axis when looking straight up or down (Pose::set_direction).
+  const bool up_given = vec3(o.up, "--up") != Eigen::Vector3d(0, 1, 0);
+  if (up_given && !o.direction.empty() &&
+      vec3(o.direction, "--direction").normalized().cross(vec3(o.up, "--up").normalized()).norm() < 1e-9)
+    throw OptionError("--up", "must not be parallel to --direction");
+  if (!o.sun.empty() && std::fabs(o.sun[0]) > 360) throw OptionError("--sun", "heading must be in [-360, 360] degrees");
+  for (const auto& [v, name] : {std::pair{&o.position, "--position"}, std::pair{&o.look_at, "--look-at"},
+                                std::pair{&o.eye_offset, "--eye-offset"}})
+    if (!v->empty() && vec3(*v, name).cwiseAbs().maxCoeff() > render::kMaxCoordinate_m)
+      throw OptionError(name, "must be within 1e9 m of the scene origin on every axis");
+  if (!o.position.empty() && !o.look_at.empty() &&
+      (vec3(o.position, "--position") - vec3(o.look_at, "--look-at")).norm() == 0)
+    throw OptionError("--look-at", "must differ from the camera position");
+  if (!o.eye_offset.empty() && vec3(o.eye_offset, "--eye-offset").norm() > 1)
+    throw OptionError("--eye-offset", "must be within 1 m of the head centre");
+  if (!o.at_lla.empty()) {
+    const Eigen::Vector3d v = vec3(o.at_lla, "--at-lla");
+    if (v.x() < -90 || v.x() > 90)
+      throw OptionError("--at-lla", "latitude must be in [-90, 90] degrees, got " + format_number(v.x()));
+    if (v.y() < -180 || v.y() > 180)
+      throw OptionError("--at-lla", "longitude must be in [-180, 180] degrees, got " + format_number(v.y()));
+    if (std::fabs(v.z()) > 1e5) throw OptionError("--at-lla", "height must be within 100 km of the ellipsoid");
+  }
+  if (!o.at_radar.empty())
+    for (double x : o.at_radar)
+      if (!std::isfinite(x) || std::fabs(x) > 1e6)
+        throw OptionError("--at-radar", "must be finite metres within 1000 km of the radar");
+  if (!o.sun.empty() && (o.sun[1] < -90 || o.sun[1] > 90))
+    throw OptionError("--sun", "needs a finite heading and an elevation in [-90, 90] degrees");
+  if (o.heading_deg && !(std::fabs(*o.heading_deg) <= 360))
+    throw OptionError("--heading", "must be in [-360, 360] degrees");
+  for (const auto& [used, name] : {std::pair{!o.at_lla.empty(), "--at-lla"}, std::pair{o.at_utm.has_value(), "--at-utm"},
+                                   std::pair{!o.at_radar.empty(), "--at-radar"},
+                                   std::pair{o.heading_deg.has_value(), "--heading"}})
+    if (used && !georef) throw OptionError(name, "needs a georeferenced scene (" + georeference_sidecar(o) + ")");
+  if (!o.at_radar.empty() && georef && !georef->radar().has_value())
+    throw OptionError("--at-radar", "the scene's georeference has no radar position");
+  if (o.height_above_ground_m && !(*o.height_above_ground_m >= 0 && *o.height_above_ground_m <= 10000))
+    throw OptionError("--height-above-ground", "must be in [0, 10000] m");
+  // The species gives the eye and its acceptance angle: with an eye file and
+  // an explicit angle (or the .eye file's own angles) nothing reads it.
+  if (!o.eye.species_file.empty()) {
+    const bool file_angles = o.eye_file && !o.acceptance_rule && !o.acceptance_deg;
+    const bool given_angle = (o.eye_file || o.eye_csv || !o.eye_directions.empty()) && o.acceptance_deg;
+    if (file_angles)
+      throw OptionError("--species", "has no effect with --eye-file, whose own acceptance angles are used "
+                                     "(--acceptance-rule constant or local takes the species' angle)");
+    if (given_angle) throw OptionError("--species", "has no effect with --eye/--eye-file and --acceptance-deg");
+  }
+  if (o.eye_file && (!std::isfinite(o.eye_scale_m_per_mm) || !(o.eye_scale_m_per_mm > 0)))
+    throw OptionError("--eye-scale-m-per-mm", "must be a finite number > 0");
+}
+
+}  // namespace beeview::session
