@@ -1,0 +1,153 @@
+"""The option-space test's inputs (option_space.py): the small scenes, eyes,
+tracks and manifests made once per run, the valid values of options whose
+type says too little, and each command's base runs."""
+import json
+import os
+import shutil
+import subprocess
+
+
+class Fixtures:
+    """Small inputs made once per run in a private folder."""
+
+    def __init__(self, exe, src, root):
+        self.exe, self.src, self.root = exe, src, root
+        self.demo = os.path.join(root, "demo", "scene.obj")
+        run = lambda *a: subprocess.run([exe, *a], cwd=root, capture_output=True, text=True, check=True)
+        run("demo-scene", "--out", "demo", "--triangles", "10000", "--texture-px", "64")
+        self.canvas = os.path.join(src, "data", "test_canvas", "test_scene.obj")
+        run("eye", "generate", "-o", "full.csv")
+        with open(os.path.join(root, "full.csv")) as f:
+            rows = f.read().splitlines()
+        self.eye_csv = os.path.join(root, "small.csv")
+        with open(self.eye_csv, "w") as f:
+            f.write("\n".join(rows[::40]) + "\n")
+        self.eye_csv2 = os.path.join(root, "small2.csv")
+        with open(self.eye_csv2, "w") as f:
+            f.write("\n".join(rows[::37]) + "\n")
+        self.eye_file = os.path.join(root, "small.eye")
+        run("eye", "export", "--eye", self.eye_csv, "-o", self.eye_file)
+        self.species = os.path.join(src, "data", "species", "template.json")
+        # Seidl's border with every azimuth 3 degrees wider: a table that differs from the built-in one.
+        with open(os.path.join(src, "data", "borders", "seidl1981_honeybee.csv")) as f:
+            lines = f.read().splitlines()
+        wider = [lines[0]]
+        for line in lines[1:]:
+            cells = line.split(",")
+            wider.append(",".join(c if i % 2 == 0 or not c.strip() else "%.6g" % (float(c) + 3)
+                                  for i, c in enumerate(cells)))
+        self.border_table = self.write("wider_border.csv", "\n".join(wider) + "\n")
+        self.effects = self.write("haze.effects.json", '{"haze": {"distance_m": 40}}\n')
+        self.skydome = os.path.join(root, "demo", "scene.skydome.json")
+        # The demo's skydome turned by 90 degrees: another skydome than the scene's own.
+        with open(self.skydome) as f:
+            sky = json.load(f)
+        sky["heading_deg"] = sky.get("heading_deg", 0) + 90
+        self.skydome2 = self.write("demo/turned.skydome.json", json.dumps(sky) + "\n")
+        self.track = self.write("track.csv", "time_s,x_m,y_m,z_m\n0,0,0,0\n1,4,0,-3\n2,8,0,-5\n")
+        self.radar_track = self.write("radar.csv", "time_s,x_m,y_m\n0,0,0\n1,3,4\n2,6,7\n")
+        self.radar_track2 = self.write("radar2.csv", "time_s,x_m,y_m\n0,0,0\n1,-3,4\n2,-6,7\n")
+        self.am_eye = os.path.join(src, "data", "eyes", "AM_60185-real.eye")
+        demo_dir = os.path.join(root, "demo")
+        # Season outputs are relative to the manifest: each run gets its own copy ("season.json").
+        self.write("season.json", json.dumps({"flights": [
+            {"name": "a", "track": self.radar_track, "fps": 1, "quality": "fast", "out": "out/a"}]}) + "\n")
+        self.manifest = "season.json"
+        self.demo_dir = demo_dir
+        # The demo with an effects sidecar (for --no-effects), and a flat ground plane.
+        shutil.copytree(demo_dir, os.path.join(root, "demo_fx"))
+        self.demo_fx = os.path.join(root, "demo_fx", "scene.obj")
+        self.write("demo_fx/scene.effects.json", '{"haze": {"distance_m": 25}}\n')
+        self.ground = self.write("ground.obj", "v -50 0 -50\nv 50 0 -50\nv 50 1 50\nv -50 0 50\nf 1 2 3\nf 1 3 4\n")
+
+    def write(self, name, text):
+        path = os.path.join(self.root, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+
+def table(fx):
+    """Valid values for options whose type says too little (files, vectors, free text)."""
+    return {
+        "--scene": [fx.ground], "--eye": [fx.eye_csv2], "--acceptance-deg": ["4"], "--eye-file": [fx.eye_file], "--species": [fx.species],
+        "--border-table": [fx.border_table], "--effects": [fx.effects], "--skydome": [fx.skydome2],
+        "--track": [fx.radar_track2], "--against": [os.path.join(fx.src, "data", "eyes", "AM_60186-real.eye")], "--format": ["eye"], "manifest": [fx.manifest],
+        "--agent": ["sub/a.csv", "sub/a.npy"], "--movie": ["sub/m.mp4"], "--track-format": ["scene"],
+        "--position": ["3,8,-4"], "--at-lla": ["50.8155,8.8786,250"], "--at-utm": ["32n,491420,5629295,250"],
+        "--at-radar": ["10,20", "10,20,6"], "--heading": ["90"], "--direction": ["1,-0.2,0", "0,-1,0"],
+        "--look-at": ["20,0,-20"], "--up": ["0.3,1,0"], "--eye-offset": ["0.4,0,0"], "--sun": ["135,35"],
+        "--background": ["0.1,0.9,0.2"], "--haze": ["30"], "--eye-scale-m-per-mm": ["0.01"],
+        "--name": ["Test bee"], "--credit": ["a test"], "--shard": ["0/2"], "--partition": ["batch"],
+        "--time": ["10"], "--log-dir": ["logs2"], "--job-name": ["bvtest"], "--beeview": ["/usr/bin/true"],
+        "--setup": ["module load embree"], "--counts": ["4,16"], "--methods": ["square"], "--distances": ["2,1"],
+        "--seed": ["7"], "--from": ["-20"], "--to": ["20"], "--step": ["2"], "--fps": ["2"],
+        "--reference-samples": ["200"], "--demo-triangles": ["12000"], "--triangles": ["12000"],
+    }
+
+
+# Options added to a run so that an option can act at all (not CLI11 needs),
+# and options taken out of the base run for it.
+def requires(fx):
+    return {"--sun-ambient": ["--sun", "135,35"],
+            "--no-shadows": ["--sun", "135,3"],  # a low sun: the trees' and hills' long shadows are in every view
+            "--no-effects": ["--scene", fx.demo_fx],
+            "--eye-scale-m-per-mm": ["--eye-file", fx.eye_file], "--track-format": ["--track", fx.track],
+            "--distances": ["--position", "0,3,10", "--look-at", "0,2,0"], "--nodes": ["--calibrate", "1"],
+            # A plain OBJ has no georeference: the flight's track in scene coordinates.
+            ("flight", "--scene"): ["--track", fx.track, "--track-format", "scene"]}
+
+
+REMOVES = {"--movie": ["--no-movie"], "--demo-triangles": ["--scene"]}
+# Options taken out of the base run and of its reference, because they exclude
+# the option tested: the benchmarks' small --eye CSV excludes the zone model's
+# options and --eye-file.
+EYE_MODEL = ["--eye"]
+REMOVES_FROM_BOTH = {n: EYE_MODEL for n in ("--border", "--border-table", "--profile", "--zone3-factor", "--species",
+                                           "--eye-file", "--eye-scale-m-per-mm")}
+
+
+def bases(fx):
+    """Per command: the fast base runs (name -> argv), the first one the main one."""
+    d, c = fx.demo, fx.canvas
+    render = {
+        "demo": ["render", "--scene", d, "--quality", "fast", "-o", "out.png"],
+        "plain-obj": ["render", "--scene", c, "--position", "0.2,0.1,1.5", "--quality", "fast", "-o", "out.png"],
+        "eye-file": ["render", "--scene", d, "--eye-file", fx.eye_file, "--quality", "fast", "-o", "out.png"],
+        "pinhole": ["render", "--scene", d, "--camera", "pinhole", "--width", "40", "--height", "30", "-o", "out.png"],
+        "panoramic": ["render", "--scene", d, "--camera", "panoramic", "--width", "60", "-o", "out.png"],
+    }
+    return {
+        "eye generate": {"main": ["eye", "generate", "-o", "out.csv"]},
+        "eye border": {"main": ["eye", "border", "--from", "-10", "--to", "10", "--step", "5", "-o", "out.csv"]},
+        "eye plot": {"main": ["eye", "plot", "-o", "out.png"]},
+        "eye export": {"main": ["eye", "export", "-o", "out.eye"]},
+        "eye fit-border": {"main": ["eye", "fit-border", "-o", "fit.json"]},
+        "eye validate": {"main": ["eye", "validate", "-o", "val"]},
+        "eye fit-species": {"main": ["eye", "fit-species", "--against", fx.am_eye, "-o", "sp.json"]},
+        "demo-scene": {"main": ["demo-scene", "--out", "d", "--triangles", "10000", "--texture-px", "16"]},
+        "render": render,
+        "bench render": {"main": ["bench", "render", "--scene", d, "--quality", "fast", "--views", "1"]},
+        "bench accuracy": {"main": ["bench", "accuracy", "--scene", d, "--eye", fx.eye_csv, "--counts", "1",
+                                    "--methods", "disk", "--runs", "1", "--reference-samples", "100", "--out", "acc"]},
+        "bench effects": {"main": ["bench", "effects", "--scene", d, "--eye", fx.eye_csv, "--quality", "fast",
+                                   "--runs", "3"]},
+        "bench season": {"main": ["bench", "season", fx.manifest, "--demo-triangles", "12000", "--shards", "1",
+                                  "--repeat", "1"]},
+        "flight": {"main": ["flight", "--scene", d, "--quality", "fast", "--no-movie", "--out", "fl",
+                            "--track", fx.radar_track, "--fps", "1"]},
+        "season plan": {"main": ["season", "plan", fx.manifest, "--demo-triangles", "12000", "--calibrate", "0"]},
+        "season render": {"main": ["season", "render", fx.manifest, "--demo-triangles", "12000"]},
+        "season verify": {"main": ["season", "verify", fx.manifest, "--demo-triangles", "12000"]},
+        "season slurm": {"main": ["season", "slurm", fx.manifest, "--demo-triangles", "12000", "--shards", "2",
+                                  "-o", "job.sbatch"]},
+        "help-tree": {"main": ["help-tree"]},
+    }
+
+
+# Commands that share the view options with render: their own options are
+# tested like render's; the shared ones (parsed and checked by the same code,
+# whose boundary and invalid values render tests) only with valid values, for
+# their effect on this command, except those with a meaning of its own.
+SHARED_WITH_RENDER = {"bench render", "bench accuracy", "bench effects", "flight"}
+OWN_MEANING = {"flight": {"--yaw", "--pitch", "--roll", "--height-above-ground"}}
