@@ -50,8 +50,9 @@ set(BEEVIEW_PY_TEST_ENV
   PYTHONDONTWRITEBYTECODE=1
   MPLBACKEND=Agg)
 foreach(entry
-    test_renderer:Construction test_renderer:Camera test_renderer:Settings test_renderer:Rendering
-    test_renderer:MatchesTheCommandLine test_renderer:ApiCoverage test_renderer:RendererErrors test_renderer:Threads
+    test_renderer:Construction test_renderer:Camera test_renderer:Settings test_renderer:ApiCoverage
+    test_renderer_output:Rendering test_renderer_output:MatchesTheCommandLine
+    test_renderer_errors:RendererErrors test_renderer_errors:Threads
     test_eye:Generate test_eye:SpeciesAndBorder test_eye:EyeErrors
     test_geo:GeoReference test_geo:RendererGeo test_geo:GeoErrors
     test_season:SeasonShards test_season:DaskSeason

@@ -1,4 +1,4 @@
-"""Helpers of the Python tests: paths, the command line, image files."""
+"""Helpers of the Python tests: paths, the command line, image files, the test canvas's renderer."""
 
 import os
 import subprocess
@@ -6,6 +6,8 @@ import tempfile
 import unittest
 
 import numpy as np
+
+import beeview
 
 SOURCE_DIR = os.environ.get("BEEVIEW_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 EXE = os.environ.get("BEEVIEW_EXE", "")
@@ -49,6 +51,13 @@ def read_ppm(path):
     magic, w, h, maxval = fields[0], int(fields[1]), int(fields[2]), int(fields[3])
     assert magic == b"P6" and maxval == 255, (magic, maxval)
     return np.frombuffer(data, np.uint8, count=w * h * 3, offset=pos).reshape(h, w, 3)
+
+
+def canvas(**settings):
+    """The 2 m test canvas seen from 3 m in front, 4 rays per ommatidium (fast)."""
+    r = beeview.Renderer(CANVAS, num_samples=4, position=[0, 0, 3], **settings)
+    r.look_at([0, 0, 0])
+    return r
 
 
 class TempDirTest(unittest.TestCase):
