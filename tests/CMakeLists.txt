@@ -19,8 +19,8 @@ function(beeview_test target folder)
                        PROPERTIES ENVIRONMENT "BEEVIEW_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache/${target}")
 endfunction()
 
-# core: input errors, atomic files, JSON helpers, the monotone cubic, the direction index.
-beeview_test(core_tests core test_core.cpp)
+# core: input errors, atomic files, the JSON reader, the monotone cubic, the direction index.
+beeview_test(core_tests core test_core.cpp test_json_reader.cpp)
 target_link_libraries(core_tests PRIVATE beeview::core)
 
 beeview_test(eyemodel_tests eyemodel test_border.cpp test_species.cpp test_zone_routine.cpp test_hard_cases.cpp
