@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "beeview/core/input_error.h"
-#include "beeview/core/json_keys.h"
+#include "beeview/core/json_reader.h"
 
 namespace beeview::eye {
 
@@ -15,8 +14,6 @@ namespace beeview::eye {
 extern const char* const kHoneybeeJson;
 
 namespace {
-
-using nlohmann::json;
 
 std::string format_number(double v, int digits = 17) {
   std::ostringstream s;
@@ -37,45 +34,14 @@ void check_range(double v, double lo, double hi, bool lo_open, const std::string
   }
 }
 
-// Reads a required (or optional, when `fallback` is given) number.
-double get_number(const json& obj, const char* key, const std::string& path,
-                  const std::string& label, const double* fallback = nullptr) {
-  const std::string field = path.empty() ? key : path + "." + key;
-  auto it = obj.find(key);
-  if (it == obj.end()) {
-    if (fallback) return *fallback;
-    throw InputError(label, 0, field, "missing (required number)");
-  }
-  if (!it->is_number())
-    throw InputError(label, 0, field, std::string("must be a number, got ") + it->type_name());
-  return it->get<double>();
-}
-
-std::string get_string(const json& obj, const char* key, const std::string& label,
-                       bool required) {
-  auto it = obj.find(key);
-  if (it == obj.end()) {
-    if (required) throw InputError(label, 0, key, "missing (required string)");
-    return {};
-  }
-  if (!it->is_string())
-    throw InputError(label, 0, key, std::string("must be a string, got ") + it->type_name());
-  return it->get<std::string>();
-}
-
-std::vector<BorderPoint> get_points(const json& border, const char* side,
-                                    const std::string& label) {
-  const std::string field = std::string("border.") + side;
-  auto it = border.find(side);
-  if (it == border.end()) throw InputError(label, 0, field, "missing (list of [elevation_deg, azimuth_deg])");
-  if (!it->is_array()) throw InputError(label, 0, field, "must be a list of [elevation_deg, azimuth_deg]");
+// A border table: a list of [elevation_deg, azimuth_deg] pairs (checked for
+// range by make_border_table, after reading).
+std::vector<BorderPoint> read_points(const JsonObject& border, const char* side) {
+  const JsonArray list = border.array(side, "list of [elevation_deg, azimuth_deg]");
   std::vector<BorderPoint> points;
-  for (std::size_t i = 0; i < it->size(); ++i) {
-    const json& p = (*it)[i];
-    const std::string pf = field + "[" + std::to_string(i) + "]";
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
-      throw InputError(label, 0, pf, "must be a pair of numbers [elevation_deg, azimuth_deg]");
-    points.push_back({p[0].get<double>(), p[1].get<double>()});
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::vector<double> p = list.numbers(i, 2, {}, "pair of numbers [elevation_deg, azimuth_deg]");
+    points.push_back({p[0], p[1]});
   }
   return points;
 }
@@ -135,45 +101,37 @@ void validate_species(Species& s, const std::string& label) {
 }
 
 Species parse_species_json(const std::string& text, const std::string& label) {
-  const json doc = parse_json_text(text, label);
-  if (!doc.is_object()) throw InputError(label, 0, "", "a species file must be a JSON object");
+  const JsonReader doc(text, label);
   // Unknown keys are errors (a misspelt "acceptence_deg" must not silently
   // leave the default); keys starting with '_' are comments, "fit" is the
   // record written by eye fit-species.
-  check_json_keys(doc, {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "fit"},
-                  label, "");
-  if (auto it = doc.find("interommatidial_deg"); it != doc.end() && it->is_object())
-    check_json_keys(*it, {"h_min", "h_mid", "h_max", "v_min", "v_max"}, label, "interommatidial_deg.");
-  if (auto it = doc.find("border"); it != doc.end() && it->is_object())
-    check_json_keys(*it, {"lateral", "frontal", "lateral_outside_deg", "frontal_outside_deg"}, label, "border.");
-
+  const JsonObject root = doc.root(
+      {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "fit"}, "a species file");
   Species s;
-  s.name = get_string(doc, "name", label, true);
-  s.source = get_string(doc, "source", label, false);
+  s.name = root.string("name");
+  s.source = root.string_or("source", "");
 
-  auto io = doc.find("interommatidial_deg");
-  if (io == doc.end() || !io->is_object())
-    throw InputError(label, 0, "interommatidial_deg",
-                     "missing or not an object {h_min, h_mid, h_max, v_min, v_max}");
-  const std::string p = "interommatidial_deg";
-  s.angles.h_min_deg = get_number(*io, "h_min", p, label);
-  s.angles.h_mid_deg = get_number(*io, "h_mid", p, label);
-  s.angles.h_max_deg = get_number(*io, "h_max", p, label);
-  s.angles.v_min_deg = get_number(*io, "v_min", p, label);
-  s.angles.v_max_deg = get_number(*io, "v_max", p, label);
-  s.pole_guard_deg = get_number(doc, "pole_guard_deg", "", label);
-  s.acceptance_deg = get_number(doc, "acceptance_deg", "", label);
+  const JsonObject io = root.object("interommatidial_deg", {"h_min", "h_mid", "h_max", "v_min", "v_max"});
+  s.angles.h_min_deg = io.number("h_min");
+  s.angles.h_mid_deg = io.number("h_mid");
+  s.angles.h_max_deg = io.number("h_max");
+  s.angles.v_min_deg = io.number("v_min");
+  s.angles.v_max_deg = io.number("v_max");
+  s.pole_guard_deg = root.number("pole_guard_deg");
+  s.acceptance_deg = root.number("acceptance_deg");
 
-  auto b = doc.find("border");
-  if (b == doc.end() || !b->is_object())
-    throw InputError(label, 0, "border", "missing or not an object {lateral, frontal}");
-  s.lateral.points = get_points(*b, "lateral", label);
-  s.frontal.points = get_points(*b, "frontal", label);
-  const double lat_out = 300.0, fr_out = -200.0;
-  s.lateral_outside_deg = get_number(*b, "lateral_outside_deg", "border", label, &lat_out);
-  s.frontal_outside_deg = get_number(*b, "frontal_outside_deg", "border", label, &fr_out);
+  const JsonObject b = root.object("border", {"lateral", "frontal", "lateral_outside_deg", "frontal_outside_deg"});
+  s.lateral.points = read_points(b, "lateral");
+  s.frontal.points = read_points(b, "frontal");
+  s.lateral_outside_deg = b.number_or("lateral_outside_deg", 300.0);
+  s.frontal_outside_deg = b.number_or("frontal_outside_deg", -200.0);
 
-  validate_species(s, label);
+  // The ranges (shared with fitted species): errors on the line of their field.
+  try {
+    validate_species(s, label);
+  } catch (const InputError& e) {
+    doc.fail(e.field(), e.reason());
+  }
   return s;
 }
 

@@ -131,8 +131,8 @@ class EyeErrors(TempDirTest):
         self.assertEqual(str(e), f"{csv}:2: elevation: not a finite number: 'nan'")
         with self.assertRaises(beeview.InputError) as ctx:
             beeview.eye.generate(species=self.write("s.json", '{"name": "x"}'))
-        self.assertEqual(str(ctx.exception), self.path("s.json") + ": interommatidial_deg: missing or not an "
-                         "object {h_min, h_mid, h_max, v_min, v_max}")
+        self.assertEqual(str(ctx.exception), self.path("s.json") + ":1: interommatidial_deg: missing (required "
+                         "object {h_min, h_mid, h_max, v_min, v_max})")
         self.assertEqual(ctx.exception.field, "interommatidial_deg")
         with self.assertRaises(ValueError) as ctx:
             beeview.eye.generate(border="cubic")

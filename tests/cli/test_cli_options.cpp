@@ -242,13 +242,13 @@ TEST(CliOptions, SpeciesMinimaAboveTheirMaximaAreErrors) {
   write_text(dir.file("v.json"), bad.dump());
   CliRun r = run_cli("eye generate --species v.json -o v.csv", dir.path());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("v.json: interommatidial_deg.v_min: must not exceed v_max (5 > 4.5)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("v.json:1: interommatidial_deg.v_min: must not exceed v_max (5 > 4.5)"), std::string::npos) << r.err;
   bad = species;
   bad["interommatidial_deg"]["h_min"] = 4.0;  // h_mid is 3.7
   write_text(dir.file("h.json"), bad.dump());
   r = run_cli("eye generate --species h.json -o h.csv", dir.path());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("h.json: interommatidial_deg.h_min: must not exceed h_mid (4 > 3.7)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("h.json:1: interommatidial_deg.h_min: must not exceed h_mid (4 > 3.7)"), std::string::npos) << r.err;
 }
 
 // Finding 11: validation.md called any border "Seidl & Kaiser 1981".

@@ -181,7 +181,7 @@ TEST(HardCases, UnsortedBorderTableGivesTheSameEyeAsSorted) {
 }
 
 // Two border points at the same elevation: the exact error naming the file,
-// the field and the elevation.
+// the line, the field and the elevation.
 TEST(HardCases, DuplicateElevationsAreAClearError) {
   std::vector<BorderPoint> fr = honeybee().frontal.points;
   fr.push_back({9.9, -15.0});
@@ -190,8 +190,9 @@ TEST(HardCases, DuplicateElevationsAreAClearError) {
     FAIL() << "accepted a duplicate elevation";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "border.frontal");
+    EXPECT_EQ(e.line(), 9);  // the "frontal" key
     EXPECT_EQ(std::string(e.what()),
-              "test.json: border.frontal: duplicate elevation 9.9000000000000004 deg (each "
+              "test.json:9: border.frontal: duplicate elevation 9.9000000000000004 deg (each "
               "elevation may appear once)");
   }
 }
