@@ -5,11 +5,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <vector>
 
 #include "beeview/core/input_error.h"
-#include "beeview/core/json_keys.h"
-#include "json_file.h"
+#include "beeview/core/json_reader.h"
 
 namespace beeview::render {
 
@@ -57,64 +57,41 @@ Eigen::Vector3d direction_from_heading_elevation(double heading_deg, double elev
 }
 
 EffectsDeclaration load_effects(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north) {
-  using nlohmann::json;
-  const json doc = detail::read_json_file(path);
-  if (!doc.is_object()) throw InputError(path, 0, "", "must be a JSON object");
-  auto number = [&](const json& obj, const char* key, const std::string& field, double fallback) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return fallback;
-    if (!it->is_number()) throw InputError(path, 0, field, "must be a number");
-    const double v = it->get<double>();
-    if (!std::isfinite(v)) throw InputError(path, 0, field, "must be finite");
-    return v;
-  };
-  check_json_keys(doc, {"texture_filter", "skydome", "sun", "haze"}, path, "");
+  const JsonReader doc = JsonReader::load(path);
+  const JsonObject root = doc.root({"texture_filter", "skydome", "sun", "haze"}, "an effects file");
   EffectsDeclaration out;
-  if (auto it = doc.find("texture_filter"); it != doc.end()) {
-    if (!it->is_string()) throw InputError(path, 0, "texture_filter", "must be \"nearest\", \"bilinear\" or \"filtered\"");
+  if (root.has("texture_filter")) {
     try {
-      out.texture_filter = parse_texture_filter(it->get<std::string>());
+      out.texture_filter = parse_texture_filter(root.string("texture_filter"));
     } catch (const std::invalid_argument& e) {
-      throw InputError(path, 0, "texture_filter", e.what());
+      root.fail("texture_filter", e.what());
     }
   }
-  if (auto it = doc.find("skydome"); it != doc.end()) {
-    if (!it->is_boolean()) throw InputError(path, 0, "skydome", "must be true or false");
-    out.effects.skydome = it->get<bool>();
-  }
-  if (auto it = doc.find("sun"); it != doc.end()) {
-    if (!it->is_object()) throw InputError(path, 0, "sun", "must be an object");
-    check_json_keys(*it, {"heading_deg", "elevation_deg", "ambient", "shadows"}, path, "sun.");
-    if (!it->contains("elevation_deg")) throw InputError(path, 0, "sun.elevation_deg", "is required");
-    const double heading = number(*it, "heading_deg", "sun.heading_deg", 180);
-    const double elevation = number(*it, "elevation_deg", "sun.elevation_deg", 0);
-    if (elevation < -90 || elevation > 90) throw InputError(path, 0, "sun.elevation_deg", "must be in [-90, 90]");
+  out.effects.skydome = root.boolean_or("skydome", out.effects.skydome);
+  if (root.has("sun")) {
+    const JsonObject o = root.object("sun", {"heading_deg", "elevation_deg", "ambient", "shadows"});
     SunLight sun;
-    sun.direction = direction_from_heading_elevation(heading, elevation, up, north);
-    sun.ambient = number(*it, "ambient", "sun.ambient", sun.ambient);
-    if (auto sh = it->find("shadows"); sh != it->end()) {
-      if (!sh->is_boolean()) throw InputError(path, 0, "sun.shadows", "must be true or false");
-      sun.shadows = sh->get<bool>();
-    }
+    const double elevation_deg = o.number("elevation_deg", JsonRange::closed(-90, 90));
+    const double heading_deg = o.number_or("heading_deg", 180);
+    sun.direction = direction_from_heading_elevation(heading_deg, elevation_deg, up, north);
+    sun.ambient = o.number_or("ambient", sun.ambient, JsonRange::closed(0, 1));
+    sun.shadows = o.boolean_or("shadows", sun.shadows);
     out.effects.sun = sun;
   }
-  if (auto it = doc.find("haze"); it != doc.end()) {
-    if (!it->is_object()) throw InputError(path, 0, "haze", "must be an object");
-    check_json_keys(*it, {"distance_m", "colour"}, path, "haze.");
-    if (!it->contains("distance_m")) throw InputError(path, 0, "haze.distance_m", "is required");
+  if (root.has("haze")) {
+    const JsonObject o = root.object("haze", {"distance_m", "colour"});
     Haze haze;
-    haze.distance_m = number(*it, "distance_m", "haze.distance_m", haze.distance_m);
-    if (auto c = it->find("colour"); c != it->end()) {
-      if (!c->is_array() || c->size() != 3 || !(*c)[0].is_number() || !(*c)[1].is_number() || !(*c)[2].is_number())
-        throw InputError(path, 0, "haze.colour", "must be [r, g, b] in [0, 1]");
-      haze.colour = {(*c)[0].get<float>(), (*c)[1].get<float>(), (*c)[2].get<float>()};
+    haze.distance_m = o.number("distance_m", JsonRange::above(0));
+    if (o.has("colour")) {
+      const std::vector<double> c = o.numbers("colour", 3, JsonRange::closed(0, 1), "list [r, g, b] of numbers in [0, 1]");
+      haze.colour = {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])};
     }
     out.effects.haze = haze;
   }
   try {
     validate(out.effects);
   } catch (const InputError& e) {
-    throw InputError(path, 0, e.field().substr(e.field().rfind("effects.", 0) == 0 ? 8 : 0), e.reason());
+    doc.fail(e.field().substr(e.field().rfind("effects.", 0) == 0 ? 8 : 0), e.reason());
   }
   return out;
 }
