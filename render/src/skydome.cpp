@@ -6,11 +6,12 @@
 
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "beeview/core/input_error.h"
-#include "json_file.h"
+#include "beeview/core/json_reader.h"
 #include "sky_packet.h"
 
 namespace beeview::render {
@@ -196,42 +197,37 @@ Rgb Skydome::colour(const Eigen::Vector3d& origin, const Eigen::Vector3d& d) con
 }
 
 Skydome load_skydome(const std::string& path, const Eigen::Vector3d& up, const Eigen::Vector3d& north) {
-  using nlohmann::json;
-  const json doc = detail::read_json_file(path);
-  auto num = [&](const char* key) {
-    auto it = doc.find(key);
-    if (it == doc.end() || !it->is_number()) throw InputError(path, 0, key, "missing or not a number");
-    return it->get<double>();
-  };
-  auto str = [&](const char* key) {
-    auto it = doc.find(key);
-    if (it == doc.end() || !it->is_string()) throw InputError(path, 0, key, "missing or not a string");
-    return it->get<std::string>();
-  };
-  const auto c = doc.find("centre_m");
-  if (c == doc.end() || !c->is_array() || c->size() != 3 || !(*c)[0].is_number() || !(*c)[1].is_number() ||
-      !(*c)[2].is_number())
-    throw InputError(path, 0, "centre_m", "must be [x, y, z] in scene metres");
-  const Eigen::Vector3d centre((*c)[0].get<double>(), (*c)[1].get<double>(), (*c)[2].get<double>());
+  const JsonReader doc = JsonReader::load(path);
+  // Unknown keys are errors, as in every input file (docs/renderer.md).
+  const JsonObject root = doc.root({"panorama", "sky_image", "centre_m", "radius_m", "bottom_m", "top_m", "heading_deg"},
+                                   "a skydome file");
+  const std::vector<double> c = root.numbers("centre_m", 3, {}, "list [x, y, z] of scene metres");
+  const Eigen::Vector3d centre(c[0], c[1], c[2]);
   // The numbers first (cheap, and their errors should not wait for an image).
-  const double radius = num("radius_m"), bottom = num("bottom_m"), top = num("top_m"), heading = num("heading_deg");
-  if (!std::isfinite(radius) || !(radius > 0)) throw InputError(path, 0, "radius_m", "must be positive");
+  const double radius_m = root.number("radius_m", JsonRange::above(0));
+  const double bottom_m = root.number("bottom_m"), top_m = root.number("top_m");
+  const double heading_deg = root.number("heading_deg");
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   auto image = [&](const char* key) {
+    const std::string name = root.string(key);
     try {
-      return Texture::load((base / str(key)).string());
+      return Texture::load((base / name).string());
     } catch (const InputError& e) {
-      throw InputError(path, 0, key, e.what());
+      root.fail(key, e.what());
     }
   };
   std::optional<Texture> sky_image;
-  if (doc.contains("sky_image")) sky_image = image("sky_image");
+  if (root.has("sky_image")) sky_image = image("sky_image");
   Texture panorama = image("panorama");
   try {
-    return Skydome(std::move(panorama), centre, radius, bottom, top, heading, up, north, SkyColours{},
+    return Skydome(std::move(panorama), centre, radius_m, bottom_m, top_m, heading_deg, up, north, SkyColours{},
                    std::move(sky_image));
   } catch (const InputError& e) {
-    throw InputError(path, 0, e.field(), e.reason());
+    // The constructor names its arguments "skydome.top_m", "skydome.centre"; the file's keys are "top_m", "centre_m".
+    std::string field = e.field();
+    if (field.rfind("skydome.", 0) == 0) field.erase(0, 8);
+    if (field == "centre") field = "centre_m";
+    doc.fail(field, e.reason());
   }
 }
 

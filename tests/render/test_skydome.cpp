@@ -6,7 +6,9 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/core/angles.h"
+#include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
+#include "test_util.h"
 #include "texture_builder.h"
 
 using namespace beeview::render;
@@ -211,4 +213,64 @@ TEST(Skydome, FilteredPacketLookupsReadTheMipLevels) {
     EXPECT_NEAR(r[l], e.r, 2e-3) << l;
     EXPECT_NEAR(b[l], e.b, 2e-3) << l;
   }
+}
+
+// The skydome sidecar (<scene>.skydome.json) refuses unknown keys, as every
+// input file does (docs/renderer.md): a misspelt "radius" must not leave
+// the file without its radius unnoticed, nor a misspelt "sky_imgae" render
+// the gradient instead of the image. The error names the file, the line of
+// the key and the key; '_' keys are comments.
+TEST(SkydomeFile, UnknownKeyIsAnErrorNamingFileLineAndKey) {
+  beeview::test::TempDir dir;
+  const std::string path = dir.file("scene.skydome.json");
+  write_image(Image(8, 4, 0.5f), dir.file("pano.png"));
+  auto error_of = [&](const std::string& text) {
+    beeview::test::write_text(path, text);
+    try {
+      load_skydome(path, kUp, kNorth);
+    } catch (const beeview::InputError& e) {
+      return e;
+    }
+    return beeview::InputError("", -1, "", "no error");
+  };
+  const std::string head = "{\"_comment\": \"horizon\",\n \"panorama\": \"pano.png\",\n \"centre_m\": [0, 0, 0],\n";
+  const beeview::InputError radius =
+      error_of(head + " \"radius\": 2000,\n \"bottom_m\": -60, \"top_m\": 400, \"heading_deg\": 0}\n");
+  EXPECT_EQ(radius.file(), path);
+  EXPECT_EQ(radius.line(), 4);
+  EXPECT_EQ(radius.field(), "radius");
+  EXPECT_EQ(radius.reason(),
+            "unknown key (known keys: panorama, sky_image, centre_m, radius_m, bottom_m, top_m, heading_deg)");
+  const beeview::InputError sky = error_of(head + " \"radius_m\": 2000, \"bottom_m\": -60, \"top_m\": 400,\n"
+                                                  " \"heading_deg\": 0,\n \"sky_imgae\": \"sky.png\"}\n");
+  EXPECT_EQ(sky.line(), 6);
+  EXPECT_EQ(sky.field(), "sky_imgae");
+  // Type and range errors name their line too.
+  const beeview::InputError bottom =
+      error_of(head + " \"radius_m\": 2000,\n \"bottom_m\": \"low\", \"top_m\": 400, \"heading_deg\": 0}\n");
+  EXPECT_STREQ(bottom.what(), (path + ":5: bottom_m: must be a number, got string").c_str());
+  const beeview::InputError top =
+      error_of(head + " \"radius_m\": 2000,\n \"bottom_m\": -60,\n \"top_m\": -70, \"heading_deg\": 0}\n");
+  EXPECT_EQ(top.line(), 6);  // the constructor's check, located at the file's key
+  EXPECT_EQ(top.field(), "top_m");
+  // Without the misspelling the file loads.
+  EXPECT_EQ(error_of(head + " \"radius_m\": 2000, \"bottom_m\": -60, \"top_m\": 400, \"heading_deg\": 0}\n")
+                .reason(),
+            "no error");
+}
+
+// A valid sidecar (with a comment key) gives the values it declares.
+TEST(SkydomeFile, ValidFileWithCommentKeysLoads) {
+  beeview::test::TempDir dir;
+  write_image(Image(8, 4, 0.5f), dir.file("pano.png"));
+  beeview::test::write_text(dir.file("s.skydome.json"),
+                            "{\"_why\": \"test\", \"panorama\": \"pano.png\", \"centre_m\": [1, -0.5, 2],\n"
+                            " \"radius_m\": 1500, \"bottom_m\": -60, \"top_m\": 400, \"heading_deg\": 12.5}\n");
+  const Skydome sky = load_skydome(dir.file("s.skydome.json"), kUp, kNorth);
+  EXPECT_EQ(sky.centre(), Eigen::Vector3d(1, -0.5, 2));
+  EXPECT_EQ(sky.radius_m(), 1500);
+  EXPECT_EQ(sky.bottom_m(), -60);
+  EXPECT_EQ(sky.top_m(), 400);
+  EXPECT_EQ(sky.heading0_deg(), 12.5);
+  EXPECT_EQ(sky.panorama().width(), 8);
 }
