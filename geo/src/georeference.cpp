@@ -7,9 +7,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "beeview/core/angles.h"
 #include "beeview/core/input_error.h"
+#include "beeview/core/json_reader.h"
 
 namespace beeview::geo {
 namespace {
@@ -23,35 +25,26 @@ void check_lat_lon(double lat, double lon, const std::string& field) {
     throw InputError("", 0, field + ".lon_deg", "must be a finite longitude in [-540, 540)");
 }
 
-Eigen::Vector3d axis_named(const std::string& name, const std::string& label, const std::string& field) {
+// Where a scene axis points: axes.x = "east" etc.
+Eigen::Vector3d axis_named(const JsonObject& axes, const char* key) {
+  const std::string name = axes.string(key);
   if (name == "east") return {1, 0, 0};
   if (name == "west") return {-1, 0, 0};
   if (name == "north") return {0, 1, 0};
   if (name == "south") return {0, -1, 0};
   if (name == "up") return {0, 0, 1};
   if (name == "down") return {0, 0, -1};
-  throw InputError(label, 0, field, "must be one of east, west, north, south, up, down; got '" + name + "'");
+  axes.fail(key, "must be one of east, west, north, south, up, down; got '" + name + "'");
 }
 
-double number(const json& obj, const char* key, const std::string& label, const std::string& path) {
-  auto it = obj.find(key);
-  if (it == obj.end()) throw InputError(label, 0, path + "." + key, "missing (required number)");
-  if (!it->is_number()) throw InputError(label, 0, path + "." + key, "must be a number");
-  const double v = it->get<double>();
-  if (!std::isfinite(v)) throw InputError(label, 0, path + "." + key, "must be finite");
-  return v;
-}
-
-LatLonHeight lla_of(const json& doc, const char* key, const std::string& label) {
-  auto it = doc.find(key);
-  if (it == doc.end() || !it->is_object())
-    throw InputError(label, 0, key, "missing or not an object {lat_deg, lon_deg, height_m}");
-  LatLonHeight p{number(*it, "lat_deg", label, key), number(*it, "lon_deg", label, key),
-                 number(*it, "height_m", label, key)};
+// {lat_deg, lon_deg, height_m}; latitude and longitude in range.
+LatLonHeight lla_of(const JsonReader& doc, const JsonObject& root, const char* key) {
+  const JsonObject o = root.object(key, {"lat_deg", "lon_deg", "height_m"});
+  const LatLonHeight p{o.number("lat_deg"), o.number("lon_deg"), o.number("height_m")};
   try {
     check_lat_lon(p.lat_deg, p.lon_deg, key);
   } catch (const InputError& e) {
-    throw InputError(label, 0, e.field(), e.reason());
+    doc.fail(e.field(), e.reason());
   }
   return p;
 }
@@ -107,41 +100,34 @@ Eigen::Matrix3d GeoReference::default_axes() {
 }
 
 GeoReference GeoReference::parse_json(const std::string& text, const std::string& label) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(label, 0, "", std::string("invalid JSON: ") + e.what());
-  }
-  if (!doc.is_object()) throw InputError(label, 0, "", "a georeference must be a JSON object");
-  const LatLonHeight origin = lla_of(doc, "origin", label);
+  const JsonReader doc(text, label);
+  // Unknown keys are errors, as in every input file (docs/flights.md).
+  const JsonObject root = doc.root({"origin", "axes", "scene_to_enu", "radar"}, "a georeference");
+  const LatLonHeight origin = lla_of(doc, root, "origin");
   Eigen::Matrix3d m = default_axes();
-  if (auto a = doc.find("axes"); a != doc.end()) {
-    if (!a->is_object()) throw InputError(label, 0, "axes", "must be an object {x, y, z}");
+  const char* rotation = nullptr;  // the key that gave m
+  if (root.has("axes")) {
+    rotation = "axes";
+    const JsonObject a = root.object("axes", {"x", "y", "z"});
     const char* names[3] = {"x", "y", "z"};
+    for (int i = 0; i < 3; ++i) m.col(i) = axis_named(a, names[i]);
+  } else if (root.has("scene_to_enu")) {
+    rotation = "scene_to_enu";
+    const JsonArray rows = root.array("scene_to_enu", "list of 3 rows of 3 numbers");
+    if (rows.size() != 3) rows.fail("must be 3 rows of 3 numbers, got " + std::to_string(rows.size()) + " rows");
     for (int i = 0; i < 3; ++i) {
-      auto it = a->find(names[i]);
-      if (it == a->end() || !it->is_string())
-        throw InputError(label, 0, std::string("axes.") + names[i], "missing (a direction name)");
-      m.col(i) = axis_named(it->get<std::string>(), label, std::string("axes.") + names[i]);
-    }
-  } else if (auto r = doc.find("scene_to_enu"); r != doc.end()) {
-    if (!r->is_array() || r->size() != 3) throw InputError(label, 0, "scene_to_enu", "must be 3 rows of 3 numbers");
-    for (int i = 0; i < 3; ++i) {
-      const json& row = (*r)[i];
-      if (!row.is_array() || row.size() != 3) throw InputError(label, 0, "scene_to_enu", "must be 3 rows of 3 numbers");
-      for (int j = 0; j < 3; ++j) {
-        if (!row[j].is_number()) throw InputError(label, 0, "scene_to_enu", "must be 3 rows of 3 numbers");
-        m(i, j) = row[j].get<double>();
-      }
+      const std::vector<double> row = rows.numbers(static_cast<std::size_t>(i), 3, {}, "row of 3 numbers");
+      for (int j = 0; j < 3; ++j) m(i, j) = row[static_cast<std::size_t>(j)];
     }
   }
   std::optional<LatLonHeight> radar;
-  if (doc.contains("radar")) radar = lla_of(doc, "radar", label);
+  if (root.has("radar")) radar = lla_of(doc, root, "radar");
   try {
     return GeoReference(origin, m, radar);
   } catch (const InputError& e) {
-    throw InputError(label, 0, e.field(), e.reason());
+    // "axes" names the rotation, whichever key gave it.
+    if (e.field() == "axes" && rotation) root.fail(rotation, e.reason());
+    doc.fail(e.field(), e.reason());
   }
 }
 

@@ -42,7 +42,7 @@ class GeoReference(unittest.TestCase):
         np.testing.assert_array_equal(g2.up, self.g.up)
         with self.assertRaises(beeview.InputError) as ctx:
             beeview.geo.GeoReference.parse_json('{"origin": {"lat_deg": 50}}')
-        self.assertTrue(str(ctx.exception).startswith("<string>: origin"), str(ctx.exception))
+        self.assertTrue(str(ctx.exception).startswith("<string>:1: origin"), str(ctx.exception))
 
     def test_radar_positions_and_headings(self):
         g = self.g

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -167,4 +168,49 @@ TEST(GeoReference, SidecarJsonRoundTripsAndBadFilesNameTheField) {
                          "axes": {"x": "west", "y": "up", "z": "south"}})"), "axes");  // left-handed
   EXPECT_EQ(field_of(R"({"origin": {"lat_deg": 50, "lon_deg": 8, "height_m": 0}, "axes": {"x": "sideways"}})"), "axes.x");
   EXPECT_EQ(field_of("{"), "");
+}
+
+// The georeference sidecar (<scene>.georef.json) refuses unknown keys, as
+// every input file does (docs/flights.md): a misspelt "raddar" must not leave
+// the scene without its radar unnoticed (radar tracks would then fail far
+// from the cause), nor "axis" leave the default axes. The error names the
+// file, the line of the key and the key; '_' keys are comments.
+TEST(GeoReference, UnknownKeysInTheSidecarAreErrorsNamingFileLineAndKey) {
+  auto error_of = [](const std::string& text) {
+    try {
+      GeoReference::parse_json(text, "scene.georef.json");
+    } catch (const beeview::InputError& e) {
+      return e;
+    }
+    return beeview::InputError("", -1, "", "no error");
+  };
+  const std::string origin = "{\"_comment\": \"Marburg\",\n \"origin\": {\"lat_deg\": 50, \"lon_deg\": 8, \"height_m\": 0},\n";
+  const beeview::InputError radar =
+      error_of(origin + " \"raddar\": {\"lat_deg\": 50, \"lon_deg\": 8, \"height_m\": 1}\n}");
+  EXPECT_EQ(radar.file(), "scene.georef.json");
+  EXPECT_EQ(radar.line(), 3);
+  EXPECT_EQ(radar.field(), "raddar");
+  EXPECT_STREQ(radar.what(),
+               "scene.georef.json:3: raddar: unknown key (known keys: origin, axes, scene_to_enu, radar)");
+  const beeview::InputError axis = error_of(origin + "\n \"axis\": {\"x\": \"east\", \"y\": \"north\", \"z\": \"up\"}}");
+  EXPECT_EQ(axis.line(), 4);
+  EXPECT_EQ(axis.field(), "axis");
+  // Inside the objects too.
+  const beeview::InputError height =
+      error_of("{\"origin\": {\"lat_deg\": 50, \"lon_deg\": 8,\n   \"height\": 0}}");
+  EXPECT_EQ(height.line(), 2);
+  EXPECT_EQ(height.field(), "origin.height");
+  // Range, type and rotation errors name their line.
+  EXPECT_EQ(error_of("{\"origin\": {\"lat_deg\": 50,\n \"lon_deg\": 600, \"height_m\": 0}}").line(), 2);
+  EXPECT_EQ(error_of(origin + " \"axes\": {\"x\": \"east\",\n \"y\": 3, \"z\": \"up\"}}").line(), 4);
+  const beeview::InputError rotation =
+      error_of(origin + "\n \"scene_to_enu\": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}");
+  EXPECT_EQ(rotation.line(), 4);
+  EXPECT_EQ(rotation.field(), "scene_to_enu");  // the key that gave the rotation
+  // The same file without the misspelling reads, comment and all.
+  const GeoReference g =
+      GeoReference::parse_json(origin + " \"radar\": {\"lat_deg\": 50, \"lon_deg\": 8, \"height_m\": 1}\n}", "ok.json");
+  ASSERT_TRUE(g.radar().has_value());
+  EXPECT_EQ(g.radar()->height_m, 1.0);
+  EXPECT_EQ(g.origin().lat_deg, 50.0);
 }
