@@ -288,7 +288,7 @@ JsonReader JsonReader::load(const std::string& path) { return JsonReader(read_te
 const std::string& JsonReader::label() const { return doc_->label; }
 const nlohmann::json& JsonReader::json() const { return doc_->value; }
 
-JsonObject JsonReader::root(std::initializer_list<const char*> keys, const std::string& what) const {
+JsonObject JsonReader::root(const JsonKeys& keys, const std::string& what) const {
   const JsonView top(doc_, &doc_->value, 0, "", doc_->lines.line(0));
   if (!doc_->value.is_object())
     top.fail(what + " must be a JSON object, got " + doc_->value.type_name());
@@ -377,26 +377,25 @@ std::vector<double> JsonView::to_numbers(const Child& c, std::size_t count, cons
   return out;
 }
 
-JsonObject JsonView::to_object(const Child& c, std::initializer_list<const char*> keys) const {
-  std::vector<std::string> names(keys.begin(), keys.end());
-  const std::string noun = "object {" + joined(names) + "}";
+JsonObject JsonView::to_object(const Child& c, const JsonKeys& keys) const {
+  const std::string noun = "object {" + joined(keys) + "}";
   if (!c.value) fail_at(c, "missing (required " + noun + ")");
   if (!c.value->is_object()) fail_at(c, "must be " + with_article(noun) + ", got " + c.value->type_name());
-  const JsonObject obj(JsonView(doc_, c.value, c.node, c.field, c.line), names);
+  const JsonObject obj(JsonView(doc_, c.value, c.node, c.field, c.line), keys);
   // The first unknown key in the file (nlohmann's objects are sorted by key).
   const Child* first = nullptr;
   Child unknown{nullptr, -1, "", 0};
   for (auto it = c.value->begin(); it != c.value->end(); ++it) {
     const std::string& key = it.key();
     if (!key.empty() && key[0] == '_') continue;  // a comment
-    if (std::find(names.begin(), names.end(), key) != names.end()) continue;
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
     const Child k = obj.child(&*it, key, obj.field_of(key.c_str()));
     if (!first || k.line < first->line) {
       unknown = k;
       first = &unknown;
     }
   }
-  if (first) fail_at(*first, "unknown key (known keys: " + joined(names) + ")");
+  if (first) fail_at(*first, "unknown key (known keys: " + joined(keys) + ")");
   return obj;
 }
 
@@ -448,7 +447,7 @@ std::vector<double> JsonObject::numbers(const char* key, std::size_t count, cons
   return to_numbers(member(key), count, range, what);
 }
 
-JsonObject JsonObject::object(const char* key, std::initializer_list<const char*> keys) const {
+JsonObject JsonObject::object(const char* key, const JsonKeys& keys) const {
   return to_object(member(key), keys);
 }
 
@@ -478,7 +477,7 @@ std::vector<double> JsonArray::numbers(std::size_t i, std::size_t count, const J
   return to_numbers(element(i), count, range, what);
 }
 
-JsonObject JsonArray::object(std::size_t i, std::initializer_list<const char*> keys) const {
+JsonObject JsonArray::object(std::size_t i, const JsonKeys& keys) const {
   return to_object(element(i), keys);
 }
 

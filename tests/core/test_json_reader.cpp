@@ -181,6 +181,10 @@ TEST(JsonReader, UnknownKeysAreRefusedInFileOrderAndCommentsAllowed) {
   const InputError nested = error_of([&] { root.object("sun", {"elevation_deg"}); });
   EXPECT_STREQ(nested.what(), "k.json:5: sun.colour: unknown key (known keys: elevation_deg)");
   EXPECT_NO_THROW(root.object("sun", {"elevation_deg", "colour"}));
+  // A key list made at run time (e.g. from a table of names).
+  JsonKeys runtime = {"zeta", "alpha"};
+  runtime.push_back("sun");
+  EXPECT_NO_THROW(JsonReader(text, "k.json").root(runtime));
   // Reading a key the object was not opened with is a bug in the reader, not bad input.
   EXPECT_THROW(root.number("beta"), std::logic_error);
   EXPECT_THROW(root.has("_comment"), std::logic_error);

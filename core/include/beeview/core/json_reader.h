@@ -24,7 +24,6 @@
 #pragma once
 
 #include <cstddef>
-#include <initializer_list>
 #include <limits>
 #include <memory>
 #include <string>
@@ -43,6 +42,10 @@ struct JsonDocument;
 
 class JsonObject;
 class JsonArray;
+
+// The keys an object may have: a braced list of names ({"lat_deg", "lon_deg"})
+// or a list made at run time (e.g. the quality presets' names).
+using JsonKeys = std::vector<std::string>;
 
 // The allowed values of a number: an interval whose ends may be open or
 // infinite. The default allows every (finite) number.
@@ -83,7 +86,7 @@ class JsonReader {
   // The top-level value as an object whose keys may be `keys` (and '_'
   // comments). Throws InputError "<what> must be a JSON object, got array"
   // otherwise, or "unknown key" on the first (in file order) undeclared key.
-  JsonObject root(std::initializer_list<const char*> keys, const std::string& what = "the file") const;
+  JsonObject root(const JsonKeys& keys, const std::string& what = "the file") const;
 
   // Line (1-based) of the value named by a dotted field ("border.lateral[1].elevation_deg"):
   // of its longest prefix present in the file ("border.lateral[1]" here, a
@@ -112,6 +115,7 @@ class JsonView {
   int line() const { return line_; }
   // The file's label.
   const std::string& file() const;
+  // The value itself, for what the typed accessors do not cover.
   const nlohmann::json& json() const { return *value_; }
   // Throws InputError(file, line(), field(), message).
   [[noreturn]] void fail(const std::string& message) const;
@@ -131,7 +135,7 @@ class JsonView {
   double to_number(const Child& c, const JsonRange& range) const;
   std::string to_string(const Child& c) const;
   std::vector<double> to_numbers(const Child& c, std::size_t count, const JsonRange& range, const char* what) const;
-  JsonObject to_object(const Child& c, std::initializer_list<const char*> keys) const;
+  JsonObject to_object(const Child& c, const JsonKeys& keys) const;
   JsonArray to_array(const Child& c, const char* what) const;
   [[noreturn]] void fail_at(const Child& c, const std::string& message) const;
 
@@ -167,7 +171,7 @@ class JsonObject : public JsonView {
   std::vector<double> numbers(const char* key, std::size_t count, const JsonRange& range = {},
                               const char* what = nullptr) const;
   // A nested object whose keys may be `keys` (unknown keys are errors).
-  JsonObject object(const char* key, std::initializer_list<const char*> keys) const;
+  JsonObject object(const char* key, const JsonKeys& keys) const;
   // A nested list; `what` ("list of [elevation_deg, azimuth_deg]") names it in messages.
   JsonArray array(const char* key, const char* what = nullptr) const;
 
@@ -200,7 +204,7 @@ class JsonArray : public JsonView {
   std::vector<double> numbers(std::size_t i, std::size_t count, const JsonRange& range = {},
                               const char* what = nullptr) const;
   // Element i as an object whose keys may be `keys`.
-  JsonObject object(std::size_t i, std::initializer_list<const char*> keys) const;
+  JsonObject object(std::size_t i, const JsonKeys& keys) const;
   JsonArray array(std::size_t i, const char* what = nullptr) const;
 
   std::string field_of(std::size_t i) const;
