@@ -71,7 +71,7 @@ void add_flight(CLI::App& app) {
                            ->check(CLI::ExistingFile);
   o->format_opt = cmd->add_option("--track-format", o->format, "columns: radar = time_s,x_m,y_m[,h_m]; lla = time_s,lat,lon[,h]; "
                                                "utm = time_s,zone,easting_m,northing_m[,h]; scene = time_s,x_m,y_m,z_m")
-      ->check(CLI::IsMember({"radar", "lla", "utm", "scene"}))
+      ->check(CLI::IsMember(geo::track_format_names()))
       ->needs(track)
       ->capture_default_str();
   o->height_opt = cmd->add_option("--height-above-ground", o->height_m,

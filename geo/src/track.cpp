@@ -40,11 +40,20 @@ std::string to_string(TrackFormat f) {
   return "?";
 }
 
+namespace {
+constexpr std::pair<const char*, TrackFormat> kTrackFormats[] = {
+    {"radar", TrackFormat::Radar}, {"lla", TrackFormat::Lla}, {"utm", TrackFormat::Utm}, {"scene", TrackFormat::Scene}};
+}  // namespace
+
+std::vector<std::string> track_format_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, format] : kTrackFormats) names.push_back(name);
+  return names;
+}
+
 TrackFormat parse_track_format(const std::string& name) {
-  if (name == "radar") return TrackFormat::Radar;
-  if (name == "lla") return TrackFormat::Lla;
-  if (name == "utm") return TrackFormat::Utm;
-  if (name == "scene") return TrackFormat::Scene;
+  for (const auto& [n, format] : kTrackFormats)
+    if (name == n) return format;
   throw InputError("", 0, "track-format", "unknown track format '" + name + "' (radar, lla, utm or scene)");
 }
 

@@ -8,103 +8,86 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/render/quality.h"
-#include "beeview/core/json_keys.h"
+#include "beeview/core/json_reader.h"
+#include "beeview/geo/track.h"
 
 namespace beeview::session {
 namespace {
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 
 std::string resolve(const std::string& path, const std::string& base_dir) {
   if (path.empty() || fs::path(path).is_absolute()) return path;
   return (fs::path(base_dir) / path).lexically_normal().string();
 }
 
-std::string string_field(const json& obj, const char* key, const std::string& fallback, const std::string& label,
-                         const std::string& field) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) return fallback;
-  if (!it->is_string() || it->get<std::string>().empty())
-    throw InputError(label, 0, field, "must be a non-empty string");
-  return it->get<std::string>();
-}
-
-double number_field(const json& obj, const char* key, double fallback, const std::string& label,
-                    const std::string& field) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) return fallback;
-  if (!it->is_number()) throw InputError(label, 0, field, "must be a number");
-  const double v = it->get<double>();
-  if (!std::isfinite(v)) throw InputError(label, 0, field, "must be a finite number");
+// A string member that must not be empty, or `fallback` when absent.
+std::string nonempty_string_or(const JsonObject& obj, const char* key, const std::string& fallback) {
+  if (!obj.has(key)) return fallback;
+  const std::string v = obj.string(key);
+  if (v.empty()) obj.fail(key, "must be a non-empty string");
   return v;
 }
 
-void require_one_of(const std::string& value, std::initializer_list<const char*> names, const std::string& label,
-                    const std::string& field) {
+void require_one_of(const JsonObject& obj, const char* key, const std::string& value,
+                    const std::vector<std::string>& names) {
   std::string list;
-  for (const char* n : names) {
+  for (const std::string& n : names) {
     if (value == n) return;
-    list += list.empty() ? n : std::string(", ") + n;
+    list += (list.empty() ? "" : ", ") + n;
   }
-  throw InputError(label, 0, field, "must be one of " + list + ", not '" + value + "'");
+  obj.fail(key, "must be one of " + list + ", not '" + value + "'");
 }
 
 }  // namespace
 
 Season parse_season(const std::string& text, const std::string& label, const std::string& base_dir) {
-  const json doc = parse_json_text(text, label);
-  if (!doc.is_object()) throw InputError(label, 0, "", "a season manifest must be a JSON object");
-  check_json_keys(doc, {"scene", "flights", "frame_cost"}, label, "");
+  const JsonReader doc(text, label);
+  const JsonObject root = doc.root({"scene", "flights", "frame_cost"}, "a season manifest");
   Season season;
-  for (const std::string& q : render::quality_names()) season.frame_cost[q] = quality_cost(q);
-  season.scene = resolve(string_field(doc, "scene", "", label, "scene"), base_dir);
-  const auto flights = doc.find("flights");
-  if (flights == doc.end() || !flights->is_array() || flights->empty())
-    throw InputError(label, 0, "flights", "must be a non-empty list of flights");
+  const std::vector<std::string> qualities = render::quality_names();
+  for (const std::string& q : qualities) season.frame_cost[q] = quality_cost(q);
+  season.scene = resolve(nonempty_string_or(root, "scene", ""), base_dir);
+  if (!root.has("flights")) root.fail("flights", "must be a non-empty list of flights");
+  const JsonArray flights = root.array("flights", "non-empty list of flights");
+  if (flights.empty()) root.fail("flights", "must be a non-empty list of flights");
   std::set<std::string> names, outs;
-  for (std::size_t i = 0; i < flights->size(); ++i) {
-    const json& f = (*flights)[i];
-    const std::string at = "flights[" + std::to_string(i) + "]";
-    if (!f.is_object()) throw InputError(label, 0, at, "must be an object");
-    check_json_keys(f, {"name", "track", "format", "fps", "height_above_ground_m", "quality", "out"}, label, at + ".");
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    const JsonObject f = flights.object(i, {"name", "track", "format", "fps", "height_above_ground_m", "quality", "out"});
     SeasonFlight fl;
-    if (f.find("track") == f.end()) throw InputError(label, 0, at + ".track", "missing (a track CSV, or \"demo\")");
-    const std::string track = string_field(f, "track", "", label, at + ".track");
+    fl.line = f.line();
+    if (!f.has("track")) f.fail("track", "missing (a track CSV, or \"demo\")");
+    const std::string track = nonempty_string_or(f, "track", "");
     fl.track = track == "demo" ? track : resolve(track, base_dir);
-    fl.name = string_field(f, "name", track == "demo" ? "demo" : fs::path(track).stem().string(), label, at + ".name");
+    fl.name = nonempty_string_or(f, "name", track == "demo" ? "demo" : fs::path(track).stem().string());
     if (fl.name.find('/') != std::string::npos || fl.name == "." || fl.name == "..")
-      throw InputError(label, 0, at + ".name", "must not contain '/' or be '.' or '..'");
-    fl.format = string_field(f, "format", fl.format, label, at + ".format");
-    require_one_of(fl.format, {"radar", "lla", "utm", "scene"}, label, at + ".format");
-    fl.fps = number_field(f, "fps", fl.fps, label, at + ".fps");
-    if (!(fl.fps > 0) || fl.fps > 1000) throw InputError(label, 0, at + ".fps", "must be in (0, 1000] frames per second");
-    fl.height_above_ground_m = number_field(f, "height_above_ground_m", fl.height_above_ground_m, label,
-                                            at + ".height_above_ground_m");
+      f.fail("name", "must not contain '/' or be '.' or '..'");
+    fl.format = nonempty_string_or(f, "format", fl.format);
+    require_one_of(f, "format", fl.format, geo::track_format_names());
+    fl.fps = f.number_or("fps", fl.fps);
+    if (!(fl.fps > 0) || fl.fps > 1000) f.fail("fps", "must be in (0, 1000] frames per second");
+    fl.height_above_ground_m = f.number_or("height_above_ground_m", fl.height_above_ground_m);
     if (fl.height_above_ground_m < 0 || fl.height_above_ground_m > kMaxHeightAboveGround_m)
-      throw InputError(label, 0, at + ".height_above_ground_m", "must be in [0, 10000] m");
-    fl.quality = string_field(f, "quality", fl.quality, label, at + ".quality");
-    require_one_of(fl.quality, {"fast", "balanced", "accurate"}, label, at + ".quality");
-    fl.out = resolve(string_field(f, "out", fl.name, label, at + ".out"), base_dir);
-    if (!names.insert(fl.name).second) throw InputError(label, 0, at + ".name", "'" + fl.name + "' is used twice");
+      f.fail("height_above_ground_m", "must be in [0, 10000] m");
+    fl.quality = nonempty_string_or(f, "quality", fl.quality);
+    require_one_of(f, "quality", fl.quality, qualities);
+    fl.out = resolve(nonempty_string_or(f, "out", fl.name), base_dir);
+    if (!names.insert(fl.name).second) f.fail("name", "'" + fl.name + "' is used twice");
     // One folder however it is spelled ("o", "o/", "./o", through a symbolic link).
     std::error_code ec;
     fs::path same = fs::weakly_canonical(fs::absolute(fl.out), ec);
     if (ec) same = fs::absolute(fl.out).lexically_normal();
     if (!same.has_filename()) same = same.parent_path();
-    if (!outs.insert(same.string()).second)
-      throw InputError(label, 0, at + ".out", "folder '" + fl.out + "' is used by another flight");
+    if (!outs.insert(same.string()).second) f.fail("out", "folder '" + fl.out + "' is used by another flight");
     season.flights.push_back(std::move(fl));
   }
   // Measured costs replace the defaults as a set: every quality the flights use, in one unit.
-  if (const auto fc = doc.find("frame_cost"); fc != doc.end()) {
-    if (!fc->is_object()) throw InputError(label, 0, "frame_cost", "must be an object like {\"balanced\": 0.07, ...}");
-    check_json_keys(*fc, {"fast", "balanced", "accurate"}, label, "frame_cost.");
+  if (root.has("frame_cost")) {
+    const JsonObject fc = root.object("frame_cost", qualities);
     for (const auto& fl : season.flights)
-      if (fc->find(fl.quality) == fc->end())
-        throw InputError(label, 0, "frame_cost." + fl.quality, "missing (flights use this quality)");
+      if (!fc.has(fl.quality.c_str())) fc.fail(fl.quality.c_str(), "missing (flights use this quality)");
     for (auto& [q, c] : season.frame_cost) {
-      c = number_field(*fc, q.c_str(), c, label, "frame_cost." + q);
-      if (!(c > 0) || c > 1e12) throw InputError(label, 0, "frame_cost." + q, "must be in (0, 1e12]");
+      c = fc.number_or(q.c_str(), c);
+      if (!(c > 0) || c > 1e12) fc.fail(q.c_str(), "must be in (0, 1e12]");
     }
   }
   return season;

@@ -29,15 +29,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Runs f; an InputError without a file is the flight's, so it gets the manifest and flights[i] as its place.
 template <class F>
-auto in_flight(const std::string& manifest, std::size_t i, const std::string& name, F&& f) {
+auto in_flight(const std::string& manifest, std::size_t i, const SeasonFlight& flight, F&& f) {
   try {
     return f();
   } catch (const InputError& e) {
+    const std::string& name = flight.name;
     const std::string where = " (flight '" + name + "')";
     if (!e.file().empty())  // the track's own error
       throw InputError(e.file(), e.line(), e.field(),
                        e.reason() + " (flight '" + name + "', flights[" + std::to_string(i) + "] of " + manifest + ")");
-    throw InputError(manifest, 0, "flights[" + std::to_string(i) + "]" + (e.field().empty() ? "" : "." + e.field()),
+    throw InputError(manifest, flight.line, "flights[" + std::to_string(i) + "]" + (e.field().empty() ? "" : "." + e.field()),
                      e.reason() + where);
   }
 }
@@ -60,14 +61,14 @@ SeasonJob::SeasonJob(const std::string& manifest, std::optional<long> demo_trian
     throw OptionError("--demo-triangles",
                       "sizes the demo terrain; " + manifest + " names its own scene (" + season_.scene + ")");
   for (std::size_t i = 0; i < season_.flights.size(); ++i)  // bad tracks fail before the scene load
-    specs_.push_back(in_flight(manifest, i, season_.flights[i].name, [&] { return spec_of(season_.flights[i]); }));
+    specs_.push_back(in_flight(manifest, i, season_.flights[i], [&] { return spec_of(season_.flights[i]); }));
   if (!season_.scene.empty()) view_.scene = season_.scene;
   view_.demo_triangles = demo_triangles.value_or(render::kDefaultDemoTriangles);
   // Frame counts need only the georeference: every manifest error comes
   // before the scene is generated or read (also with an empty demo cache).
   const std::unique_ptr<geo::GeoReference> georef = load_georeference(view_);
   for (std::size_t i = 0; i < specs_.size(); ++i)
-    frames_.push_back(in_flight(manifest, i, season_.flights[i].name,
+    frames_.push_back(in_flight(manifest, i, season_.flights[i],
                                 [&] { return count_flight_frames(specs_[i], georef.get()); }));
   scene_ = load_scene(view_, messages);
   eye_ = std::make_unique<render::CompoundEye>(make_eye(view_, messages));

@@ -108,7 +108,7 @@ TEST(CliSeason, BadManifestIsAnExactErrorBeforeAnyWork) {
   write_text(dir.file("season.json"), R"({"flights": [{"track": "demo", "fps": -1}]})");
   const CliRun r = run_cli("season render season.json", dir.path());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "beeview: error: season.json: flights[0].fps: must be in (0, 1000] frames per second\n");
+  EXPECT_EQ(r.err, "beeview: error: season.json:1: flights[0].fps: must be in (0, 1000] frames per second\n");
   const CliRun s = run_cli("season render season.json --shard 4/4", dir.path());
   EXPECT_EQ(s.exit_code, 2);
   EXPECT_EQ(s.err.substr(0, s.err.find('\n')), "--shard: must be i/N with 0 <= i < N <= 1000000, not '4/4'");
@@ -128,6 +128,6 @@ TEST(CliSeason, BadManifestIsAnExactErrorBeforeAnyWork) {
   write_text(dir.file("season.json"), R"({"flights": [{"track": "long.csv", "fps": 1000}]})");
   const CliRun u = run_cli("season plan season.json --demo-triangles 20000", dir.path());
   EXPECT_EQ(u.exit_code, 2);
-  EXPECT_EQ(u.err.rfind("beeview: error: season.json: flights[0].", 0), 0u) << u.err;
+  EXPECT_EQ(u.err.rfind("beeview: error: season.json:1: flights[0].", 0), 0u) << u.err;
   EXPECT_NE(u.err.find(" (flight 'long')\n"), std::string::npos) << u.err;
 }

@@ -14,7 +14,6 @@
 #include "beeview/core/atomic_file.h"
 #include "beeview/core/direction_index.h"
 #include "beeview/core/input_error.h"
-#include "beeview/core/json_keys.h"
 #include "beeview/core/monotone_cubic.h"
 #include "test_util.h"
 
@@ -28,25 +27,6 @@ TEST(InputError, NamesFileLineAndField) {
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.field(), "border.lateral");
   EXPECT_STREQ(InputError("", 0, "--samples", "must be at least 1").what(), "--samples: must be at least 1");
-}
-
-// A JSON syntax error is reported on its line; an unknown key by name.
-TEST(JsonKeys, SyntaxErrorsNameTheirLineAndUnknownKeysAreRefused) {
-  try {
-    parse_json_text("{\n  \"a\": 1,\n  \"b\": ,\n}\n", "x.json");
-    FAIL() << "parsed broken JSON";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "x.json");
-    EXPECT_EQ(e.line(), 3) << e.what();
-  }
-  const auto j = parse_json_text("{\"a\": 1, \"_comment\": 2, \"colour\": 3}", "y.json");
-  try {
-    check_json_keys(j, {"a"}, "y.json", "top.");
-    FAIL() << "accepted an unknown key";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "top.colour");  // "_comment" is allowed
-  }
-  EXPECT_NO_THROW(check_json_keys(j, {"a", "colour"}, "y.json", ""));
 }
 
 // A writer that throws leaves neither the file nor its temporary; one that

@@ -43,23 +43,25 @@ TEST(Season, BadManifestsNameTheFileAndField) {
     return beeview::test::error_message([&] { parse_season(text, "season.json", "/s"); });
   };
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "fps": 0}]})"),
-            "season.json: flights[0].fps: must be in (0, 1000] frames per second");
-  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv"}, {"track": "b.csv", "quailty": "fast"}]})"),
-            "season.json: flights[1].quailty: unknown key");
+            "season.json:1: flights[0].fps: must be in (0, 1000] frames per second");
+  // The line is the misspelt key's.
+  EXPECT_EQ(message("{\"flights\": [\n  {\"track\": \"a.csv\"},\n  {\"track\": \"b.csv\",\n   \"quailty\": \"fast\"}]}"),
+            "season.json:4: flights[1].quailty: unknown key (known keys: name, track, format, fps, height_above_ground_m, "
+            "quality, out)");
   EXPECT_EQ(message(R"({"flights": [{"track": "x/a.csv"}, {"track": "y/a.csv"}]})"),
-            "season.json: flights[1].name: 'a' is used twice");
+            "season.json:1: flights[1].name: 'a' is used twice");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "out": "o"}, {"track": "b.csv", "out": "o"}]})"),
-            "season.json: flights[1].out: folder '/s/o' is used by another flight");
-  EXPECT_EQ(message(R"({"flights": [{"fps": 1}]})"), "season.json: flights[0].track: missing (a track CSV, or \"demo\")");
+            "season.json:1: flights[1].out: folder '/s/o' is used by another flight");
+  EXPECT_EQ(message(R"({"flights": [{"fps": 1}]})"), "season.json:1: flights[0].track: missing (a track CSV, or \"demo\")");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "quality": "best"}]})"),
-            "season.json: flights[0].quality: must be one of fast, balanced, accurate, not 'best'");
+            "season.json:1: flights[0].quality: must be one of fast, balanced, accurate, not 'best'");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "format": "gps"}]})"),
-            "season.json: flights[0].format: must be one of radar, lla, utm, scene, not 'gps'");
+            "season.json:1: flights[0].format: must be one of radar, lla, utm, scene, not 'gps'");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": -1}]})"),
-            "season.json: flights[0].height_above_ground_m: must be in [0, 10000] m");
-  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "fps": "fast"}]})"), "season.json: flights[0].fps: must be a number");
-  EXPECT_EQ(message(R"({"flights": []})"), "season.json: flights: must be a non-empty list of flights");
-  EXPECT_EQ(message(R"([1, 2])"), "season.json: a season manifest must be a JSON object");
+            "season.json:1: flights[0].height_above_ground_m: must be in [0, 10000] m");
+  EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "fps": "fast"}]})"), "season.json:1: flights[0].fps: must be a number, got string");
+  EXPECT_EQ(message(R"({"flights": []})"), "season.json:1: flights: must be a non-empty list of flights");
+  EXPECT_EQ(message(R"([1, 2])"), "season.json:1: a season manifest must be a JSON object, got array");
   EXPECT_EQ(message("{\"flights\": [\n{\"track\": \"a.csv\",}]}").substr(0, 29), "season.json:2: invalid JSON: ");
 }
 
@@ -94,8 +96,8 @@ TEST(Season, ShardsPartitionEveryItemExactlyOnceInOrder) {
   for (int n : {1, 4, 9, 64}) all_shards(frames, mixed, n);
 }
 
-// Issue 9, acceptance 3 (by estimated cost): one long flight and several
-// short ones at different qualities; the largest shard is within 15 % of the
+// Balanced by estimated cost: one long flight and several short ones at
+// different qualities; the largest shard is within 15 % of the
 // mean (the bound is one item: here 1024 / (total / 4)).
 TEST(Season, OneLongAndSeveralShortFlightsAreBalancedByCost) {
   const std::vector<std::size_t> frames = {1500, 40, 25, 60, 35, 20};
@@ -202,13 +204,13 @@ TEST(Season, FrameCostIsSamplesPlusTheFrameOverheadUnlessTheManifestMeasuredIt) 
   };
   // Measured costs come as a set: a quality the flights use cannot fall back to the default's unit.
   EXPECT_EQ(message(R"({"frame_cost": {"fast": 0.02}, "flights": [{"track": "demo"}]})"),
-            "season.json: frame_cost.balanced: missing (flights use this quality)");
+            "season.json:1: frame_cost.balanced: missing (flights use this quality)");
   EXPECT_EQ(message(R"({"frame_cost": {"balanced": 0}, "flights": [{"track": "demo"}]})"),
-            "season.json: frame_cost.balanced: must be in (0, 1e12]");
+            "season.json:1: frame_cost.balanced: must be in (0, 1e12]");
   EXPECT_EQ(message(R"({"frame_cost": {"balanced": 1, "best": 2}, "flights": [{"track": "demo"}]})"),
-            "season.json: frame_cost.best: unknown key");
+            "season.json:1: frame_cost.best: unknown key (known keys: fast, balanced, accurate)");
   EXPECT_EQ(message(R"({"frame_cost": [1, 2], "flights": [{"track": "demo"}]})"),
-            "season.json: frame_cost: must be an object like {\"balanced\": 0.07, ...}");
+            "season.json:1: frame_cost: must be an object {fast, balanced, accurate}, got array");
 }
 
 TEST(Season, OneOutputFolderHoweverSpelledAndHeightsAndNamesInRange) {
@@ -216,12 +218,12 @@ TEST(Season, OneOutputFolderHoweverSpelledAndHeightsAndNamesInRange) {
     return beeview::test::error_message([&] { parse_season(text, "season.json", "/s"); });
   };
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "out": "o"}, {"track": "b.csv", "out": "o/"}]})"),
-            "season.json: flights[1].out: folder '/s/o/' is used by another flight");
+            "season.json:1: flights[1].out: folder '/s/o/' is used by another flight");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "out": "o"}, {"track": "b.csv", "out": "./x/../o"}]})"),
-            "season.json: flights[1].out: folder '/s/o' is used by another flight");
+            "season.json:1: flights[1].out: folder '/s/o' is used by another flight");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": 1e308}]})"),
-            "season.json: flights[0].height_above_ground_m: must be in [0, 10000] m");
+            "season.json:1: flights[0].height_above_ground_m: must be in [0, 10000] m");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "name": ".."}]})"),
-            "season.json: flights[0].name: must not contain '/' or be '.' or '..'");
+            "season.json:1: flights[0].name: must not contain '/' or be '.' or '..'");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": 10000}]})"), "no error");
 }

@@ -31,6 +31,8 @@ enum class TrackFormat {
 };
 std::string to_string(TrackFormat f);
 TrackFormat parse_track_format(const std::string& name);  // radar | lla | utm | scene
+// The track formats' names, in the order radar, lla, utm, scene.
+std::vector<std::string> track_format_names();
 
 struct TrackFix {
   double time_s;

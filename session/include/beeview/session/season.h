@@ -35,6 +35,7 @@ struct SeasonFlight {
   double height_above_ground_m = 2;
   std::string quality = "balanced";
   std::string out;  // resolved path
+  int line = 0;     // line of the flight in the manifest (1-based; 0: unknown), for messages
 };
 
 struct Season {
