@@ -13,6 +13,7 @@ set_target_properties(beeview_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_B
 install(TARGETS beeview_oiio LIBRARY DESTINATION lib/beeview)
 
 add_library(beeview_render STATIC
+  src/cone_offsets.cpp
   src/directions.cpp
   src/image.cpp
   src/image_io.cpp

@@ -71,87 +71,6 @@ struct Miss {
   }
 };
 
-// Per-sampler table of (cos rho, sin rho x̂, sin rho ŷ) for one acceptance angle.
-struct OffsetTable {
-  std::vector<float> c, sx, sy, w;
-  OffsetTable() = default;
-  OffsetTable(const Sampler& s, double acceptance_deg, bool mirror_x) {
-    const double scale = acceptance_deg * kDegToRad;
-    for (int i = 0; i < s.sample_count(); ++i) {
-      const double x = mirror_x ? -s.offsets()[i].x() : s.offsets()[i].x(), y = s.offsets()[i].y();
-      const double r = std::hypot(x, y), rho = r * scale;
-      c.push_back(static_cast<float>(std::cos(rho)));
-      sx.push_back(r > 0 ? static_cast<float>(std::sin(rho) * x / r) : 0.0f);
-      sy.push_back(r > 0 ? static_cast<float>(std::sin(rho) * y / r) : 0.0f);
-      w.push_back(static_cast<float>(s.weights()[i]));
-    }
-    // Padded to whole packets (axis direction, weight 0) so packet loops never read past the end.
-    while (c.size() % 16) c.push_back(1.0f), sx.push_back(0.0f), sy.push_back(0.0f), w.push_back(0.0f);
-  }
-};
-
-// sin and cos of x for |x| <= kSmallAngle by their Taylor series to x^15 and
-// x^16 (truncation error < 1e-16); plain arithmetic, so loops over it vectorise.
-constexpr double kSmallAngle = 0.8;
-inline void small_sincos(double x, double& s, double& c) {
-  const double x2 = x * x;
-  s = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
-      x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))));
-  c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
-      x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0))))))));
-}
-
-// The acceptance-independent part of an eye's offset table: per sample its
-// radius r (units of Δρ) and unit tangent direction (ux, uy) (mirrored for
-// the left eye). fill() makes the table for one ommatidium's own acceptance
-// angle without allocating and, for angles up to ~30°, without libm calls
-// (a per-ommatidium std::sin/std::cos table would cost about as much as
-// tracing the ommatidium's rays).
-struct SamplePattern {
-  std::vector<double> r, ux, uy;
-  std::vector<float> w;
-  double max_r = 0;
-  SamplePattern(const Sampler& s, bool mirror_x) {
-    for (int i = 0; i < s.sample_count(); ++i) {
-      const double x = mirror_x ? -s.offsets()[i].x() : s.offsets()[i].x(), y = s.offsets()[i].y();
-      const double rr = std::hypot(x, y);
-      r.push_back(rr);
-      ux.push_back(rr > 0 ? x / rr : 0.0);
-      uy.push_back(rr > 0 ? y / rr : 0.0);
-      w.push_back(static_cast<float>(s.weights()[i]));
-      max_r = std::max(max_r, rr);
-    }
-  }
-  // An empty table of the padded size (filled by fill()).
-  OffsetTable make_table() const {
-    OffsetTable t;
-    const std::size_t n = (r.size() + 15) / 16 * 16;
-    t.c.assign(n, 1.0f), t.sx.assign(n, 0.0f), t.sy.assign(n, 0.0f), t.w.assign(n, 0.0f);
-    std::copy(w.begin(), w.end(), t.w.begin());
-    return t;
-  }
-  void fill(OffsetTable& t, double acceptance_deg) const {
-    const double scale = acceptance_deg * kDegToRad;
-    const std::size_t n = r.size();
-    if (max_r * scale <= kSmallAngle) {
-      for (std::size_t i = 0; i < n; ++i) {
-        double s, c;
-        small_sincos(r[i] * scale, s, c);
-        t.c[i] = static_cast<float>(c);
-        t.sx[i] = static_cast<float>(s * ux[i]);
-        t.sy[i] = static_cast<float>(s * uy[i]);
-      }
-    } else {
-      for (std::size_t i = 0; i < n; ++i) {
-        const double rho = r[i] * scale, s = std::sin(rho);
-        t.c[i] = static_cast<float>(std::cos(rho));
-        t.sx[i] = static_cast<float>(s * ux[i]);
-        t.sy[i] = static_cast<float>(s * uy[i]);
-      }
-    }
-  }
-};
-
 // Ray origin of ommatidium i of eye e relative to the scene's local origin,
 // in double precision: CompoundEye::ray_origin_m minus the scene origin,
 // computed without passing through world coordinates of UTM magnitude.
@@ -524,11 +443,16 @@ struct EyeJob {
       // Tables for the eye's first acceptance angle; ommatidia with another
       // angle fill their own (per-task scratch tables, no allocation per ommatidium).
       const double acceptance = omm[0].acceptance_deg;
-      const OffsetTable table(sampler, acceptance, e == 0);
-      const SamplePattern pattern(sampler, e == 0);
-      std::optional<OffsetTable> refine_table;
-      std::optional<SamplePattern> refine_pattern;
-      if (refine) refine_table.emplace(*refine, acceptance, e == 0), refine_pattern.emplace(*refine, e == 0);
+      const detail::ConeOffsets pattern(sampler, e == 0);
+      detail::OffsetTable table = pattern.make_table();
+      pattern.fill(table, acceptance);
+      std::optional<detail::OffsetTable> refine_table;
+      std::optional<detail::ConeOffsets> refine_pattern;
+      if (refine) {
+        refine_pattern.emplace(*refine, e == 0);
+        refine_table = refine_pattern->make_table();
+        refine_pattern->fill(*refine_table, acceptance);
+      }
       bool varying = false;
       for (const auto& om : omm) varying = varying || om.acceptance_deg != acceptance;
       std::vector<Probe> probes(refine ? omm.size() : 0);
@@ -539,7 +463,7 @@ struct EyeJob {
         RTCIntersectContext ctx = coherent_context();
         Packet qs[kBatch];
         for (Packet& q : qs) q.set_origin(ox, oy, oz);
-        OffsetTable scratch, refine_scratch;
+        detail::OffsetTable scratch, refine_scratch;
         if (varying) {
           scratch = pattern.make_table();
           if (refine) refine_scratch = refine_pattern->make_table();
@@ -547,8 +471,8 @@ struct EyeJob {
         std::size_t local_rays = 0, local_shadow = 0, local_refined = 0;
         Sums acc;
         for (std::size_t i = begin; i < end; ++i) {
-          const OffsetTable* t = &table;
-          const OffsetTable* rt = refine ? &*refine_table : nullptr;
+          const detail::OffsetTable* t = &table;
+          const detail::OffsetTable* rt = refine ? &*refine_table : nullptr;
           const double acc_deg = omm[i].acceptance_deg;
           if (acc_deg != acceptance) {
             pattern.fill(scratch, acc_deg);
@@ -570,7 +494,7 @@ struct EyeJob {
           OmmatidiumFrame f = world_frame(omm[i], r);
           if (integration.rotate) rotate_frame(f, base + i);
           const double acc_rad = acc_deg * kDegToRad;
-          auto integrate = [&](const OffsetTable& tab, int n, double cell_width, Probe* probe) {
+          auto integrate = [&](const detail::OffsetTable& tab, int n, double cell_width, Probe* probe) {
             c.spread_rad = static_cast<float>(acc_rad * cell_width);
             if constexpr (kSky && kFiltered)
               set_sky_lod(c, fast_log2(std::fmax(kFootprintScale * c.spread_rad * skydome->panorama().width() /

@@ -3,6 +3,7 @@
 #include "beeview/core/angles.h"
 
 #include "beeview/core/input_error.h"
+#include "cone_offsets.h"
 #include "scene_kernels.h"
 #include "sky_packet.h"
 

@@ -9,6 +9,7 @@
 
 #include "beeview/core/angles.h"
 #include "beeview/core/input_error.h"
+#include "cone_offsets.h"
 
 namespace beeview::render {
 namespace {
@@ -115,20 +116,7 @@ std::vector<Eigen::Vector3d> sample_directions(const Sampler& sampler, double az
                                                double acceptance_deg, bool mirror_x) {
   Eigen::Vector3d d, ea, ee;
   tangent_frame(azimuth_deg, elevation_deg, d, ea, ee);
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(sampler.offsets().size());
-  const double scale = acceptance_deg * kDegToRad;
-  for (const auto& o : sampler.offsets()) {
-    const double x = mirror_x ? -o.x() : o.x(), y = o.y();
-    const double r = std::hypot(x, y);
-    if (r == 0) {
-      out.push_back(d);
-      continue;
-    }
-    const double rho = r * scale;
-    out.push_back((std::cos(rho) * d + std::sin(rho) * ((x / r) * ea + (y / r) * ee)).normalized());
-  }
-  return out;
+  return detail::ConeOffsets(sampler, mirror_x).directions(d, ea, ee, acceptance_deg);
 }
 
 }  // namespace beeview::render
