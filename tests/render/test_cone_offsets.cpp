@@ -59,7 +59,8 @@ TEST(ConeOffsets, FloatTableIsLibmRoundedToFloat) {
 }
 
 TEST(ConeOffsets, TableIsPaddedToWholePacketsWithTheSamplersWeights) {
-  for (const Sampler& s : {Sampler(SamplerKind::Disk, 441), Sampler(SamplerKind::Vogel, 50), Sampler(SamplerKind::Square, 1)}) {
+  for (const Sampler& s :
+       {Sampler(SamplerKind::Disk, 441), Sampler(SamplerKind::Vogel, 50), Sampler(SamplerKind::Square, 1)}) {
     const ConeOffsets cone(s, false);
     OffsetTable t = cone.make_table();
     cone.fill(t, 2.6);
@@ -87,7 +88,8 @@ TEST(ConeOffsets, TableIsPaddedToWholePacketsWithTheSamplersWeights) {
 // builder (the reference below), bit for bit; the kernels' float rays from the
 // table are those directions to float rounding.
 TEST(ConeOffsets, SampleDirectionsAreTheTablesDirections) {
-  for (const Sampler& s : {Sampler(SamplerKind::Disk, 441), Sampler(SamplerKind::Square, 100), Sampler(SamplerKind::Vogel, 50)}) {
+  for (const Sampler& s :
+       {Sampler(SamplerKind::Disk, 441), Sampler(SamplerKind::Square, 100), Sampler(SamplerKind::Vogel, 50)}) {
     for (bool mirror : {false, true}) {
       for (double acc : {0.7, 2.6, 12.0, 60.0}) {
         const double az = mirror ? -40 : 40, el = 25;
@@ -103,7 +105,8 @@ TEST(ConeOffsets, SampleDirectionsAreTheTablesDirections) {
           const double scale = acc * kDegToRad;
           const double r = std::hypot(x, y), rho = r * scale;
           const Eigen::Vector3d want =
-              r == 0 ? d : Eigen::Vector3d((std::cos(rho) * d + std::sin(rho) * ((x / r) * ea + (y / r) * ee)).normalized());
+              r == 0 ? d
+                     : Eigen::Vector3d((std::cos(rho) * d + std::sin(rho) * ((x / r) * ea + (y / r) * ee)).normalized());
           EXPECT_EQ(got[i], want) << i;
           const Eigen::Vector3d ray = t.c[i] * d + t.sx[i] * ea + t.sy[i] * ee;
           EXPECT_LT((ray - got[i]).norm(), 1e-6) << i;
