@@ -33,6 +33,8 @@ add_library(beeview_render STATIC
   src/quality.cpp
   src/compound_eye.cpp
   src/renderer.cpp
+  src/render_kernels_generic.cpp
+  src/render_kernels_avx512.cpp
   src/demo_scene.cpp
   src/skydome.cpp
   src/effects.cpp
@@ -47,8 +49,10 @@ set_source_files_properties(src/image_plugin.cpp PROPERTIES
 target_compile_definitions(beeview_render PRIVATE TINYOBJLOADER_USE_DOUBLE)
 # Only the shading kernels are built for AVX2 / AVX-512; each runs only where the CPU has it.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  # The renderer's lane loops use sqrt: without errno they vectorise.
-  set_source_files_properties(src/renderer.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+  # The render kernels' lane loops use sqrt: without errno they vectorise.
+  # (render_kernels_avx512.cpp switches to AVX-512 itself, after its includes.)
+  set_source_files_properties(src/render_kernels_generic.cpp src/render_kernels_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-fno-math-errno")
   set_source_files_properties(src/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-math-errno")
   # (GCC 12 headers trip -Wuninitialized on _mm512_undefined_*: a known false positive.)
   set_source_files_properties(src/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-fno-math-errno;-Wno-uninitialized;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")

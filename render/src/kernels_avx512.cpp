@@ -7,12 +7,10 @@
 
 #include <embree3/rtcore_ray.h>
 
+#include "avx512_packet.h"
 #include "sky_packet.h"
 
 namespace beeview::render {
-namespace {
-#include "avx512_packet.inc"
-}  // namespace
 
 // uv interpolation and texture lookup of a packet in one pass.
 void shade_packet16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w,
@@ -20,8 +18,8 @@ void shade_packet16_avx512(const float* triangle_uv, const float* plane, const R
                            float* acc_r, float* acc_g, float* acc_b) {
   const __m512 ww = _mm512_loadu_ps(w);
   __m512 u, v;
-  hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
-  lookup_regs(tiles, width, height, tiles_x, bilinear, repeat, u, v, ww, acc_r, acc_g, acc_b);
+  avx512::hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
+  avx512::lookup_regs(tiles, width, height, tiles_x, bilinear, repeat, u, v, ww, acc_r, acc_g, acc_b);
 }
 
 // Filtered (trilinear, mip-mapped) lookups of a packet in one pass: uv,
@@ -36,7 +34,7 @@ void shade_packet16_filtered_avx512(const float* triangle_uv, const float* plane
   const __mmask16 on = _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ);
   if (!on) return;
   __m512 u, v;
-  hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
+  avx512::hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
   const __m512i prim = _mm512_loadu_si512(rh.hit.primID);
   const __m512 density = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), on, prim, log2_density, 4);
   const __m512 lod = _mm512_add_ps(_mm512_loadu_ps(log2_fp), density);
@@ -58,31 +56,31 @@ void shade_packet16_filtered_avx512(const float* triangle_uv, const float* plane
     if (!_mm512_cmp_ps_mask(wk, _mm512_setzero_ps(), _CMP_GT_OQ)) continue;
     const detail::SkyLevel& L = levels[k];
     if (repeat)
-      accumulate_regs<true, true>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
+      avx512::accumulate_regs<true, true>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
     else
-      accumulate_regs<true, false>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
+      avx512::accumulate_regs<true, false>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
   }
 }
 
 void hit_uv16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w, float* su,
                      float* sv) {
   __m512 u, v;
-  hit_uv_regs(triangle_uv, plane, rh, _mm512_loadu_ps(w), u, v);
+  avx512::hit_uv_regs(triangle_uv, plane, rh, _mm512_loadu_ps(w), u, v);
   _mm512_storeu_ps(su, u);
   _mm512_storeu_ps(sv, v);
 }
 
 void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tiles_x, bool bilinear, bool repeat,
                          const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
-  lookup_regs(t, width, height, tiles_x, bilinear, repeat, _mm512_loadu_ps(u), _mm512_loadu_ps(v), _mm512_loadu_ps(w),
-              acc_r, acc_g, acc_b);
+  avx512::lookup_regs(t, width, height, tiles_x, bilinear, repeat, _mm512_loadu_ps(u), _mm512_loadu_ps(v),
+                      _mm512_loadu_ps(w), acc_r, acc_g, acc_b);
 }
 
-// The skydome's packet step (sky_regs in avx512_packet.inc).
+// The skydome's packet step (avx512::sky_regs in avx512_packet.h).
 unsigned sky_shade16_avx512(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
                             const float* dz, const float* w, const detail::SkyLevel& l0, const detail::SkyLevel& l1,
                             float f, float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
-  return sky_regs(p, sky_image, dx, dy, dz, w, l0, l1, f, w_sky, acc_r, acc_g, acc_b);
+  return avx512::sky_regs(p, sky_image, dx, dy, dz, w, l0, l1, f, w_sky, acc_r, acc_g, acc_b);
 }
 
 }  // namespace beeview::render

@@ -1,84 +1,22 @@
 #include "beeview/render/renderer.h"
 
-#include "beeview/core/angles.h"
+#include <cmath>
+#include <string>
+#include <utility>
 
 #include "beeview/core/input_error.h"
-#include "cone_offsets.h"
-#include "scene_kernels.h"
-#include "sky_packet.h"
-
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-#include <pmmintrin.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <xmmintrin.h>
-
-#include <algorithm>
-#include <cstring>
-#include <functional>
-#include <atomic>
-#include <cmath>
-#include <limits>
-#include <memory>
-#include <optional>
+#include "kernels.h"
 
 namespace beeview::render {
 
-// The kernels, for any CPU ...
-namespace generic {
 namespace {
-#define BEEVIEW_KERNELS_NAME "generic"
-#define BEEVIEW_KERNELS_AVX512 0
-#include "render_kernels.inc"
-#undef BEEVIEW_KERNELS_AVX512
-#undef BEEVIEW_KERNELS_NAME
-}  // namespace
-}  // namespace generic
+using kernels::Avx512Isa;
+using kernels::EffectFlags;
+using kernels::GenericIsa;
 
-// ... and for AVX-512 CPUs (x86-64-v4): the 16-lane loops become single
-// instructions. Templates instantiated here from std, Eigen or TBB keep the
-// target of their definitions (compiled for any CPU), so only this file's own
-// functions carry AVX-512 code. GCC takes the target for a region of the file;
-// clang takes it as an attribute on every function declared in the region
-// (lambdas included), which has the same effect.
-#if defined(__x86_64__) && defined(__GNUC__)
-#define BEEVIEW_HAVE_AVX512_KERNELS 1
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c,movbe"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("arch=x86-64-v4")
-// GCC 12's AVX-512 headers trip -Wuninitialized on _mm512_undefined_* (a known
-// false positive); -Wpsabi notes that lambdas return __m512 (internal, inlined).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
-namespace avx512 {
-namespace {
-#define BEEVIEW_KERNELS_NAME "avx512"
-#define BEEVIEW_KERNELS_AVX512 1
-#include "avx512_packet.inc"
-#include "render_kernels.inc"
-#undef BEEVIEW_KERNELS_AVX512
-#undef BEEVIEW_KERNELS_NAME
-}  // namespace
-}  // namespace avx512
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC diagnostic pop
-#pragma GCC pop_options
-#endif
-#endif
-
-namespace {
 // True when this CPU runs the AVX-512 kernels (the check runs once).
 bool use_avx512() {
-#if defined(BEEVIEW_HAVE_AVX512_KERNELS)
+#if BEEVIEW_HAVE_AVX512_KERNELS
   static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
                           __builtin_cpu_supports("avx512cd");
@@ -88,15 +26,15 @@ bool use_avx512() {
 #endif
 }
 
-// Calls f(K{}) with the kernel set K (generic::Kernels or avx512::Kernels)
-// of this CPU.
+// Calls f(K{}) with the kernels K (kernels::Kernels<GenericIsa> or
+// kernels::Kernels<Avx512Isa>) of this CPU.
 template <class F>
 void with_kernels(Renderer::Kernels which, F&& f) {
-#if defined(BEEVIEW_HAVE_AVX512_KERNELS)
-  if (which == Renderer::Kernels::Auto && use_avx512()) return f(avx512::Kernels{});
+#if BEEVIEW_HAVE_AVX512_KERNELS
+  if (which == Renderer::Kernels::Auto && use_avx512()) return f(kernels::Kernels<Avx512Isa>{});
 #endif
   (void)which;
-  f(generic::Kernels{});
+  f(kernels::Kernels<GenericIsa>{});
 }
 }  // namespace
 
@@ -121,12 +59,10 @@ Image Renderer::render(const PinholeCamera& camera, const Pose& pose) const {
   camera.validate();
   Image img(camera.width, camera.height);
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
-  with_kernels(kernels_, [&](auto k) {
-    using K = decltype(k);
-    const typename K::Camera job{scene_, *this, sky, pose, camera.width, camera.height,
-                                 [&](int x, int y) { return camera.direction(x, y); }, img};
-    K::dispatch(sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value(), job);
-  });
+  const kernels::CameraJob job{scene_, *this, sky, pose, camera.width, camera.height,
+                               [&](int x, int y) { return camera.direction(x, y); }, img};
+  const EffectFlags fx{sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value()};
+  with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   return img;
 }
 
@@ -134,12 +70,10 @@ Image Renderer::render(const PanoramicCamera& camera, const Pose& pose) const {
   camera.validate();
   Image img(camera.width, camera.height());
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
-  with_kernels(kernels_, [&](auto k) {
-    using K = decltype(k);
-    const typename K::Camera job{scene_, *this, sky, pose, camera.width, camera.height(),
-                                 [&](int x, int y) { return camera.direction(x, y); }, img};
-    K::dispatch(sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value(), job);
-  });
+  const kernels::CameraJob job{scene_, *this, sky, pose, camera.width, camera.height(),
+                               [&](int x, int y) { return camera.direction(x, y); }, img};
+  const EffectFlags fx{sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value()};
+  with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   return img;
 }
 
@@ -148,12 +82,10 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
   std::vector<Rgb> out(eye.size());
   EyeStats local;
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
-  with_kernels(kernels_, [&](auto k) {
-    using K = decltype(k);
-    const typename K::Eye job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, nullptr};
-    K::dispatch(sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
-                effects_.haze.has_value(), job);
-  });
+  const kernels::EyeJob job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, nullptr};
+  const EffectFlags fx{sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
+                       effects_.haze.has_value()};
+  with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   if (stats) *stats = local;
   return out;
 }
@@ -165,12 +97,10 @@ Renderer::Rays Renderer::bee_rays(const CompoundEye& eye, const Sampler& sampler
   std::vector<Rgb> out(eye.size());
   EyeStats local;
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
-  with_kernels(kernels_, [&](auto k) {
-    using K = decltype(k);
-    const typename K::Eye job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, &rays};
-    K::dispatch(sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
-                effects_.haze.has_value(), job);
-  });
+  const kernels::EyeJob job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, &rays};
+  const EffectFlags fx{sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
+                       effects_.haze.has_value()};
+  with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   return rays;
 }
 

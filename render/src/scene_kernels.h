@@ -1,4 +1,4 @@
-// The scene as the ray kernels see it (render_kernels.inc, the packet
+// The scene as the ray kernels see it (packet_kernel.h, the packet
 // shaders): Embree's BVH, the per-triangle texture coordinates, the planar
 // mappings and the 16-lane texture lookups. Internal to the renderer: the
 // public Scene (beeview/render/scene.h) names no Embree type.

@@ -89,7 +89,7 @@ TEST(Kernels, GenericAndAvx512CopiesGiveTheSameColoursForEveryEffectSet) {
       const std::vector<Rgb> generic = r.render(eye, sampler, pose);
       r.set_kernels(Renderer::Kernels::Auto);
       const std::vector<Rgb> best = r.render(eye, sampler, pose);
-      // Every compiler beeview supports builds the AVX-512 copy (renderer.cpp).
+      // Every compiler beeview supports builds the AVX-512 copy (render_kernels_avx512.cpp).
       ASSERT_EQ(r.kernel_name(), "avx512");
       ASSERT_EQ(generic.size(), best.size());
       // The view is not trivial: sky, ground and sphere all contribute.
