@@ -6,7 +6,8 @@
 // to the functions defined after the switch, so only the kernels' own code is
 // compiled for AVX-512, and what they use from std, Eigen, TBB, Embree and the
 // rest of beeview keeps the code of its definitions (compiled for any CPU). A
-// kernel header that needs another header has it added here, not to itself.
+// kernel header that needs a header from outside the kernel headers has it
+// added here, not to itself.
 #pragma once
 
 #if defined(__x86_64__)

@@ -22,8 +22,8 @@
 #define BEEVIEW_HAVE_AVX512_KERNELS 0
 #endif
 
-// Kernel steps that were one function before they had names: forced inline,
-// so that naming them costs nothing in the packet loops.
+// Kernel steps with a name of their own and one caller: forced inline, so
+// that the names cost nothing in the packet loops.
 #if defined(__GNUC__)
 #define BEEVIEW_KERNEL_INLINE inline __attribute__((always_inline))
 #else
