@@ -1,11 +1,26 @@
-// AVX-512 packet lookups shared by kernels_avx512.cpp and the AVX-512 copy of
-// the renderer's kernels (renderer.cpp): included inside an anonymous
-// namespace of code compiled for AVX-512, after <immintrin.h>, <algorithm>,
-// <cstdint>, <embree3/rtcore_ray.h> and "sky_packet.h". (No include guard: included once per such translation unit.)
+// AVX-512 packet steps in registers: texture lookups, uv of hits, the
+// skydome's packet step. For code compiled for AVX-512 only: kernels_avx512.cpp
+// (-mavx512f) and the AVX-512 render kernels (render_kernels_avx512.cpp,
+// x86-64-v4), which include it where that target is on. The functions are
+// static, so each of those translation units has its own copy, compiled for
+// its own target.
+#pragma once
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+#include <embree3/rtcore_ray.h>
+
+#include "sky_packet.h"
+
+namespace beeview::render::avx512 {
 
 template <bool kBilinear, bool kRepeat>
-inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, __m512 uu, __m512 vv,
-                            __m512 ww, float* acc_r, float* acc_g, float* acc_b) {
+static inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, __m512 uu, __m512 vv,
+                                   __m512 ww, float* acc_r, float* acc_g, float* acc_b) {
   const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(kBilinear ? 0.5f : 0.0f);
   const __m512i iw = _mm512_set1_epi32(width), ih = _mm512_set1_epi32(height);
   const __m512i iw1 = _mm512_set1_epi32(width - 1), ih1 = _mm512_set1_epi32(height - 1);
@@ -87,8 +102,8 @@ inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, i
 }
 
 // accumulate_regs for a run-time filter (bilinear or nearest) and wrap.
-inline void lookup_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
-                        __m512 u, __m512 v, __m512 w, float* acc_r, float* acc_g, float* acc_b) {
+static inline void lookup_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear,
+                               bool repeat, __m512 u, __m512 v, __m512 w, float* acc_r, float* acc_g, float* acc_b) {
   if (bilinear && repeat) return accumulate_regs<true, true>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
   if (bilinear) return accumulate_regs<true, false>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
   if (repeat) return accumulate_regs<false, true>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
@@ -96,8 +111,8 @@ inline void lookup_regs(const std::uint32_t* tiles, int width, int height, int t
 }
 
 // Interpolated uv of 16 hits (lanes with w <= 0 give 0, without loading).
-inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv, __m512 ww,
-                    __m512& u, __m512& v) {
+static inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const float* bu, const float* bv,
+                           __m512 ww, __m512& u, __m512& v) {
   const __mmask16 on = _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ);
   const __m512i prim = _mm512_loadu_si512(prim_id);
   const __m512 b1 = _mm512_loadu_ps(bu), b2 = _mm512_loadu_ps(bv);
@@ -132,7 +147,7 @@ inline void uv_regs(const float* triangle_uv, const unsigned* prim_id, const flo
 // relative to the mesh's anchor c: p = (org - c) + tfar dir (metres), then
 // u = a_u . p + u_c, v = a_v . p + v_c (plane as Scene::uv_plane). Lanes not
 // in `on` give 0.
-inline void plane_uv_regs(const float* plane, const RTCRay16& ray, __mmask16 on, __m512& u, __m512& v) {
+static inline void plane_uv_regs(const float* plane, const RTCRay16& ray, __mmask16 on, __m512& u, __m512& v) {
   const __m512 t = _mm512_loadu_ps(ray.tfar);
   auto rel = [&](const float* org, const float* dir, float c) {
     return _mm512_fmadd_ps(t, _mm512_loadu_ps(dir), _mm512_sub_ps(_mm512_loadu_ps(org), _mm512_set1_ps(c)));
@@ -151,8 +166,8 @@ inline void plane_uv_regs(const float* plane, const RTCRay16& ray, __mmask16 on,
 
 // Texture coordinates of 16 hits (Scene::hit_uv16): from the plane when the
 // mesh has one (plane != nullptr), else interpolated from triangle_uv.
-inline void hit_uv_regs(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, __m512 ww, __m512& u,
-                        __m512& v) {
+static inline void hit_uv_regs(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, __m512 ww,
+                               __m512& u, __m512& v) {
   if (plane) return plane_uv_regs(plane, rh.ray, _mm512_cmp_ps_mask(ww, _mm512_setzero_ps(), _CMP_GT_OQ), u, v);
   uv_regs(triangle_uv, rh.hit.primID, rh.hit.u, rh.hit.v, ww, u, v);
 }
@@ -161,9 +176,10 @@ inline void hit_uv_regs(const float* triangle_uv, const float* plane, const RTCR
 // the bilinear panorama lookup of its wall lanes.
 // Trilinear when f > 0: level l0 weighted 1 - f, level l1 weighted f. Returns
 // the wall lanes (bits 0-15) and the ground lanes (bits 16-31).
-inline unsigned sky_regs(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
-                            const float* dz, const float* w, const detail::SkyLevel& l0, const detail::SkyLevel& l1,
-                            float f, float* w_sky, float* acc_r, float* acc_g, float* acc_b) {
+static inline unsigned sky_regs(const detail::SkyPacketParams& p, bool sky_image, const float* dx, const float* dy,
+                                const float* dz, const float* w, const detail::SkyLevel& l0,
+                                const detail::SkyLevel& l1, float f, float* w_sky, float* acc_r, float* acc_g,
+                                float* acc_b) {
   auto bc = [](float x) { return _mm512_set1_ps(x); };
   const __m512 zero = _mm512_setzero_ps(), one = bc(1.0f);
   const __m512 x = _mm512_loadu_ps(dx), y = _mm512_loadu_ps(dy), z = _mm512_loadu_ps(dz), ww = _mm512_loadu_ps(w);
@@ -222,3 +238,5 @@ inline unsigned sky_regs(const detail::SkyPacketParams& p, bool sky_image, const
                                 acc_r, acc_g, acc_b);
   return masks;
 }
+
+}  // namespace beeview::render::avx512
