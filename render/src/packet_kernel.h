@@ -19,16 +19,24 @@ struct EffectSet {
 
 // One thread's tracing state: flush-to-zero and denormals-are-zero set
 // (denormals slow Embree's traversal; one MXCSR write per task) and a
-// coherent intersection context.
+// coherent intersection context. The thread's floating-point mode is given
+// back when the task ends: the caller's thread (a Python interpreter, an
+// agent's own arithmetic) must not be left flushing its denormals to zero.
 template <class Isa>
 struct TraceContext {
   RTCIntersectContext ctx;
-  TraceContext() {
+  TraceContext() : saved_csr_(_mm_getcsr()) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   }
+  ~TraceContext() { _mm_setcsr(saved_csr_); }
+  TraceContext(const TraceContext&) = delete;
+  TraceContext& operator=(const TraceContext&) = delete;
+
+ private:
+  unsigned int saved_csr_;
 };
 
 // A 16-wide packet. Fields Embree does not write (origin, tnear, time, mask,

@@ -3,6 +3,7 @@
 // local acceptance rule and the panel image layout. Every expected value is
 // computed in the test from the records, the geometry or the sampler.
 #include <gtest/gtest.h>
+#include <xmmintrin.h>
 
 #include <cmath>
 #include <cstdio>
@@ -514,4 +515,28 @@ TEST(EyeFile, AgentOutputGivesTheAxesAnglesPerOmmatidium) {
   }
   EXPECT_FALSE(std::getline(in, line));
   EXPECT_EQ(agent_npy(eye, colours).size() % 8, 0u);
+}
+
+// The kernels trace with flush-to-zero and denormals-are-zero on, and give the
+// calling thread its floating-point mode back: a Python interpreter or an
+// agent's own arithmetic after a render still sees denormals.
+TEST(Render, RenderingLeavesTheCallersFloatingPointModeAsItWas) {
+  const Scene scene = textured_plane(-2, 3);
+  const Renderer renderer(scene);
+  // Enough ommatidia that the calling thread takes part in the parallel work.
+  std::vector<beeview::eye::Direction> dirs;
+  for (int a = -80; a <= 80; a += 2)
+    for (int e = -60; e <= 60; e += 2) dirs.push_back({static_cast<double>(a), static_cast<double>(e)});
+  const CompoundEye eye(dirs, 2.6);
+  constexpr unsigned int kModeBits = ~0x3Fu;  // the low six bits are sticky exception flags, not the mode
+  const unsigned int before = _mm_getcsr() & kModeBits;
+  ASSERT_EQ(before & (_MM_FLUSH_ZERO_ON | 0x0040u), 0u) << "the test starts with denormals on";
+  renderer.render(eye, Sampler(SamplerKind::Disk, 1), Pose());
+  renderer.bee_rays(eye, Sampler(SamplerKind::Disk, 1), Pose());  // what the benchmarks trace
+  PinholeCamera camera;
+  camera.width = camera.height = 8;
+  renderer.render(camera, Pose());
+  EXPECT_EQ(_mm_getcsr() & kModeBits, before);
+  volatile double tiny = 1e-310;  // a denormal double
+  EXPECT_GT(tiny * 1.0, 0.0) << "denormals flushed to zero after a render";
 }
