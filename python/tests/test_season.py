@@ -91,8 +91,8 @@ class SeasonShards(TempDirTest):
             f.write('{"flights": [{"track": "demo", "fps": -1}]}')
         with self.assertRaises(beeview.InputError) as e:
             beeview.season.Season(bad, demo_triangles=DEMO_TRIANGLES)
-        self.assertEqual(str(e.exception), bad + ": flights[0].fps: must be in (0, 1000] frames per second")
-        self.assertEqual(e.exception.field, "flights[0].fps")
+        self.assertEqual(str(e.exception), bad + ":1: flights[0].fps: must be in (0, 1000] frames per second")
+        self.assertEqual((e.exception.field, e.exception.line), ("flights[0].fps", 1))
         s = beeview.season.Season(make_season(self.path("s")), demo_triangles=DEMO_TRIANGLES)
         with self.assertRaises(beeview.InputError) as e:
             s.shard(4, 4)
