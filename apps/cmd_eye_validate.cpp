@@ -546,8 +546,7 @@ void add_eye_validate(CLI::App& eye_cmd) {
     Validation v;
     v.species = species.name;
     v.profile = o->eye.profile;
-    v.zone3_factor = o->eye.zone3_factor.empty() ? (o->eye.profile == "thesis" ? "thesis" : "continuous")
-                                                 : o->eye.zone3_factor;
+    v.zone3_factor = o->eye.zone3_factor.value_or(o->eye.profile == "thesis" ? "thesis" : "continuous");
     v.border_label = session::border_points_label(o->eye);
     for (const auto& name : methods) {
       progress.step("validating the " + name + " border");

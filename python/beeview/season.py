@@ -13,13 +13,12 @@ render_shard(manifest, i, n) below loads the season in the worker and renders
 one shard; docs/seasons.md shows the Dask recipe.
 """
 
-from ._core import DEFAULT_DEMO_TRIANGLES as _DEFAULT_DEMO_TRIANGLES
 from ._core.season import Season, slurm_script
 
 __all__ = ["Season", "render_shard", "slurm_script"]
 
 
-def render_shard(manifest, i, n, demo_triangles=_DEFAULT_DEMO_TRIANGLES):
+def render_shard(manifest, i, n, demo_triangles=None):
     """Loads the season `manifest` and renders shard i of n (frames already
     complete on disk are kept). Returns {items, flights, rendered, kept, cost,
     seconds}. A top-level function, so it pickles for worker processes."""

@@ -22,15 +22,15 @@ session::EyeOptions eye_options(const std::optional<std::string>& species, const
                             const std::string& border, const std::string& profile,
                             const std::optional<std::string>& zone3_factor) {
   session::EyeOptions o;
-  o.species_file = species.value_or("");
-  o.border_table = border_table.value_or("");
+  if (species && !species->empty()) o.species_file = species;  // "" as None
+  if (border_table && !border_table->empty()) o.border_table = border_table;
   eye::parse_border_method(border);  // InputError naming the accepted names
   o.border = border;
   if (profile != "clean" && profile != "thesis")
     throw py::value_error("profile: must be 'clean' or 'thesis', not '" + profile + "'");
   o.profile = profile;
   if (zone3_factor) eye::parse_zone3_factor(*zone3_factor);
-  o.zone3_factor = zone3_factor.value_or("");
+  if (zone3_factor && !zone3_factor->empty()) o.zone3_factor = zone3_factor;
   return o;
 }
 
@@ -96,8 +96,8 @@ void bind_eye(py::module_& m) {
       "load_species",
       [](std::optional<std::string> path, std::optional<std::string> border_table) {
         session::EyeOptions o;
-        o.species_file = path.value_or("");
-        o.border_table = border_table.value_or("");
+        if (path && !path->empty()) o.species_file = path;
+        if (border_table && !border_table->empty()) o.border_table = border_table;
         const eye::Species s = session::load_species(o);
         py::dict d;
         d["name"] = s.name;

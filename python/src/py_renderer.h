@@ -74,7 +74,7 @@ class PyRenderer {
   PyRenderer(std::optional<std::string> scene, std::optional<std::string> eye_path, const py::object& eye_directions,
              std::optional<std::string> species, std::optional<std::string> georef, const LoadArgs& a) {
     session::ViewOptions& o = opts_;
-    o.scene = scene;
+    if (scene && !scene->empty()) o.scene = scene;  // "" as None: the demo terrain
     if (a.demo_triangles < render::kMinDemoTriangles || a.demo_triangles > render::kMaxDemoTriangles)
       throw py::value_error("demo_triangles: " + demo_triangles_range());
     o.demo_triangles = a.demo_triangles;
@@ -86,8 +86,8 @@ class PyRenderer {
     if (a.profile != "clean" && a.profile != "thesis")
       throw py::value_error("profile: must be 'clean' or 'thesis', not '" + a.profile + "'");
     o.eye.profile = a.profile;
-    o.eye.species_file = species.value_or("");
-    o.georef_file = georef;
+    if (species && !species->empty()) o.eye.species_file = species;
+    if (georef && !georef->empty()) o.georef_file = georef;
     if (!a.effects.empty()) o.effects_file = a.effects;
     o.no_effects = a.no_effects;
     if (!a.skydome.empty()) o.skydome = a.skydome;
@@ -100,7 +100,7 @@ class PyRenderer {
     if (!std::isfinite(a.eye_scale_m_per_mm) || !(a.eye_scale_m_per_mm > 0))
       throw py::value_error("eye_scale_m_per_mm: must be a finite number > 0");
     o.eye_scale_m_per_mm = a.eye_scale_m_per_mm;
-    if (eye_path) (ends_with(*eye_path, ".eye") ? o.eye_file : o.eye_csv) = *eye_path;
+    if (eye_path && !eye_path->empty()) (ends_with(*eye_path, ".eye") ? o.eye_file : o.eye_csv) = *eye_path;
     if (!eye_directions.is_none()) {
       for (const auto& p : pairs_arg(eye_directions, "eye")) o.eye_directions.push_back({p[0], p[1]});
       if (o.eye_directions.empty()) throw py::value_error("eye: the array has no rows");

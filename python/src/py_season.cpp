@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include <optional>
+
 #include "bindings.h"
 #include "beeview/session/season_job.h"
 
@@ -26,11 +28,11 @@ void bind_season(py::module_& m) {
   py::class_<SeasonJob> s(m, "Season",
                           "A season manifest loaded for work: its scene, eye, flights, frames and shards "
                           "(docs/seasons.md).");
-  s.def(py::init([](const std::string& manifest, long demo_triangles) {
+  s.def(py::init([](const std::string& manifest, std::optional<long> demo_triangles) {
           py::gil_scoped_release nogil;
           return std::make_unique<SeasonJob>(manifest, demo_triangles, stderr_messages());
         }),
-        py::arg("manifest"), py::arg("demo_triangles") = render::kDefaultDemoTriangles,
+        py::arg("manifest"), py::arg("demo_triangles") = py::none(),
         "loads the manifest, its tracks, the scene and the eye; InputError names the file and field");
   s.def_property_readonly(
       "flights",

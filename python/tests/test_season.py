@@ -85,6 +85,24 @@ class SeasonShards(TempDirTest):
         self.assertEqual(text, expected)
         self.assertIn("#SBATCH --array=0-7%3\n", text)
 
+    def test_a_manifest_with_its_own_scene_loads_without_demo_triangles(self):
+        # Not giving demo_triangles must not count as giving it (which is an
+        # error for a manifest that names its own scene).
+        folder = self.path("own")
+        os.makedirs(folder)
+        with open(os.path.join(folder, "ground.obj"), "w") as f:
+            f.write("v -50 0 -50\nv 50 0 -50\nv 50 0 50\nv -50 0 50\nf 1 3 2\nf 1 4 3\n")
+        with open(os.path.join(folder, "walk.csv"), "w") as f:
+            f.write("time_s,x_m,y_m,z_m\n0,0,1,0\n2,4,1,0\n")
+        manifest = os.path.join(folder, "season.json")
+        with open(manifest, "w") as f:
+            f.write('{"scene": "ground.obj", "flights": [{"track": "walk.csv", "format": "scene", "fps": 2}]}')
+        s = beeview.season.Season(manifest)
+        self.assertEqual([f["frames"] for f in s.flights], [4])
+        with self.assertRaises(beeview.InputError) as e:
+            beeview.season.Season(manifest, demo_triangles=DEMO_TRIANGLES)
+        self.assertEqual(e.exception.field, "--demo-triangles")
+
     def test_errors_name_the_manifest_and_field(self):
         bad = self.path("bad.json")
         with open(bad, "w") as f:

@@ -8,9 +8,9 @@
 namespace beeview::session {
 
 eye::Species load_species(const EyeOptions& o) {
-  eye::Species s = o.species_file.empty() ? eye::honeybee() : eye::load_species_file(o.species_file);
-  if (!o.border_table.empty()) {
-    eye::BorderTables t = eye::load_border_csv(o.border_table);
+  eye::Species s = o.species_file ? eye::load_species_file(*o.species_file) : eye::honeybee();
+  if (o.border_table) {
+    eye::BorderTables t = eye::load_border_csv(*o.border_table);
     s.lateral = std::move(t.lateral);
     s.frontal = std::move(t.frontal);
   }
@@ -18,12 +18,12 @@ eye::Species load_species(const EyeOptions& o) {
 }
 
 std::string eye_source_label(const EyeOptions& o, bool border_data) {
-  if (border_data && !o.border_table.empty()) return o.border_table;
-  return o.species_file.empty() ? "<built-in honeybee>" : o.species_file;
+  if (border_data && o.border_table) return *o.border_table;
+  return o.species_file.value_or("<built-in honeybee>");
 }
 
 std::string border_points_label(const EyeOptions& o) {
-  if (o.border_table.empty() && o.species_file.empty()) return "Seidl & Kaiser 1981";
+  if (!o.border_table && !o.species_file) return "Seidl & Kaiser 1981";
   return "border points of " + std::filesystem::path(eye_source_label(o, true)).filename().string();
 }
 
@@ -31,7 +31,7 @@ eye::BorderMethod border_method(const EyeOptions& o) { return eye::parse_border_
 
 eye::ZoneRoutineOptions routine_options(const EyeOptions& o) {
   const eye::Zone3Factor factor =
-      !o.zone3_factor.empty() ? eye::parse_zone3_factor(o.zone3_factor)
+      o.zone3_factor          ? eye::parse_zone3_factor(*o.zone3_factor)
       : o.profile == "thesis" ? eye::Zone3Factor::Thesis
                               : eye::Zone3Factor::Continuous;
   return eye::profile_by_name(o.profile, factor);

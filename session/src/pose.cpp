@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "beeview/core/angles.h"
 #include "beeview/core/input_error.h"
@@ -46,17 +47,17 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
   render::Pose pose;
   Eigen::Vector3d p;
   const bool hag_given = o.height_above_ground_m.has_value();
-  double hag = o.height_above_ground_m.value_or(-1);  // < 0: no height above the ground
+  std::optional<double> hag = o.height_above_ground_m;  // the height above the ground to place the camera at
   char buf[200];
   auto replaced = [&](const char* option, double h_m) {
-    std::snprintf(buf, sizeof buf, "--height-above-ground %g replaces the height %g m of %s", hag, h_m, option);
+    std::snprintf(buf, sizeof buf, "--height-above-ground %g replaces the height %g m of %s", *hag, h_m, option);
     note(buf);
   };
   if (!o.position.empty()) {
     p = vec3(o.position, "--position");
     if (hag_given) {
       std::snprintf(buf, sizeof buf, "--height-above-ground %g replaces the height of --position (%g along the up axis)",
-                    hag, p.dot(scene_up(georef)));
+                    *hag, p.dot(scene_up(georef)));
       note(buf);
     }
   } else if (!o.at_lla.empty()) {
@@ -78,7 +79,7 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
     if (!hag_given) hag = kDefaultViewHeight_m;
   }
   // Named after what the user gave: the height, else the scene whose centre has no ground.
-  if (hag >= 0) p = above_ground(scene, georef, p, hag, hag_given ? "--height-above-ground" : "--scene");
+  if (hag) p = above_ground(scene, georef, p, *hag, hag_given ? "--height-above-ground" : "--scene");
   pose.set_position(p);
   if (!o.look_at.empty())
     pose.look_at(vec3(o.look_at, "--look-at"), vec3(o.up, "--up"));

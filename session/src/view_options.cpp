@@ -1,6 +1,7 @@
 #include "beeview/session/view_options.h"
 
 #include <cmath>
+#include <initializer_list>
 #include <filesystem>
 #include <cstdio>
 #include <sstream>
@@ -48,6 +49,36 @@ std::string georeference_sidecar(const ViewOptions& o) {
 }
 
 void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
+  // Names and ranges the command line's and Python's own checks give too: a
+  // C++ caller gets the same errors.
+  const auto one_of = [](const std::optional<std::string>& v, const char* option, std::initializer_list<const char*> names) {
+    if (!v) return;
+    std::string list;
+    for (const char* n : names) {
+      if (*v == n) return;
+      list += (list.empty() ? "" : ", ") + std::string(n);
+    }
+    throw OptionError(option, "must be one of " + list + ", not '" + *v + "'");
+  };
+  one_of(o.axes, "--axes", {"y-up", "z-up", "left-handed"});
+  one_of(o.acceptance_rule, "--acceptance-rule", {"constant", "local"});
+  one_of(o.eye_layout, "--eye-layout", {"auto", "rows", "panels"});
+  one_of(o.texture_filter, "--texture-filter", {"bilinear", "nearest", "filtered"});
+  one_of(o.sampler, "--sampler", {"disk", "square", "vogel"});
+  const auto in_range = [](double v, double lo, double hi, const char* option) {
+    if (!(v >= lo && v <= hi))
+      throw OptionError(option, "must be in [" + format_number(lo) + ", " + format_number(hi) + "], got " + format_number(v));
+  };
+  in_range(static_cast<double>(o.demo_triangles), render::kMinDemoTriangles, render::kMaxDemoTriangles, "--demo-triangles");
+  in_range(o.yaw_deg, -360, 360, "--yaw");
+  in_range(o.pitch_deg, -90, 90, "--pitch");
+  in_range(o.roll_deg, -180, 180, "--roll");
+  if (o.samples) in_range(*o.samples, 1, kMaxSamples, "--samples");
+  if (o.sun_ambient) in_range(*o.sun_ambient, 0, 1, "--sun-ambient");
+  if (o.haze_m && !(*o.haze_m > 0 && *o.haze_m <= 1e12)) throw OptionError("--haze", "must be in (0, 1e12] m");
+  if (!o.sun.empty() && o.sun.size() != 2) throw OptionError("--sun", "expects HEADING,ELEVATION");
+  if (!o.at_radar.empty() && o.at_radar.size() != 2 && o.at_radar.size() != 3)
+    throw OptionError("--at-radar", "expects x,y or x,y,h");
   const int given = !o.position.empty() + !o.at_lla.empty() + o.at_utm.has_value() + !o.at_radar.empty();
   if (given > 1) throw OptionError("--position", "give one of --position, --at-lla, --at-utm, --at-radar");
   if (!o.direction.empty() && vec3(o.direction, "--direction").norm() == 0)
@@ -95,7 +126,7 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
     throw OptionError("--height-above-ground", "must be in [0, 10000] m");
   // The species gives the eye and its acceptance angle: with an eye file and
   // an explicit angle (or the .eye file's own angles) nothing reads it.
-  if (!o.eye.species_file.empty()) {
+  if (o.eye.species_file) {
     const bool file_angles = o.eye_file && !o.acceptance_rule && !o.acceptance_deg;
     const bool given_angle = (o.eye_file || o.eye_csv || !o.eye_directions.empty()) && o.acceptance_deg;
     if (file_angles)

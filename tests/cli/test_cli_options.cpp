@@ -33,7 +33,7 @@ std::string short_track(const TempDir& dir) {
 }
 }  // namespace
 
-// Finding 1: --heading on a scene without a georeference was a segmentation
+// --heading on a scene without a georeference was a segmentation
 // fault (exit 139), with the bee and the pinhole camera alike.
 TEST(CliOptions, HeadingWithoutGeoreferenceIsAnErrorNotASegfault) {
   TempDir dir;
@@ -50,7 +50,7 @@ TEST(CliOptions, HeadingWithoutGeoreferenceIsAnErrorNotASegfault) {
   }
 }
 
-// Finding 2: flight ignored --heading, --position (byte-identical frames).
+// flight ignored --heading, --position (byte-identical frames).
 // Pose options are not offered; --yaw turns the head relative to the flight.
 TEST(CliOptions, FlightRefusesPoseOptionsAndYawTurnsTheHead) {
   TempDir dir;
@@ -71,7 +71,7 @@ TEST(CliOptions, FlightRefusesPoseOptionsAndYawTurnsTheHead) {
   EXPECT_FALSE(nlohmann::json::parse(read_text(dir.file("straight/flight.json"))).contains("head_yaw_deg"));
 }
 
-// Finding 3: flight --help said --height-above-ground defaults to 5; flights
+// flight --help said --height-above-ground defaults to 5; flights
 // use 2 m. The help's default is the value the flight then uses.
 TEST(CliOptions, FlightHelpStatesTheHeightTheFlightUses) {
   TempDir dir;
@@ -92,7 +92,7 @@ TEST(CliOptions, FlightHelpStatesTheHeightTheFlightUses) {
             help_default);
 }
 
-// Finding 4: --acceptance-deg 0 silently meant the species' 2.6 degrees.
+// --acceptance-deg 0 silently meant the species' 2.6 degrees.
 TEST(CliOptions, AcceptanceZeroIsAnError) {
   TempDir dir;
   for (const char* cmd : {"render", "eye export"}) {
@@ -102,7 +102,7 @@ TEST(CliOptions, AcceptanceZeroIsAnError) {
   }
 }
 
-// Finding 5: --samples 0 printed a 310-digit range.
+// --samples 0 printed a 310-digit range.
 TEST(CliOptions, RangeMessagesReadLikeTheOthers) {
   TempDir dir;
   CliRun r = run_cli("render --samples 0", dir.path());
@@ -117,7 +117,7 @@ TEST(CliOptions, RangeMessagesReadLikeTheOthers) {
   EXPECT_EQ(first_line(r.err), "--shards: must be a positive integer (at most 10000), got '0'");
 }
 
-// Finding 6: -o into a missing folder exited 1 and named the temporary file.
+// -o into a missing folder exited 1 and named the temporary file.
 TEST(CliOptions, OutputIntoAMissingFolderNamesThePathAndExits2BeforeAnyWork) {
   TempDir dir;
   for (const std::string cmd : {"render", "eye generate", "eye plot", "eye export", "eye fit-border"}) {
@@ -139,8 +139,8 @@ TEST(CliOptions, OutputIntoAMissingFolderNamesThePathAndExits2BeforeAnyWork) {
   }
 }
 
-// Finding 7 (the loader's side is tested in SceneMtl.*): the warning about an
-// undefined usemtl reaches the user, with file and line.
+// The warning about an undefined usemtl reaches the user, with file and
+// line (the loader's side is tested in SceneMtl.*).
 TEST(CliOptions, UndefinedMaterialIsAWarningWithFileAndLine) {
   TempDir dir;
   write_text(dir.file("m.mtl"), "newmtl known\nKd 0.5 0.5 0.5\n");
@@ -151,7 +151,7 @@ TEST(CliOptions, UndefinedMaterialIsAWarningWithFileAndLine) {
       << r.err;
 }
 
-// Finding 8: --height-above-ground replaced the h of --at-lla without a word,
+// --height-above-ground replaced the h of --at-lla without a word,
 // and the log gave only scene coordinates; a camera kilometres away rendered
 // sky without a warning.
 TEST(CliOptions, OverridesAndFarCamerasAreSaidAndThePoseIsLoggedAsGiven) {
@@ -169,7 +169,7 @@ TEST(CliOptions, OverridesAndFarCamerasAreSaidAndThePoseIsLoggedAsGiven) {
   EXPECT_EQ(r.err.find("outside the scene"), std::string::npos) << r.err;
 }
 
-// Finding 9: --at-lla 95,... failed with a library field name
+// --at-lla 95,... failed with a library field name
 // (point.lat_deg), after the scene had loaded; track errors came after the
 // scene load too.
 TEST(CliOptions, PositionAndTrackErrorsNameTheOptionBeforeTheSceneLoads) {
@@ -185,7 +185,7 @@ TEST(CliOptions, PositionAndTrackErrorsNameTheOptionBeforeTheSceneLoads) {
   EXPECT_EQ(r.err.find("loaded"), std::string::npos) << r.err;
 }
 
-// Finding 11: --agent out.json wrote CSV into a .json file.
+// --agent out.json wrote CSV into a .json file.
 TEST(CliOptions, AgentOutputNeedsACsvOrNpyName) {
   TempDir dir;
   const CliRun r = run_cli("render --scene " + demo() + " --quality fast -o v.png --agent out.json", dir.path());
@@ -194,7 +194,7 @@ TEST(CliOptions, AgentOutputNeedsACsvOrNpyName) {
   EXPECT_TRUE(files_in(dir.path()).empty());
 }
 
-// Finding 11: the left eye's azimuths were not normalised (-268.6..89.9) and
+// the left eye's azimuths were not normalised (-268.6..89.9) and
 // the first printed as "-0".
 TEST(CliOptions, AgentAzimuthsAreInPlusMinus180WithoutMinusZero) {
   TempDir dir;
@@ -218,7 +218,7 @@ TEST(CliOptions, AgentAzimuthsAreInPlusMinus180WithoutMinusZero) {
   EXPECT_EQ(rows, 10928);
 }
 
-// Finding 11: eye plot and eye export replaced their default outputs, while
+// eye plot and eye export replaced their default outputs, while
 // eye generate and render refuse.
 TEST(CliOptions, EyePlotAndExportKeepAnExistingDefaultOutput) {
   TempDir dir;
@@ -233,7 +233,7 @@ TEST(CliOptions, EyePlotAndExportKeepAnExistingDefaultOutput) {
   EXPECT_NE(read_text(dir.file("eye.eye")), "precious\n");
 }
 
-// Finding 11: species files accepted v_min > v_max and h_min > h_mid.
+// species files accepted v_min > v_max and h_min > h_mid.
 TEST(CliOptions, SpeciesMinimaAboveTheirMaximaAreErrors) {
   TempDir dir;
   auto species = nlohmann::json::parse(read_text(data_path("data/species/honeybee.json")));
@@ -251,7 +251,7 @@ TEST(CliOptions, SpeciesMinimaAboveTheirMaximaAreErrors) {
   EXPECT_NE(r.err.find("h.json:1: interommatidial_deg.h_min: must not exceed h_mid (4 > 3.7)"), std::string::npos) << r.err;
 }
 
-// Finding 11: validation.md called any border "Seidl & Kaiser 1981".
+// validation.md called any border "Seidl & Kaiser 1981".
 TEST(CliOptions, ValidationNamesTheBorderDataTheUserGave) {
   TempDir dir;
   write_text(dir.file("mine.csv"), read_text(data_path("data/borders/seidl1981_honeybee.csv")));

@@ -87,4 +87,22 @@ TEST(ViewOptions, ErrorsNameTheOptionAsInputErrorsWithoutAFile) {
             std::make_pair(std::string("--at-utm"), std::string("northing: not a finite number: 'north'")));
 }
 
+// A C++ caller gets the checks the command line's parser makes: names from
+// their lists, list lengths and ranges (no read past a one-value --sun).
+TEST(ViewOptions, NamesListLengthsAndRangesAreCheckedWithoutTheCommandLine) {
+  const auto error_of = [](auto change) {
+    ViewOptions o;
+    change(o);
+    return option_error([&] { beeview::session::check_view_options(o, nullptr); });
+  };
+  EXPECT_EQ(error_of([](ViewOptions& o) { o.sun = {120}; }),
+            std::make_pair(std::string("--sun"), std::string("expects HEADING,ELEVATION")));
+  EXPECT_EQ(error_of([](ViewOptions& o) { o.axes = "x-up"; }),
+            std::make_pair(std::string("--axes"), std::string("must be one of y-up, z-up, left-handed, not 'x-up'")));
+  EXPECT_EQ(error_of([](ViewOptions& o) { o.texture_filter = "cubic"; }).first, "--texture-filter");
+  EXPECT_EQ(error_of([](ViewOptions& o) { o.pitch_deg = 91; }),
+            std::make_pair(std::string("--pitch"), std::string("must be in [-90, 90], got 91")));
+  EXPECT_EQ(error_of([](ViewOptions& o) { o.haze_m = 0.0; }).first, "--haze");
+}
+
 }  // namespace

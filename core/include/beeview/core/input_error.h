@@ -31,10 +31,10 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
-// A bad value of an option the user gave (a command-line option, or the
-// Python keyword that stands for it): InputError with no file or line, whose
-// field is the option's name ("--samples"). The command line prints it the way
-// it prints its own option errors; Python sees an InputError.
+// A bad value of an option the user gave: InputError with no file or line,
+// whose field is the command-line option's name ("--samples"), also when
+// Python set the value. The command line prints it the way it prints its own
+// option errors; Python sees an InputError.
 class OptionError : public InputError {
  public:
   OptionError(const std::string& option, const std::string& message) : InputError("", 0, option, message) {}

@@ -3,19 +3,20 @@
 // Python; the command line's bindings are in apps/cli_common.h.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "beeview/eyemodel/zone_routine.h"
 
 namespace beeview::session {
 
-// Options that select a zone-model eye. Empty strings: not given.
+// Options that select a zone-model eye; std::optional: not given.
 struct EyeOptions {
-  std::string species_file;  // species JSON; empty: the built-in honeybee
-  std::string border_table;  // Seidl-layout CSV replacing the species' border; empty: none
-  std::string border = "linear";   // linear, fritsch-carlson or fitted (eye::parse_border_method)
-  std::string profile = "clean";   // clean or thesis (eye::profile_by_name)
-  std::string zone3_factor;        // continuous or thesis; empty: the profile's default
+  std::optional<std::string> species_file;  // species JSON; not given: the built-in honeybee
+  std::optional<std::string> border_table;  // Seidl-layout CSV replacing the species' border
+  std::string border = "linear";            // linear, fritsch-carlson or fitted (eye::parse_border_method)
+  std::string profile = "clean";            // clean or thesis (eye::profile_by_name)
+  std::optional<std::string> zone3_factor;  // continuous or thesis; not given: the profile's default
 };
 
 // The species the options name, with the border table's points in place of

@@ -26,8 +26,8 @@ struct FlightSpec {
   std::string track_text;   // the track CSV's text
   std::string track_label;  // its path, or kDemoTrackLabel
   std::string format = "radar";           // radar, lla, utm, scene (geo::parse_track_format)
-  double fps = 10;                        // frames per second of track time, > 0
-  double height_above_ground_m = 2;       // for fixes without a height
+  double fps = 10;                        // frames per second of track time, (0, 1000]
+  double height_above_ground_m = 2;       // for fixes without a height, [0, 10000]
   int ommatidium_px = 4;                  // [1, 64]
   std::string out;                        // output folder
 };

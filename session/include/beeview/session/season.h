@@ -57,8 +57,8 @@ Season load_season(const std::string& path);
 // work every frame does whatever the quality (poses, image assembly, PNG
 // encoding), worth kFrameOverheadSamples. That constant is the intercept of
 // frame time against samples measured with `season plan --calibrate` on the
-// demo season (2-core machine: 176 on the 20k-triangle terrain, 140 on the
-// 1M one; docs/seasons.md). A manifest's "frame_cost" replaces the estimate.
+// demo season (the measurements are in docs/seasons.md). A manifest's
+// "frame_cost" replaces the estimate.
 inline constexpr double kFrameOverheadSamples = 160;
 double quality_cost(const std::string& quality);
 

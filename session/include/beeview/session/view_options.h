@@ -21,7 +21,7 @@ namespace beeview::session {
 struct ViewOptions {
   // The scene.
   std::optional<std::string> scene;  // Wavefront OBJ; not given: the cached demo terrain
-  long demo_triangles = render::kDefaultDemoTriangles;  // triangles of the demo terrain
+  long demo_triangles = render::kDefaultDemoTriangles;  // of the demo terrain, [kMinDemoTriangles, kMaxDemoTriangles]
   std::string axes = "y-up";                             // y-up, z-up or left-handed
   std::optional<std::string> texture_filter;  // bilinear, nearest, filtered; not given: the effects file's, else bilinear
   // The eye: a .eye file (both eyes), an ommatidia CSV of the right eye,
@@ -34,11 +34,18 @@ struct ViewOptions {
   std::string eye_layout = "auto";              // auto, rows or panels
   EyeOptions eye;
   // The pose. Lists are empty when not given.
-  std::vector<double> position, direction, look_at, eye_offset;  // x,y,z (scene metres; eye_offset: camera frame)
+  // x,y,z: scene metres within 1e9 m of the origin; eye_offset: the right
+  // eye from the head centre, camera frame, within 1 m.
+  std::vector<double> position, direction, look_at, eye_offset;
   std::vector<double> up{0, 1, 0};                               // up hint x,y,z
   std::optional<double> height_above_ground_m;                   // [0, 10000]
-  double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;  // applied after the direction, about the camera's axes
-  std::vector<double> at_lla, at_radar;             // lat,lon,h / x,y[,h]: need a georeference
+  // Applied after the direction, about the camera's axes: yaw [-360, 360],
+  // pitch [-90, 90], roll [-180, 180] degrees.
+  double yaw_deg = 0, pitch_deg = 0, roll_deg = 0;
+  // Need a georeference. at_lla: lat [-90, 90], lon [-180, 180] degrees, h
+  // ellipsoidal metres within 100 km; at_radar: x,y[,h] metres east, north
+  // (and up) of the radar, within 1000 km.
+  std::vector<double> at_lla, at_radar;
   std::optional<std::string> at_utm;                // "ZONE,EASTING,NORTHING,H"
   std::optional<double> heading_deg;                // degrees clockwise from north, [-360, 360]
   // Acceptance sampling: the quality preset (render/quality.h), whose count
@@ -54,7 +61,7 @@ struct ViewOptions {
   std::optional<std::string> effects_file;
   bool no_effects = false;  // ignore the effects file
   // Overrides of the effects file.
-  std::vector<double> sun;             // heading_deg, elevation_deg
+  std::vector<double> sun;             // heading_deg [-360, 360], elevation_deg [-90, 90]
   std::optional<double> sun_ambient;   // [0, 1]
   bool no_shadows = false;
   std::optional<double> haze_m;        // haze extinction distance, > 0
