@@ -10,6 +10,10 @@
 #include <sstream>
 #include <string>
 
+#include <gtest/gtest.h>
+
+#include "beeview/core/input_error.h"
+
 namespace beeview::test {
 
 inline std::string read_text(const std::string& path) {
@@ -33,6 +37,19 @@ std::string error_message(F&& f) {
     return e.what();
   }
   return "no error";
+}
+
+// The InputError that f throws; a test failure (and an empty error with
+// line -1) when it throws none.
+template <class F>
+beeview::InputError input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const beeview::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return beeview::InputError("", -1, "", "none");
 }
 
 inline std::string data_path(const std::string& rel) {

@@ -8,6 +8,7 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/core/json_reader.h"
+#include "test_util.h"
 
 using namespace beeview;
 
@@ -15,14 +16,8 @@ namespace {
 
 // Runs f, expects an InputError and returns it.
 template <class F>
-InputError error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", -1, "", "none");
+InputError error_of(F&& f) {
+  return beeview::test::input_error_of(std::forward<F>(f));
 }
 
 // Replaces every "\n" by "\r\n".

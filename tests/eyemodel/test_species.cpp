@@ -14,14 +14,8 @@ using namespace beeview::eye;
 namespace {
 // Runs f, expects an InputError and returns it.
 template <class F>
-InputError error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("", 0, "", "none");
+InputError error_of(F&& f) {
+  return beeview::test::input_error_of(std::forward<F>(f));
 }
 }  // namespace
 

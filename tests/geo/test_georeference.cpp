@@ -10,6 +10,7 @@
 
 #include "beeview/geo/georeference.h"
 #include "beeview/core/input_error.h"
+#include "test_util.h"
 
 using namespace beeview::geo;
 
@@ -177,12 +178,7 @@ TEST(GeoReference, SidecarJsonRoundTripsAndBadFilesNameTheField) {
 // file, the line of the key and the key; '_' keys are comments.
 TEST(GeoReference, UnknownKeysInTheSidecarAreErrorsNamingFileLineAndKey) {
   auto error_of = [](const std::string& text) {
-    try {
-      GeoReference::parse_json(text, "scene.georef.json");
-    } catch (const beeview::InputError& e) {
-      return e;
-    }
-    return beeview::InputError("", -1, "", "no error");
+    return beeview::test::input_error_of([&] { GeoReference::parse_json(text, "scene.georef.json"); });
   };
   const std::string origin = "{\"_comment\": \"Marburg\",\n \"origin\": {\"lat_deg\": 50, \"lon_deg\": 8, \"height_m\": 0},\n";
   const beeview::InputError radar =
