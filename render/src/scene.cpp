@@ -46,7 +46,7 @@ int SceneBuilder::add_material(Material material) {
 }
 
 void SceneBuilder::add_mesh(std::vector<double> positions, std::vector<float> uvs, std::vector<std::uint32_t> triangles,
-                            std::vector<std::int32_t> uv_triangles, int material) {
+                            std::vector<std::int32_t> uv_triangles, int material, std::vector<float> vertex_rgb) {
   if (positions.size() % 3 != 0 || uvs.size() % 2 != 0 || triangles.size() % 3 != 0)
     throw std::invalid_argument("add_mesh: array sizes are not multiples of 3 / 2 / 3");
   if (!uv_triangles.empty() && uv_triangles.size() != triangles.size())
@@ -66,7 +66,12 @@ void SceneBuilder::add_mesh(std::vector<double> positions, std::vector<float> uv
   for (std::int32_t i : uv_triangles)
     if (i >= static_cast<std::int64_t>(nuv))
       throw std::invalid_argument("add_mesh: triangle refers to texture coordinate " + std::to_string(i));
-  meshes_.push_back({std::move(positions), std::move(uvs), std::move(triangles), std::move(uv_triangles), material});
+  if (!vertex_rgb.empty() && vertex_rgb.size() != positions.size())
+    throw std::invalid_argument("add_mesh: vertex_rgb must have 3 values per vertex");
+  for (float c : vertex_rgb)
+    if (!(c >= 0 && c <= 1)) throw std::invalid_argument("add_mesh: vertex colour not in [0, 1]");
+  meshes_.push_back({std::move(positions), std::move(uvs), std::move(triangles), std::move(uv_triangles), material,
+                     std::move(vertex_rgb)});
 }
 
 Scene SceneBuilder::build(TextureFilter filter) && {
@@ -154,7 +159,9 @@ Scene SceneBuilder::build(TextureFilter filter) && {
                            1.0 / (256.0 * std::max(tex.width(), tex.height())));
     }
     shading.push_back({std::move(m.uvs), std::move(m.uv_triangles), m.material, full_uv, std::move(triangle_uv),
-                       std::move(log2_density), plane});
+                       std::move(log2_density), plane, std::move(m.vertex_rgb), nullptr});
+    // (The inner vector's buffer stays put when impl->triangles grows.)
+    if (!shading.back().vertex_rgb.empty()) shading.back().vertex_index = impl->triangles.back().data();
     std::vector<double>().swap(m.positions);
   }
   rtcCommitScene(impl->scene);

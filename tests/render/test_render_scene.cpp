@@ -581,3 +581,34 @@ TEST(Render, BeeViewEqualsWeightedSumOverItsSampleDirections) {
     EXPECT_LT(worst_partly, 1e-4) << to_string(kind);
   }
 }
+
+TEST(Render, VertexColoursAreInterpolatedOverEachTriangle) {
+  // One triangle at z = -2 with a red, a green and a blue corner, seen head on
+  // through a pinhole camera: every pixel centre that hits it sees the
+  // barycentric mix of the corner colours at the hit point (computed here in
+  // double from the pixel's ray), also through the renderer's packet kernels.
+  SceneBuilder b;
+  const int m = b.add_material({"vc", {0.8f, 0.8f, 0.8f}, -1, TextureWrap::Repeat});
+  const Eigen::Vector3d A(-1, -1, -2), B(1, -1, -2), C(0, 1, -2);
+  b.add_mesh({A.x(), A.y(), A.z(), B.x(), B.y(), B.z(), C.x(), C.y(), C.z()}, {}, {0, 1, 2}, {}, m,
+             {1, 0, 0, 0, 1, 0, 0, 0, 1});
+  const Scene scene = std::move(b).build(TextureFilter::Bilinear);
+  Renderer r(scene);
+  r.set_background({0, 0, 0});
+  PinholeCamera cam;
+  cam.width = 64, cam.height = 48, cam.vfov_deg = 70;
+  const Image img = r.render(cam, Pose());
+  int checked = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      double t, u, v;
+      if (!intersect(Eigen::Vector3d::Zero(), cam.direction(x, y), A, B, C, t, u, v)) continue;
+      if (u < 0.02 || v < 0.02 || u + v > 0.98) continue;  // away from the edges (float ray-edge ties)
+      EXPECT_NEAR(img.at(x, y, 0), 1 - u - v, 1e-4) << x << "," << y;
+      EXPECT_NEAR(img.at(x, y, 1), u, 1e-4) << x << "," << y;
+      EXPECT_NEAR(img.at(x, y, 2), v, 1e-4) << x << "," << y;
+      ++checked;
+    }
+  EXPECT_GT(checked, 300);
+  EXPECT_THROW(SceneBuilder().add_mesh({0, 0, 0}, {}, {}, {}, 0, {0.5f}), std::invalid_argument);
+}

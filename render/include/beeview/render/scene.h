@@ -51,9 +51,12 @@ class SceneBuilder {
   int add_material(Material material);
   // Positions (x, y, z per vertex, world metres) and optional uv pairs; each
   // triangle has 3 position indices and 3 uv indices (-1 = no uv).
+  // vertex_rgb (optional): r, g, b in [0, 1] per position vertex, interpolated
+  // over each triangle with its barycentrics where the material has no
+  // texture (a texture, where there is one, is seen instead).
   // Throws std::invalid_argument on out-of-range indices or non-finite values.
   void add_mesh(std::vector<double> positions, std::vector<float> uvs, std::vector<std::uint32_t> triangles,
-                std::vector<std::int32_t> uv_triangles, int material);
+                std::vector<std::int32_t> uv_triangles, int material, std::vector<float> vertex_rgb = {});
   // Optionally fixes the local origin (world metres); default: the centre of
   // the bounding box rounded to whole metres.
   void set_origin(const Eigen::Vector3d& origin_m) { origin_ = origin_m; }
@@ -67,6 +70,7 @@ class SceneBuilder {
     std::vector<std::uint32_t> triangles;
     std::vector<std::int32_t> uv_triangles;
     int material;
+    std::vector<float> vertex_rgb;
   };
   std::vector<Texture> textures_;
   std::vector<Material> materials_;
@@ -109,10 +113,18 @@ class Scene {
   Surface surface(unsigned geom_id, unsigned prim_id, float bu, float bv) const {
     const Mesh& m = meshes_[geom_id];
     const Material& mat = materials_[m.material];
-    if (mat.texture < 0 || m.uv_triangles.empty()) return {nullptr, mat.wrap, 0, 0, mat.diffuse};
+    const float w = 1.0f - bu - bv;
+    if (mat.texture < 0 || m.uv_triangles.empty()) {
+      if (m.vertex_rgb.empty()) return {nullptr, mat.wrap, 0, 0, mat.diffuse};
+      const std::uint32_t* t = &m.vertex_index[3 * static_cast<std::size_t>(prim_id)];
+      const float* a = &m.vertex_rgb[3 * static_cast<std::size_t>(t[0])];
+      const float* b = &m.vertex_rgb[3 * static_cast<std::size_t>(t[1])];
+      const float* c = &m.vertex_rgb[3 * static_cast<std::size_t>(t[2])];
+      return {nullptr, mat.wrap, 0, 0,
+              {w * a[0] + bu * b[0] + bv * c[0], w * a[1] + bu * b[1] + bv * c[1], w * a[2] + bu * b[2] + bv * c[2]}};
+    }
     const std::int32_t* t = &m.uv_triangles[3 * static_cast<std::size_t>(prim_id)];
     if (t[0] < 0 || t[1] < 0 || t[2] < 0) return {nullptr, mat.wrap, 0, 0, mat.diffuse};
-    const float w = 1.0f - bu - bv;
     const float* a = &m.uvs[2 * static_cast<std::size_t>(t[0])];
     const float* b = &m.uvs[2 * static_cast<std::size_t>(t[1])];
     const float* c = &m.uvs[2 * static_cast<std::size_t>(t[2])];
@@ -124,8 +136,8 @@ class Scene {
   // the textures' mip-maps (once; +1/3 texture memory).
   void set_filter(TextureFilter filter);
 
-  // Colour of a hit: the texture at the interpolated uv, else the material's
-  // diffuse colour. (Kd does not tint textures: photogrammetry textures carry
+  // Colour of a hit: the texture at the interpolated uv, else the vertex
+  // colours interpolated, else the material's diffuse colour. (Kd does not tint textures: photogrammetry textures carry
   // their own colour.)
   Rgb shade(unsigned geom_id, unsigned prim_id, float bu, float bv) const {
     const Surface s = surface(geom_id, prim_id, bu, bv);
@@ -157,6 +169,10 @@ class Scene {
     // Planar mapping (full_uv, textured, every corner's uv an affine function of
     // its position to 1/256 texel: orthophotos on a terrain); see uv_plane().
     std::optional<std::array<float, 12>> uv_plane;
+    // Per-vertex colours (r, g, b) and the triangles' vertex indices (owned
+    // by Impl); empty / null without vertex colours.
+    std::vector<float> vertex_rgb;
+    const std::uint32_t* vertex_index = nullptr;
   };
   Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,
         std::vector<Texture> textures, TextureFilter filter);
