@@ -13,6 +13,8 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools python3-imath libpng-dev libjpeg62-turbo-dev
   libcli11-dev libgtest-dev libgmock-dev libtbb-dev libtinyobjloader-dev libbenchmark-dev
   nlohmann-json3-dev
+  # field sites: GeoTIFF DEMs and orthophotos in any CRS (GDAL/PROJ)
+  libgdal-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib
   ffmpeg libavcodec-dev libavformat-dev libswscale-dev
   # seasons: the local Slurm cluster of the tests (tests/slurm), Dask (docs/seasons.md)

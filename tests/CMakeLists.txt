@@ -70,3 +70,7 @@ add_test(NAME Cli.OptionSpace
   COMMAND ${BEEVIEW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/option_space.py $<TARGET_FILE:beeview> ${PROJECT_SOURCE_DIR}
           --jobs 2)
 set_tests_properties(Cli.OptionSpace PROPERTIES TIMEOUT 1500 LABELS optionspace)
+
+# Terrain scenes from rasters (terrain/): GeoTIFFs written by the tests with GDAL.
+beeview_test(terrain_tests terrain test_terrain.cpp)
+target_link_libraries(terrain_tests PRIVATE beeview_terrain)

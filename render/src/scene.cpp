@@ -74,6 +74,36 @@ void SceneBuilder::add_mesh(std::vector<double> positions, std::vector<float> uv
                      std::move(vertex_rgb)});
 }
 
+bool SceneBuilder::add_grid(std::shared_ptr<const std::vector<float>> posts, std::uint32_t start, std::uint32_t stride,
+                            int width, int height, int material, const std::vector<float>& uvs, double tol_texels) {
+  if (!origin_) throw std::invalid_argument("add_grid: set the origin first");
+  if (!posts || width < 2 || height < 2 || width > 32767 || height > 32767 || stride < static_cast<std::uint32_t>(width))
+    throw std::invalid_argument("add_grid: width and height must be 2..32767 posts, stride >= width");
+  if (material < 0 || material >= static_cast<int>(materials_.size()))
+    throw std::invalid_argument("add_grid: material index out of range");
+  const std::size_t last = start + static_cast<std::size_t>(height - 1) * stride + static_cast<std::size_t>(width - 1);
+  if (posts->size() < 3 * (last + 1) + 1) throw std::invalid_argument("add_grid: the patch runs past the posts (or no padding)");
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  auto local = [&](std::size_t k) {
+    const std::size_t i = 3 * (start + (k / width) * stride + k % width);
+    return Eigen::Vector3d((*posts)[i], (*posts)[i + 1], (*posts)[i + 2]);
+  };
+  for (std::size_t k = 0; k < n; ++k)
+    if (!local(k).allFinite()) throw std::invalid_argument("add_grid: non-finite post");
+  std::optional<std::array<float, 12>> plane;
+  const int tex = materials_[material].texture;
+  if (!uvs.empty()) {
+    if (uvs.size() != 2 * n) throw std::invalid_argument("add_grid: uvs must have 2 values per post");
+    if (tex < 0) throw std::invalid_argument("add_grid: uvs given for a material without texture");
+    const double side = std::max(textures_[tex].width(), textures_[tex].height());
+    plane = detail::fit_uv_plane_points(
+        n, local, [&](std::size_t k) { return Eigen::Vector2d(uvs[2 * k], uvs[2 * k + 1]); }, tol_texels / side);
+    if (!plane) return false;
+  }
+  grids_.push_back({std::move(posts), start, stride, width, height, material, plane});
+  return true;
+}
+
 Scene SceneBuilder::build(TextureFilter filter) && {
   auto impl = std::make_unique<Scene::Impl>();
   impl->bmin = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -84,6 +114,14 @@ Scene SceneBuilder::build(TextureFilter filter) && {
       impl->bmin = impl->bmin.cwiseMin(p);
       impl->bmax = impl->bmax.cwiseMax(p);
     }
+  for (const auto& g : grids_)
+    for (int r = 0; r < g.height; ++r)
+      for (int c = 0; c < g.width; ++c) {
+        const float* q = &(*g.posts)[3 * (g.start + static_cast<std::size_t>(r) * g.stride + c)];
+        const Eigen::Vector3d p = *origin_ + Eigen::Vector3d(q[0], q[1], q[2]);
+        impl->bmin = impl->bmin.cwiseMin(p);
+        impl->bmax = impl->bmax.cwiseMax(p);
+      }
   if (origin_) {
     impl->origin = *origin_;
   } else if (impl->bmin.x() <= impl->bmax.x()) {
@@ -163,6 +201,41 @@ Scene SceneBuilder::build(TextureFilter filter) && {
     // (The inner vector's buffer stays put when impl->triangles grows.)
     if (!shading.back().vertex_rgb.empty()) shading.back().vertex_index = impl->triangles.back().data();
     std::vector<double>().swap(m.positions);
+  }
+  // Grid patches after the meshes: their geometry ids follow.
+  for (auto& g : grids_) {
+    RTCGeometry geom = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_GRID);
+    const std::size_t nposts = (g.posts->size() - 1) / 3;
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.posts->data(), 0,
+                               3 * sizeof(float), nposts);
+    auto* grid = static_cast<RTCGrid*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), 1));
+    if (!grid) throw std::runtime_error("building the scene failed: " + impl->error);
+    grid->startVertexID = g.start;
+    grid->stride = g.stride;
+    grid->width = static_cast<unsigned short>(g.width);
+    grid->height = static_cast<unsigned short>(g.height);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(impl->scene, geom);
+    rtcReleaseGeometry(geom);
+    if (impl->grid_posts.empty() || impl->grid_posts.back() != g.posts) impl->grid_posts.push_back(g.posts);
+    const std::size_t cells = static_cast<std::size_t>(g.width - 1) * (g.height - 1);
+    impl->triangle_count += 2 * cells;
+    impl->vertex_count += static_cast<std::size_t>(g.width) * g.height;
+    Scene::Mesh m;
+    m.material = g.material;
+    m.uv_plane = g.uv_plane;
+    const int tex_index = materials_[g.material].texture;
+    m.full_uv = g.uv_plane.has_value() && tex_index >= 0;  // textured through the plane alone
+    if (m.full_uv) {
+      // log2 texels per metre (level 0), one value for the grid's one primitive.
+      const float* p = g.uv_plane->data();
+      const Eigen::Vector3d au(p[0], p[1], p[2]), av(p[4], p[5], p[6]);
+      const Texture& tex = textures_[tex_index];
+      const double texels_per_m2 = au.cross(av).norm() * tex.width() * tex.height();
+      m.log2_density.assign(1, texels_per_m2 > 0 ? static_cast<float>(0.5 * std::log2(texels_per_m2)) : -100.0f);
+    }
+    shading.push_back(std::move(m));
   }
   rtcCommitScene(impl->scene);
   if (!impl->error.empty()) throw std::runtime_error("building the scene failed: " + impl->error);

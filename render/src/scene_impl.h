@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +27,8 @@ struct Scene::Impl {
   // float: Embree may read 16 bytes at the last vertex).
   std::vector<std::vector<float>> positions;
   std::vector<std::vector<std::uint32_t>> triangles;
+  // The post arrays of grid patches (SceneBuilder::add_grid), shared by them.
+  std::vector<std::shared_ptr<const std::vector<float>>> grid_posts;
   std::size_t triangle_count = 0, vertex_count = 0;
   std::string error;  // last Embree error
 
@@ -47,6 +51,12 @@ std::optional<std::array<float, 12>> fit_uv_plane(const std::vector<double>& pos
                                                   const std::vector<std::uint32_t>& triangles,
                                                   const std::vector<std::int32_t>& uv_triangles,
                                                   const std::vector<float>& uvs, double tol_uv);
+// The same fit for n points given directly: local(k) is point k in
+// scene-local metres (checked as Embree has it, in float), uv(k) its
+// texture coordinates.
+std::optional<std::array<float, 12>> fit_uv_plane_points(std::size_t n, const std::function<Eigen::Vector3d(std::size_t)>& local,
+                                                         const std::function<Eigen::Vector2d(std::size_t)>& uv,
+                                                         double tol_uv);
 
 }  // namespace detail
 }  // namespace beeview::render

@@ -31,6 +31,20 @@ Texture::Texture(int width, int height, std::vector<std::uint8_t> rgb) : width_(
     }
 }
 
+Texture::Texture(int width, int height) : width_(width), height_(height) {
+  if (width < 1 || height < 1) throw std::invalid_argument("Texture: size must be at least 1 x 1");
+  tiles_x_ = (static_cast<std::size_t>(width) + 3) / 4;
+  tiles_.assign(tiles_x_ * ((static_cast<std::size_t>(height) + 3) / 4) * 16, 0u);
+}
+
+void Texture::set_row(int j, const std::uint8_t* rgb) {
+  if (j < 0 || j >= height_) throw std::invalid_argument("Texture::set_row: row out of range");
+  for (int i = 0; i < width_; ++i) {
+    const std::uint8_t* p = rgb + 3 * static_cast<std::size_t>(i);
+    tiles_[tile_index(i, j)] = p[0] | (p[1] << 8) | (static_cast<std::uint32_t>(p[2]) << 16);
+  }
+}
+
 Texture Texture::load(const std::string& path) {
   // A folder, FIFO or device (/dev/zero) is no image, and reading one may never end.
   std::error_code ec;

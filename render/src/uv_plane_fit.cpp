@@ -8,20 +8,12 @@
 
 namespace beeview::render::detail {
 
-std::optional<std::array<float, 12>> fit_uv_plane(const std::vector<double>& positions, const Eigen::Vector3d& origin,
-                                                  const std::vector<std::uint32_t>& triangles,
-                                                  const std::vector<std::int32_t>& uv_triangles,
-                                                  const std::vector<float>& uvs, double tol_uv) {
-  const std::size_t n = triangles.size();
-  if (n == 0 || uv_triangles.size() != n) return std::nullopt;
-  auto pos = [&](std::size_t k) {
-    const std::size_t i = 3 * static_cast<std::size_t>(triangles[k]);
-    return Eigen::Vector3d(positions[i] - origin.x(), positions[i + 1] - origin.y(), positions[i + 2] - origin.z());
-  };
-  auto uv = [&](std::size_t k) {
-    const std::size_t i = 2 * static_cast<std::size_t>(uv_triangles[k]);
-    return Eigen::Vector2d(uvs[i], uvs[i + 1]);
-  };
+std::optional<std::array<float, 12>> fit_uv_plane_points(std::size_t n,
+                                                         const std::function<Eigen::Vector3d(std::size_t)>& local,
+                                                         const std::function<Eigen::Vector2d(std::size_t)>& uv,
+                                                         double tol_uv) {
+  if (n == 0) return std::nullopt;
+  const auto& pos = local;
   Eigen::Vector3d pm = Eigen::Vector3d::Zero();
   Eigen::Vector2d um = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < n; ++k) pm += pos(k), um += uv(k);
@@ -47,7 +39,7 @@ std::optional<std::array<float, 12>> fit_uv_plane(const std::vector<double>& pos
   for (const float x : plane)
     if (!std::isfinite(x)) return std::nullopt;
   for (std::size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3f p = pos(k).cast<float>();  // as Embree has it
+    const Eigen::Vector3f p = local(k).cast<float>();  // as Embree has it
     const float dx = p.x() - c.x(), dy = p.y() - c.y(), dz = p.z() - c.z();
     const Eigen::Vector2d want = uv(k);
     for (int j = 0; j < 2; ++j) {
@@ -57,6 +49,25 @@ std::optional<std::array<float, 12>> fit_uv_plane(const std::vector<double>& pos
     }
   }
   return plane;
+}
+
+std::optional<std::array<float, 12>> fit_uv_plane(const std::vector<double>& positions, const Eigen::Vector3d& origin,
+                                                  const std::vector<std::uint32_t>& triangles,
+                                                  const std::vector<std::int32_t>& uv_triangles,
+                                                  const std::vector<float>& uvs, double tol_uv) {
+  if (uv_triangles.size() != triangles.size()) return std::nullopt;
+  // Every triangle corner counts (shared vertices more than once).
+  return fit_uv_plane_points(
+      triangles.size(),
+      [&](std::size_t k) {
+        const std::size_t i = 3 * static_cast<std::size_t>(triangles[k]);
+        return Eigen::Vector3d(positions[i] - origin.x(), positions[i + 1] - origin.y(), positions[i + 2] - origin.z());
+      },
+      [&](std::size_t k) {
+        const std::size_t i = 2 * static_cast<std::size_t>(uv_triangles[k]);
+        return Eigen::Vector2d(uvs[i], uvs[i + 1]);
+      },
+      tol_uv);
 }
 
 }  // namespace beeview::render::detail

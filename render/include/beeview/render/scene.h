@@ -57,6 +57,22 @@ class SceneBuilder {
   // Throws std::invalid_argument on out-of-range indices or non-finite values.
   void add_mesh(std::vector<double> positions, std::vector<float> uvs, std::vector<std::uint32_t> triangles,
                 std::vector<std::int32_t> uv_triangles, int material, std::vector<float> vertex_rgb = {});
+  // A height-field patch traced as one Embree grid primitive (no index
+  // buffer: about a third of a triangle mesh's memory), for terrain models.
+  // `posts` holds x, y, z floats per post relative to the origin (which must
+  // be set first with set_origin), plus one padding float; the patch is
+  // width x height posts (2..32767 each), post (c, r) at index
+  // start + r * stride + c. Each cell is two triangles, (c, r), (c+1, r),
+  // (c, r+1) and (c+1, r+1), (c, r+1), (c+1, r) (Embree's split of a quad),
+  // which is also how a triangle mesh filling the rest of a terrain should cut
+  // its cells. uvs: empty, or u, v per post of the patch (row-major). A grid
+  // is textured through a planar mapping only (the uv an affine function of
+  // the position, see SceneKernels::uv_plane): add_grid returns false and
+  // adds nothing when the uvs depart from their best affine fit by more than
+  // tol_texels texels (of the larger side of the material's texture) at any
+  // post. Throws std::invalid_argument for out-of-range sizes or indices.
+  bool add_grid(std::shared_ptr<const std::vector<float>> posts, std::uint32_t start, std::uint32_t stride, int width,
+                int height, int material, const std::vector<float>& uvs, double tol_texels);
   // Optionally fixes the local origin (world metres); default: the centre of
   // the bounding box rounded to whole metres.
   void set_origin(const Eigen::Vector3d& origin_m) { origin_ = origin_m; }
@@ -72,9 +88,16 @@ class SceneBuilder {
     int material;
     std::vector<float> vertex_rgb;
   };
+  struct GridData {
+    std::shared_ptr<const std::vector<float>> posts;
+    std::uint32_t start, stride;
+    int width, height, material;
+    std::optional<std::array<float, 12>> uv_plane;
+  };
   std::vector<Texture> textures_;
   std::vector<Material> materials_;
   std::vector<MeshData> meshes_;
+  std::vector<GridData> grids_;
   std::optional<Eigen::Vector3d> origin_;
 };
 

@@ -37,6 +37,11 @@ class Texture {
  public:
   // width, height >= 1; texels row-major from the top row, RGB bytes.
   Texture(int width, int height, std::vector<std::uint8_t> rgb);
+  // A black width x height texture (>= 1 each) to be filled row by row with
+  // set_row: for images too large to hold twice (an orthophoto read in strips).
+  Texture(int width, int height);
+  // Row j (0 = top, < height) from width RGB byte triples; before build_mipmaps.
+  void set_row(int j, const std::uint8_t* rgb);
   // Reads PNG and JPEG (libpng, libjpeg-turbo) and any image OpenImageIO can
   // read (TIFF, EXR, PPM, ...); texel values as stored: grey images are
   // expanded, alpha dropped (not composited), float images clamped to [0, 1].
