@@ -22,6 +22,7 @@ add_library(beeview_cli STATIC
   cmd_eye_validate.cpp
   cmd_eye_fit_species.cpp
   cmd_demo_scene.cpp
+  cmd_demo_site.cpp
   cmd_render.cpp
   cmd_bench.cpp
   cmd_bench_accuracy.cpp
@@ -32,7 +33,7 @@ add_library(beeview_cli STATIC
   subprocess.cpp
   ${BEEVIEW_EMBEDDED})
 target_include_directories(beeview_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(beeview_cli PUBLIC beeview_session beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(beeview_cli PUBLIC beeview_session beeview_terrain beeview_eyemodel beeview_render beeview_geo CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(beeview_cli PRIVATE BEEVIEW_PYTHON_DEFAULT="${BEEVIEW_PYTHON}")
 # CLI11 is header-only and heavy (~7 s per translation unit): precompile it once.
 target_precompile_headers(beeview_cli PRIVATE <CLI/CLI.hpp>)

@@ -13,9 +13,19 @@ namespace beeview::app {
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set) {
   CLI::Option* scene = cmd->add_option("--scene", o.scene, "Wavefront OBJ scene (default: the demo terrain, built once and cached)")
       ->check(CLI::ExistingFile);
+  CLI::Option* dem =
+      cmd->add_option("--dem", o.dem,
+                      "a field site's terrain: a DEM raster GDAL reads (GeoTIFF, ...), in any CRS; the scene is in "
+                      "ENU at its centre (x east, y up, z south; docs/field-sites.md)")
+          ->check(CLI::ExistingFile)
+          ->excludes(scene);
+  cmd->add_option("--ortho", o.ortho, "an orthophoto (8-bit RGB or grey raster, any CRS) draped on the --dem")
+      ->check(CLI::ExistingFile)
+      ->needs(dem);
   cmd->add_option("--demo-triangles", o.demo_triangles, "triangles of the demo scene (without --scene)")
       ->check(int_in(render::kMinDemoTriangles, render::kMaxDemoTriangles))
       ->excludes(scene)
+      ->excludes(dem)
       ->capture_default_str();
   cmd->add_option("--axes", o.axes, "axis convention of the scene file")
       ->check(CLI::IsMember({"y-up", "z-up", "left-handed"}))
@@ -79,7 +89,22 @@ void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set)
         cmd->add_option("--at-radar", o.at_radar, "camera at x,y[,h]: metres east, north (and up) of the radar")
             ->delimiter(',')
             ->expected(2, 3);
-    const std::vector<CLI::Option*> places{position, lla, utm, radar};
+    CLI::Option* crs =
+        cmd->add_option("--at-crs", o.at_crs,
+                        "camera at CRS,X,Y[,H] in any CRS PROJ knows, e.g. the DEM's own: EPSG:25832,491419,5629293 "
+                        "(H in the CRS's vertical datum, else ellipsoidal; without H: above the ground)")
+            ->check(
+                [](const std::string& v) {
+                  try {
+                    bool has_h = false;
+                    session::parse_at_crs(v, has_h);
+                  } catch (const InputError& e) {
+                    return e.reason();
+                  }
+                  return std::string();
+                },
+                "CRS,X,Y[,H]");
+    const std::vector<CLI::Option*> places{position, lla, utm, radar, crs};
     for (CLI::Option* a : places)
       for (CLI::Option* b : places)
         if (a != b) a->excludes(b);

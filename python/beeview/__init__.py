@@ -79,6 +79,9 @@ class Renderer(_core.Renderer):
         the species' eye with the zone routine.
     species: species JSON (None: the built-in honeybee).
     georef: georeference JSON replacing the scene's sidecar.
+    dem, ortho (keywords): a field site from rasters instead of a scene: a
+        DEM and an optional orthophoto GDAL reads, in any CRS; the scene is
+        ENU at the DEM's centre (docs/field-sites.md).
 
     Load options (keywords): axes ('y-up', 'z-up', 'left-handed'), border
     ('linear', 'fritsch-carlson', 'fitted'), profile ('clean', 'thesis'),
@@ -106,7 +109,7 @@ class Renderer(_core.Renderer):
 
     def __init__(self, scene=None, eye=None, species=None, georef=None, *, axes="y-up", border="linear",
                  profile="clean", effects=None, skydome=None, acceptance_rule=None, eye_scale_m_per_mm=1e-3,
-                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, **settings):
+                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, dem=None, ortho=None, **settings):
         unknown = sorted(set(settings) - set(SETTINGS))
         if unknown:
             raise TypeError(f"Renderer() got unknown settings {unknown}; valid settings: {', '.join(SETTINGS)}")
@@ -131,7 +134,8 @@ class Renderer(_core.Renderer):
                          skydome=skydome_file, no_skydome=no_skydome,
                          texture_filter=texture_filter or "",
                          acceptance_rule=acceptance_rule or "", demo_triangles=demo_triangles,
-                         eye_scale_m_per_mm=eye_scale_m_per_mm)
+                         eye_scale_m_per_mm=eye_scale_m_per_mm, dem=_path(dem, "dem") or "",
+                         ortho=_path(ortho, "ortho") or "")
         for name in SETTINGS:
             if name in settings:
                 setattr(self, name, settings[name])

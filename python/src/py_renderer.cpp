@@ -13,7 +13,7 @@ void bind_renderer(py::module_& m) {
                     std::optional<std::string> species, std::optional<std::string> georef, std::string axes,
                     std::string border, std::string profile, std::string effects, bool no_effects,
                     std::string skydome, bool no_skydome, std::string texture_filter, std::string acceptance_rule,
-                    long demo_triangles, double eye_scale_m_per_mm) {
+                    long demo_triangles, double eye_scale_m_per_mm, std::string dem, std::string ortho) {
           LoadArgs a;
           a.axes = axes;
           a.border = border;
@@ -26,6 +26,8 @@ void bind_renderer(py::module_& m) {
           a.acceptance_rule = acceptance_rule;
           a.demo_triangles = demo_triangles;
           a.eye_scale_m_per_mm = eye_scale_m_per_mm;
+          a.dem = dem;
+          a.ortho = ortho;
           return std::make_unique<PyRenderer>(scene, eye_path, eye_directions, species, georef, a);
         }),
         py::arg("scene") = py::none(), py::arg("eye_path") = py::none(), py::arg("eye_directions") = py::none(),
@@ -33,7 +35,7 @@ void bind_renderer(py::module_& m) {
         py::arg("border") = "linear", py::arg("profile") = "clean", py::arg("effects") = "",
         py::arg("no_effects") = false, py::arg("skydome") = "", py::arg("no_skydome") = false,
         py::arg("texture_filter") = "", py::arg("acceptance_rule") = "", py::arg("demo_triangles") = render::kDefaultDemoTriangles,
-        py::arg("eye_scale_m_per_mm") = 1e-3);
+        py::arg("eye_scale_m_per_mm") = 1e-3, py::arg("dem") = "", py::arg("ortho") = "");
   c.def_property("mode", &PyRenderer::mode, &PyRenderer::set_mode, "'bee', 'panoramic' or 'pinhole'");
   c.def_property("position", &PyRenderer::position, &PyRenderer::set_position, "camera position x, y, z (scene metres)");
   c.def_property("direction", &PyRenderer::direction, &PyRenderer::set_direction,
@@ -58,6 +60,10 @@ void bind_renderer(py::module_& m) {
   c.def_property_readonly("position_lla", &PyRenderer::position_lla, "(lat_deg, lon_deg, height_m) of the camera");
   c.def("set_position_utm", &PyRenderer::set_position_utm, py::arg("zone"), py::arg("easting_m"), py::arg("northing_m"),
         py::arg("height_m"), "camera at a UTM/UPS position, zone like '32n'");
+  c.def("set_position_crs", &PyRenderer::set_position_crs, py::arg("crs"), py::arg("x"), py::arg("y"),
+        py::arg("height_m") = py::none(),
+        "camera at x, y in any CRS PROJ knows (e.g. 'EPSG:25832'; easting/longitude first), height_m in its vertical "
+        "datum, else ellipsoidal (None: 5 m above the ground)");
   c.def("set_position_radar", &PyRenderer::set_position_radar, py::arg("x_m"), py::arg("y_m"),
         py::arg("height_m") = py::none(),
         "camera x m east and y m north of the radar, height_m above it (None: 5 m above the ground)");

@@ -26,6 +26,7 @@
 #include "beeview/geo/georeference.h"
 #include "beeview/core/input_error.h"
 #include "beeview/render/demo_scene.h"
+#include "beeview/terrain/crs.h"
 #include "beeview/render/image.h"
 #include "beeview/render/quality.h"
 #include "bindings.h"
@@ -64,6 +65,7 @@ inline bool ends_with(const std::string& s, const std::string& suffix) {
 struct LoadArgs {
   std::string axes = "y-up", border = "linear", profile = "clean";
   std::string effects, skydome, texture_filter, acceptance_rule;
+  std::string dem, ortho;  // a field site from rasters ("" = none)
   bool no_effects = false, no_skydome = false;
   long demo_triangles = render::kDefaultDemoTriangles;
   double eye_scale_m_per_mm = 1e-3;
@@ -75,6 +77,9 @@ class PyRenderer {
              std::optional<std::string> species, std::optional<std::string> georef, const LoadArgs& a) {
     session::ViewOptions& o = opts_;
     if (scene && !scene->empty()) o.scene = scene;  // "" as None: the demo terrain
+    if (!a.dem.empty()) o.dem = a.dem;
+    if (!a.ortho.empty()) o.ortho = a.ortho;
+    session::check_view_options(o, nullptr);  // dem with scene, ortho without dem: OptionError
     if (a.demo_triangles < render::kMinDemoTriangles || a.demo_triangles > render::kMaxDemoTriangles)
       throw py::value_error("demo_triangles: " + demo_triangles_range());
     o.demo_triangles = a.demo_triangles;
@@ -219,6 +224,17 @@ class PyRenderer {
     u.easting_m = finite_arg(easting_m, "easting_m");
     u.northing_m = finite_arg(northing_m, "northing_m");
     const Eigen::Vector3d p = g.scene_from_lla(geo::lla_from_utm(u, finite_arg(height_m, "height_m")));
+    locked([&] { pose_.set_position(p); });
+  }
+  void set_position_crs(const std::string& crs, double x, double y, std::optional<double> height_m) {
+    const geo::GeoReference& g = georef("set_position_crs");
+    const terrain::Crs c = terrain::Crs::from_user_input(crs, "", "set_position_crs: crs");
+    const geo::LatLonHeight lla = terrain::lla_from_crs(c, finite_arg(x, "x"), finite_arg(y, "y"),
+                                                        height_m ? finite_arg(*height_m, "height_m") : 0.0, "",
+                                                        "set_position_crs");
+    Eigen::Vector3d p = g.scene_from_lla(lla);
+    // Without a height: 5 m above the ground, as `beeview render --at-crs CRS,X,Y`.
+    if (!height_m) p = session::above_ground(*scene_.scene, scene_.georef.get(), p, 5.0, "set_position_crs");
     locked([&] { pose_.set_position(p); });
   }
   void set_position_radar(double x_m, double y_m, std::optional<double> height_m) {

@@ -112,6 +112,7 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
       {"track_format", spec_.format},
       {"track_fnv1a64", fnv1a64_hex(spec_.track_text)},
       {"scene", scene.path},
+      {"ortho", scene.terrain && scene.terrain->ortho ? scene.terrain->ortho->path : ""},
       {"scene_triangles", scene.scene->triangle_count()},
       {"axes", view.axes},
       {"texture_filter", render::to_string(scene.scene->filter())},

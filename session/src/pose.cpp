@@ -69,12 +69,25 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
     const geo::UtmPosition u = parse_at_utm(*o.at_utm, h);
     p = georef->scene_from_lla(geo::lla_from_utm(u, h));
     if (hag_given) replaced("--at-utm", h);
+  } else if (o.at_crs) {
+    bool has_h = false;
+    const geo::LatLonHeight lla = parse_at_crs(*o.at_crs, has_h);
+    p = georef->scene_from_lla(lla);
+    // Outside the scene (the DEM's extent, or a nodata hole): no ground on the vertical through it.
+    const Eigen::Vector3d up = scene_up(georef);
+    const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
+    if (!scene.distance(above, -up))
+      throw OptionError("--at-crs", "the point " + o.at_crs->substr(o.at_crs->find(',') + 1) +
+                                        " is outside the scene (no ground on its vertical)");
+    if (!has_h && !hag_given) hag = kDefaultViewHeight_m;  // no height given: above the ground
+    if (has_h && hag_given) replaced("--at-crs", lla.height_m);
   } else if (!o.at_radar.empty()) {
     p = georef->scene_from_radar(o.at_radar[0], o.at_radar[1], o.at_radar.size() > 2 ? o.at_radar[2] : 0);
     if (o.at_radar.size() == 2 && !hag_given) hag = kDefaultViewHeight_m;  // no height given: above the ground
     if (o.at_radar.size() > 2 && hag_given) replaced("--at-radar", o.at_radar[2]);
   } else {
     const Eigen::Vector3d c = (scene.bounds_min() + scene.bounds_max()) / 2;
+    // The demo world and a DEM have their origin at their centre.
     p = {o.scene ? c.x() : 0.0, c.y(), o.scene ? c.z() : 0.0};
     if (!hag_given) hag = kDefaultViewHeight_m;
   }
@@ -114,8 +127,9 @@ std::string describe_pose(const ViewOptions& o, const render::Pose& pose, const 
     std::snprintf(buf, sizeof buf, "lat %.6f, lon %.6f, h %.2f m", lla.lat_deg, lla.lon_deg, lla.height_m);
     where = buf;
   }
+  const bool crs_without_h = o.at_crs && std::count(o.at_crs->begin(), o.at_crs->end(), ',') == 2;
   if (o.height_above_ground_m || (o.position.empty() && o.at_lla.empty() && !o.at_utm &&
-                                  (o.at_radar.empty() || o.at_radar.size() == 2))) {
+                                  (o.at_radar.empty() || o.at_radar.size() == 2) && (!o.at_crs || crs_without_h))) {
     const double h = o.height_above_ground_m.value_or(kDefaultViewHeight_m);
     std::snprintf(buf, sizeof buf, "%s%g m above the ground", where.empty() ? "" : ", ", h);
     where += buf;

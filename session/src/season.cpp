@@ -42,11 +42,15 @@ void require_one_of(const JsonObject& obj, const char* key, const std::string& v
 
 Season parse_season(const std::string& text, const std::string& label, const std::string& base_dir) {
   const JsonReader doc(text, label);
-  const JsonObject root = doc.root({"scene", "flights", "frame_cost"}, "a season manifest");
+  const JsonObject root = doc.root({"scene", "dem", "ortho", "flights", "frame_cost"}, "a season manifest");
   Season season;
   const std::vector<std::string> qualities = render::quality_names();
   for (const std::string& q : qualities) season.frame_cost[q] = quality_cost(q);
   season.scene = resolve(nonempty_string_or(root, "scene", ""), base_dir);
+  season.dem = resolve(nonempty_string_or(root, "dem", ""), base_dir);
+  season.ortho = resolve(nonempty_string_or(root, "ortho", ""), base_dir);
+  if (!season.scene.empty() && !season.dem.empty()) root.fail("dem", "is the scene: give either \"scene\" or \"dem\"");
+  if (!season.ortho.empty() && season.dem.empty()) root.fail("ortho", "drapes an orthophoto on a DEM: it needs \"dem\"");
   if (!root.has("flights")) root.fail("flights", "must be a non-empty list of flights");
   const JsonArray flights = root.array("flights", "non-empty list of flights");
   if (flights.empty()) root.fail("flights", "must be a non-empty list of flights");

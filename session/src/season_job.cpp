@@ -57,12 +57,14 @@ ScratchFolder::~ScratchFolder() {
 
 SeasonJob::SeasonJob(const std::string& manifest, std::optional<long> demo_triangles, const MessageSink& messages) {
   season_ = load_season(manifest);
-  if (demo_triangles && !season_.scene.empty())
-    throw OptionError("--demo-triangles",
-                      "sizes the demo terrain; " + manifest + " names its own scene (" + season_.scene + ")");
+  if (demo_triangles && (!season_.scene.empty() || !season_.dem.empty()))
+    throw OptionError("--demo-triangles", "sizes the demo terrain; " + manifest + " names its own scene (" +
+                                              (season_.scene.empty() ? season_.dem : season_.scene) + ")");
   for (std::size_t i = 0; i < season_.flights.size(); ++i)  // bad tracks fail before the scene load
     specs_.push_back(in_flight(manifest, i, season_.flights[i], [&] { return spec_of(season_.flights[i]); }));
   if (!season_.scene.empty()) view_.scene = season_.scene;
+  if (!season_.dem.empty()) view_.dem = season_.dem;
+  if (!season_.ortho.empty()) view_.ortho = season_.ortho;
   view_.demo_triangles = demo_triangles.value_or(render::kDefaultDemoTriangles);
   // Frame counts need only the georeference: every manifest error comes
   // before the scene is generated or read (also with an empty demo cache).

@@ -9,6 +9,7 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/render/camera.h"
+#include "beeview/terrain/crs.h"
 
 namespace beeview::session {
 
@@ -29,6 +30,25 @@ geo::UtmPosition parse_at_utm(const std::string& text, double& height_m) {
   return u;
 }
 
+geo::LatLonHeight parse_at_crs(const std::string& text, bool& has_height) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (parts.size() != 3 && parts.size() != 4) throw OptionError("--at-crs", "expects CRS,X,Y or CRS,X,Y,H (e.g. EPSG:25832,491419,5629293)");
+  has_height = parts.size() == 4;
+  try {
+    const terrain::Crs crs = terrain::Crs::from_user_input(parts[0], "", "--at-crs");
+    const double x = parse_number(parts[1], "", 0, "x"), y = parse_number(parts[2], "", 0, "y");
+    const double h = has_height ? parse_number(parts[3], "", 0, "height") : 0.0;
+    if (has_height && std::fabs(h) > 1e5) throw OptionError("--at-crs", "height must be within 100 km of the ellipsoid");
+    return terrain::lla_from_crs(crs, x, y, h, "", "--at-crs");
+  } catch (const OptionError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw OptionError("--at-crs", e.field() == "--at-crs" ? e.reason() : e.what());
+  }
+}
+
 Eigen::Vector3d vec3(const std::vector<double>& v, const std::string& option) {
   if (v.size() != 3) throw OptionError(option, "expects three comma-separated numbers x,y,z");
   for (double x : v)
@@ -44,8 +64,8 @@ std::string format_number(double x) {
 
 std::string georeference_sidecar(const ViewOptions& o) {
   if (o.georef_file) return *o.georef_file;
-  if (!o.scene) return "<scene>.georef.json";
-  return std::filesystem::path(*o.scene).replace_extension("").string() + ".georef.json";
+  if (!o.scene && !o.dem) return "<scene>.georef.json";
+  return std::filesystem::path(o.scene ? *o.scene : *o.dem).replace_extension("").string() + ".georef.json";
 }
 
 void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
@@ -79,8 +99,12 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
   if (!o.sun.empty() && o.sun.size() != 2) throw OptionError("--sun", "expects HEADING,ELEVATION");
   if (!o.at_radar.empty() && o.at_radar.size() != 2 && o.at_radar.size() != 3)
     throw OptionError("--at-radar", "expects x,y or x,y,h");
-  const int given = !o.position.empty() + !o.at_lla.empty() + o.at_utm.has_value() + !o.at_radar.empty();
-  if (given > 1) throw OptionError("--position", "give one of --position, --at-lla, --at-utm, --at-radar");
+  const int given =
+      !o.position.empty() + !o.at_lla.empty() + o.at_utm.has_value() + !o.at_radar.empty() + o.at_crs.has_value();
+  if (given > 1) throw OptionError("--position", "give one of --position, --at-lla, --at-utm, --at-radar, --at-crs");
+  if (o.dem && o.scene) throw OptionError("--dem", "is the scene: give either --scene or --dem");
+  if (o.ortho && !o.dem) throw OptionError("--ortho", "drapes an orthophoto on a DEM: it needs --dem");
+  if (o.dem && o.axes != "y-up") throw OptionError("--axes", "has no effect with --dem (the terrain is in ENU: x east, y up, z south)");
   if (!o.direction.empty() && vec3(o.direction, "--direction").norm() == 0)
     throw OptionError("--direction", "must not be the zero vector");
   if (vec3(o.up, "--up").norm() == 0) throw OptionError("--up", "must not be the zero vector");
@@ -117,7 +141,7 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
   if (o.heading_deg && !(std::fabs(*o.heading_deg) <= 360))
     throw OptionError("--heading", "must be in [-360, 360] degrees");
   for (const auto& [used, name] : {std::pair{!o.at_lla.empty(), "--at-lla"}, std::pair{o.at_utm.has_value(), "--at-utm"},
-                                   std::pair{!o.at_radar.empty(), "--at-radar"},
+                                   std::pair{!o.at_radar.empty(), "--at-radar"}, std::pair{o.at_crs.has_value(), "--at-crs"},
                                    std::pair{o.heading_deg.has_value(), "--heading"}})
     if (used && !georef) throw OptionError(name, "needs a georeferenced scene (" + georeference_sidecar(o) + ")");
   if (!o.at_radar.empty() && georef && !georef->radar().has_value())

@@ -16,7 +16,27 @@
 
 namespace beeview::session {
 
+namespace {
+terrain::TerrainOptions terrain_options(const ViewOptions& o) {
+  terrain::TerrainOptions t;
+  t.dem = *o.dem;
+  t.ortho = o.ortho;
+  return t;
+}
+
+// A DEM's georeference, with the radar of a sidecar (whose origin the DEM's
+// replaces: the scene frame is the DEM's).
+std::unique_ptr<geo::GeoReference> terrain_georeference(const ViewOptions& o, const terrain::TerrainInfo& info) {
+  const geo::GeoReference g = terrain::terrain_georeference(info);
+  const std::string sidecar = georeference_sidecar(o);
+  std::optional<geo::LatLonHeight> radar;
+  if (o.georef_file || std::filesystem::exists(sidecar)) radar = geo::GeoReference::load(sidecar).radar();
+  return std::make_unique<geo::GeoReference>(g.origin(), g.scene_to_enu(), radar);
+}
+}  // namespace
+
 std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o) {
+  if (o.dem) return terrain_georeference(o, terrain::inspect_terrain(terrain_options(o)));
   if (o.georef_file) return std::make_unique<geo::GeoReference>(geo::GeoReference::load(*o.georef_file));
   if (!o.scene)
     return std::make_unique<geo::GeoReference>(
@@ -31,8 +51,8 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
   // Everything that needs no scene is checked before it is generated or read.
   out.georef = load_georeference(o);
   check_view_options(o, out.georef.get());
-  out.demo = !o.scene;
-  out.path = out.demo ? demo_scene_dir(o.demo_triangles) + "/scene.obj" : *o.scene;
+  out.demo = !o.scene && !o.dem;
+  out.path = out.demo ? demo_scene_dir(o.demo_triangles) + "/scene.obj" : o.dem ? *o.dem : *o.scene;
   // Sidecars next to the scene: <stem>.skydome.json and <stem>.effects.json
   // (the demo's are generated with it).
   const std::filesystem::path stem = std::filesystem::path(out.path).replace_extension("");
@@ -80,7 +100,15 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
                                       : render::AxisConvention::YUpRightHanded;
   so.filter = o.texture_filter ? render::parse_texture_filter(*o.texture_filter) : render::TextureFilter::Bilinear;
   const auto t0 = std::chrono::steady_clock::now();
-  out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+  if (o.dem) {
+    terrain::Terrain t = terrain::load_terrain(terrain_options(o), messages);
+    out.scene = std::make_unique<render::Scene>(std::move(t.scene));
+    out.scene->set_filter(so.filter);
+    out.terrain = std::move(t.info);
+    out.notes.push_back("terrain: " + out.terrain->heights);
+  } else {
+    out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+  }
   if (declared_filter && !o.texture_filter) out.scene->set_filter(*declared_filter);
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   malloc_trim(0);  // hand the loader's temporary memory back to the system

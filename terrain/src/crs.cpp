@@ -21,6 +21,10 @@ void ensure_gdal() {
     // GDAL prints its errors to stderr by default; beeview's libraries never
     // print: errors are taken from CPLGetLastErrorMsg() into InputError.
     CPLSetErrorHandler(CPLQuietErrorHandler);
+    // Rasters are read once, in strips: GDAL's block cache (5% of the RAM by
+    // default) would only add its size to the peak memory of a large
+    // orthophoto. GDAL_CACHEMAX, when set, is the user's choice.
+    if (!CPLGetConfigOption("GDAL_CACHEMAX", nullptr)) GDALSetCacheMax64(64 << 20);
   });
 }
 

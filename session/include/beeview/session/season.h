@@ -5,6 +5,8 @@
 //
 // Manifest (paths relative to the manifest's folder):
 //   {"scene": "terrain.obj",                        (optional; default: the demo terrain)
+//    "dem": "dem.tif", "ortho": "ortho.tif",        (optional, instead of "scene": a field site
+//                                                    from rasters, docs/field-sites.md)
 //    "flights": [
 //      {"name": "bee12",                            (optional; default: the track file's stem)
 //       "track": "tracks/bee12.csv",                (or "demo": the built-in demo flight)
@@ -39,7 +41,8 @@ struct SeasonFlight {
 };
 
 struct Season {
-  std::string scene;  // resolved path; empty: the demo terrain
+  std::string scene;  // resolved path; empty: the demo terrain (or the DEM)
+  std::string dem, ortho;  // resolved paths of a field site's rasters; empty: none
   std::vector<SeasonFlight> flights;
   // Relative cost of one frame per quality (fast, balanced, accurate), which
   // the shards balance: quality_cost(), or the manifest's "frame_cost".

@@ -21,6 +21,10 @@ namespace beeview::session {
 struct ViewOptions {
   // The scene.
   std::optional<std::string> scene;  // Wavefront OBJ; not given: the cached demo terrain
+  // A field site from rasters (terrain/terrain.h): a DEM (any raster GDAL
+  // reads, in any CRS) is the scene, in ENU at its centre; excludes scene.
+  std::optional<std::string> dem;
+  std::optional<std::string> ortho;  // an orthophoto draped on the DEM (needs dem)
   long demo_triangles = render::kDefaultDemoTriangles;  // of the demo terrain, [kMinDemoTriangles, kMaxDemoTriangles]
   std::string axes = "y-up";                             // y-up, z-up or left-handed
   std::optional<std::string> texture_filter;  // bilinear, nearest, filtered; not given: the effects file's, else bilinear
@@ -47,6 +51,7 @@ struct ViewOptions {
   // (and up) of the radar, within 1000 km.
   std::vector<double> at_lla, at_radar;
   std::optional<std::string> at_utm;                // "ZONE,EASTING,NORTHING,H"
+  std::optional<std::string> at_crs;                // "CRS,X,Y[,H]", e.g. EPSG:25832,491419,5629293
   std::optional<double> heading_deg;                // degrees clockwise from north, [-360, 360]
   // Acceptance sampling: the quality preset (render/quality.h), whose count
   // and pattern `samples` and `sampler` override.
@@ -81,6 +86,13 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef);
 // The georeference sidecar looked for: the georef_file, else
 // <scene>.georef.json ("<scene>.georef.json" for the demo).
 std::string georeference_sidecar(const ViewOptions& o);
+
+// Parses "CRS,X,Y[,H]" (CRS as GDAL/PROJ know it, e.g. EPSG:25832 or
+// EPSG:25832+7837; X, Y in its units and axis order easting/longitude
+// first; H in its vertical datum, else ellipsoidal metres). Returns the
+// geodetic position; `has_height` says whether H was given (else height 0).
+// Throws OptionError naming --at-crs (unknown CRS, a point PROJ cannot place).
+geo::LatLonHeight parse_at_crs(const std::string& text, bool& has_height);
 
 // Parses "ZONE,EASTING,NORTHING,H" (e.g. 32n,491419,5629293,250); height_m
 // receives H (ellipsoidal metres). Throws OptionError naming --at-utm.

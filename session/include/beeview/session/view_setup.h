@@ -20,6 +20,7 @@
 #include "beeview/render/skydome.h"
 #include "beeview/session/messages.h"
 #include "beeview/session/view_options.h"
+#include "beeview/terrain/terrain.h"
 
 namespace beeview::session {
 
@@ -27,7 +28,8 @@ struct LoadedScene {
   std::unique_ptr<render::Scene> scene;
   std::unique_ptr<render::Skydome> skydome;   // null: none
   std::unique_ptr<geo::GeoReference> georef;  // null: the scene has no sidecar
-  std::string path;                            // the OBJ file read
+  std::string path;                            // the scene file read (the DEM for a terrain)
+  std::optional<terrain::TerrainInfo> terrain;  // what the DEM and orthophoto hold (a terrain scene)
   double load_s = 0;                           // seconds spent reading it
   bool demo = false;                           // the cached demo terrain
   render::Effects effects;         // declared by the scene's effects file and the options
@@ -42,9 +44,11 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages = {});
 // Gives the renderer the loaded scene's skydome and declared effects.
 void configure_renderer(render::Renderer& renderer, const LoadedScene& scene);
 
-// The scene's georeference without loading the scene: the demo world's, else
-// the georef_file or <scene>.georef.json if present; null if there is none.
-// Throws InputError naming the file.
+// The scene's georeference without loading the scene: the demo world's, a
+// DEM's (from its CRS and geotransform: ENU at its centre; a radar in
+// georef_file or <dem>.georef.json is added), else the georef_file or
+// <scene>.georef.json if present; null if there is none. Throws InputError
+// naming the file.
 std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o);
 
 // The eye: eye_file (.eye, both eyes), else eye_csv, eye_directions or the

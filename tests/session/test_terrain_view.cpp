@@ -1,0 +1,124 @@
+// Views of a field site from rasters (--dem, --ortho): the georeference comes
+// from the DEM, and a place given in a CRS, as latitude/longitude or as UTM
+// is the same place.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "beeview/core/input_error.h"
+#include "beeview/geo/georeference.h"
+#include "beeview/session/pose.h"
+#include "beeview/session/view_setup.h"
+#include "beeview/terrain/demo_site.h"
+#include "test_util.h"
+
+namespace {
+using namespace beeview;
+
+// 201 x 201 posts of 2 m in EPSG:32632 (WGS 84 / UTM 32N) around (491000,
+// 5629000), a gentle slope.
+std::string write_site(const test::TempDir& dir) {
+  terrain::RasterSpec s;
+  s.width = s.height = 201;
+  s.geotransform = {491000 - 201, 2, 0, 5629000 + 201, 0, -2};
+  s.crs = "EPSG:32632";
+  const std::string path = dir.file("site.tif");
+  terrain::write_geotiff(path, s, [&](int r, double* v) {
+    for (int c = 0; c < s.width; ++c) v[c] = 200 + 0.02 * c - 0.01 * r;
+  });
+  return path;
+}
+
+template <class F>
+std::pair<std::string, std::string> option_error(F&& f) {
+  try {
+    f();
+  } catch (const OptionError& e) {
+    return {e.field(), e.reason()};
+  }
+  return {"", "no OptionError"};
+}
+
+}  // namespace
+
+TEST(TerrainView, AtCrsAtLlaAndAtUtmOfOnePointGiveOnePose) {
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);
+  const session::LoadedScene ls = session::load_scene(o);
+  ASSERT_TRUE(ls.georef);
+  ASSERT_TRUE(ls.terrain);
+  EXPECT_EQ(ls.terrain->dem.crs_code, "EPSG:32632");
+  // The point, converted to latitude/longitude by GeographicLib (not PROJ).
+  const geo::LatLonHeight lla = geo::lla_from_utm({32, true, 491123.25, 5629045.75}, 251.5);
+  session::ViewOptions a = o, b = o, c = o;
+  a.at_crs = "EPSG:32632,491123.25,5629045.75,251.5";
+  b.at_lla = {lla.lat_deg, lla.lon_deg, lla.height_m};
+  c.at_utm = "32n,491123.25,5629045.75,251.5";
+  const Eigen::Vector3d pa = session::make_pose(a, *ls.scene, ls.georef.get()).position();
+  const Eigen::Vector3d pb = session::make_pose(b, *ls.scene, ls.georef.get()).position();
+  const Eigen::Vector3d pc = session::make_pose(c, *ls.scene, ls.georef.get()).position();
+  EXPECT_LT((pa - pb).norm(), 1e-6);
+  EXPECT_LT((pa - pc).norm(), 1e-6);
+  // The DEM centre (post 100, 100 at 491000, 5629000) is the scene origin:
+  // the point is 123.25 m east and 45.75 m north of it, up to the UTM
+  // grid's convergence and scale (a fraction of a metre here).
+  EXPECT_NEAR(pa.x(), 123.25, 0.5);
+  EXPECT_NEAR(pa.z(), -45.75, 0.5);
+  // Without a height: 5 m above the ground there; with --height-above-ground, that height.
+  a.at_crs = "EPSG:32632,491123.25,5629045.75";
+  const Eigen::Vector3d p5 = session::make_pose(a, *ls.scene, ls.georef.get()).position();
+  a.height_above_ground_m = 2.0;
+  const Eigen::Vector3d p2 = session::make_pose(a, *ls.scene, ls.georef.get()).position();
+  EXPECT_NEAR(p5.y() - p2.y(), 3.0, 1e-4);
+  // (Up to the tilt of the vertical 123 m from the origin, 2e-5 rad, times
+  // the 250 m between the ellipsoid and the given height: 5 mm.)
+  EXPECT_NEAR(p5.x(), pa.x(), 0.01);
+}
+
+TEST(TerrainView, AtCrsOutsideTheDemOrInAnUnknownCrsIsAnOptionError) {
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);
+  const session::LoadedScene ls = session::load_scene(o);
+  o.at_crs = "EPSG:32632,495000,5629000";
+  EXPECT_EQ(option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); }),
+            std::make_pair(std::string("--at-crs"),
+                           std::string("the point 495000,5629000 is outside the scene (no ground on its vertical)")));
+  o.at_crs = "EPSG:999999,1,2";
+  const auto e = option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); });
+  EXPECT_EQ(e.first, "--at-crs");
+  EXPECT_EQ(e.second.rfind("unknown coordinate reference system 'EPSG:999999'", 0), 0u) << e.second;
+  o.at_crs = "EPSG:32632,1";
+  EXPECT_EQ(option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); }).second,
+            "expects CRS,X,Y or CRS,X,Y,H (e.g. EPSG:25832,491419,5629293)");
+  // --ortho without --dem, --dem with --scene.
+  session::ViewOptions p;
+  p.ortho = o.dem;
+  EXPECT_EQ(option_error([&] { session::check_view_options(p, nullptr); }).first, "--ortho");
+  p.ortho.reset();
+  p.dem = o.dem;
+  p.scene = o.dem;
+  EXPECT_EQ(option_error([&] { session::check_view_options(p, nullptr); }).first, "--dem");
+}
+
+TEST(TerrainView, ARadarSidecarCombinesWithTheDemsGeoreference) {
+  // <dem>.georef.json gives the radar; the DEM gives the origin.
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);
+  const geo::LatLonHeight radar = geo::lla_from_utm({32, true, 491050, 5629020}, 230);
+  char json[300];
+  std::snprintf(json, sizeof json,
+                "{\"origin\": {\"lat_deg\": 0, \"lon_deg\": 0, \"height_m\": 0},\n"
+                " \"radar\": {\"lat_deg\": %.12f, \"lon_deg\": %.12f, \"height_m\": 230}}",
+                radar.lat_deg, radar.lon_deg);
+  test::write_text(dir.file("site.georef.json"), json);
+  const session::LoadedScene ls = session::load_scene(o);
+  ASSERT_TRUE(ls.georef && ls.georef->radar());
+  EXPECT_NEAR(ls.georef->origin().lon_deg, ls.terrain->origin.lon_deg, 1e-12);
+  o.at_radar = {0, 0, 0};
+  const Eigen::Vector3d p = session::make_pose(o, *ls.scene, ls.georef.get()).position();
+  EXPECT_NEAR(p.x(), 50, 0.5);
+  EXPECT_NEAR(p.z(), -20, 0.5);
+}
