@@ -23,6 +23,7 @@ add_library(beeview_cli STATIC
   cmd_eye_fit_species.cpp
   cmd_demo_scene.cpp
   cmd_demo_site.cpp
+  cmd_scene_info.cpp
   cmd_render.cpp
   cmd_bench.cpp
   cmd_bench_accuracy.cpp

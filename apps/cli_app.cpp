@@ -57,6 +57,7 @@ void build_tree(CLI::App& app) {
   add_eye_fit_species(*eye);
   add_demo_scene(app);
   add_demo_site(app);
+  add_scene_info(app);
   add_render(app);
   add_bench(app);
   add_flight(app);

@@ -137,7 +137,9 @@ Scene SceneBuilder::build(TextureFilter filter) && {
   // edge shared by two triangles can pass between them (HardCases.RaysThrough
   // SharedVerticesAndEdgesDoNotLeakThroughAClosedMesh); the limit in bench
   // render traces the same scene, so it pays the same.
-  rtcSetSceneFlags(impl->scene, RTC_SCENE_FLAG_ROBUST);
+  // Terrain grids (millions of posts): Embree's compact BVH layout, for memory.
+  rtcSetSceneFlags(impl->scene, grids_.empty() ? RTC_SCENE_FLAG_ROBUST
+                                               : RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT));
 
   std::vector<Scene::Mesh> shading;
   for (auto& m : meshes_) {

@@ -36,7 +36,15 @@ std::unique_ptr<geo::GeoReference> terrain_georeference(const ViewOptions& o, co
 }  // namespace
 
 std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o) {
-  if (o.dem) return terrain_georeference(o, terrain::inspect_terrain(terrain_options(o)));
+  if (o.dem) {
+    const terrain::TerrainInfo info = terrain::inspect_terrain(terrain_options(o));
+    // A place outside the DEM fails before the (possibly long) load.
+    bool has_h = false;
+    if (o.at_crs && !terrain::over_dem(info, parse_at_crs(*o.at_crs, has_h)))
+      throw OptionError("--at-crs", "the point " + o.at_crs->substr(o.at_crs->find(',') + 1) +
+                                        " is outside the DEM " + *o.dem);
+    return terrain_georeference(o, info);
+  }
   if (o.georef_file) return std::make_unique<geo::GeoReference>(geo::GeoReference::load(*o.georef_file));
   if (!o.scene)
     return std::make_unique<geo::GeoReference>(

@@ -338,6 +338,16 @@ RasterSummary read_raster_summary(const std::string& path) {
 
 TerrainInfo inspect_terrain(const TerrainOptions& options) { return open_terrain(options).info; }
 
+bool over_dem(const TerrainInfo& info, const geo::LatLonHeight& p) {
+  const Dataset ds = open_raster(info.dem.path);
+  const CrsTransform t(Crs::wgs84_3d(), crs_from_ogr(raster_crs(*ds, info.dem.path)), info.dem.path, "CRS");
+  double x = p.lon_deg, y = p.lat_deg, z = p.height_m;
+  if (!t.transform(1, &x, &y, &z)) return false;
+  double px, py;
+  pixel_of(info.dem, x, y, px, py);
+  return px >= 0 && px <= info.dem.width && py >= 0 && py <= info.dem.height;
+}
+
 geo::GeoReference terrain_georeference(const TerrainInfo& info) {
   return geo::GeoReference(info.origin, geo::GeoReference::default_axes());
 }

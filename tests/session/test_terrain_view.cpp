@@ -85,6 +85,9 @@ TEST(TerrainView, AtCrsOutsideTheDemOrInAnUnknownCrsIsAnOptionError) {
   EXPECT_EQ(option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); }),
             std::make_pair(std::string("--at-crs"),
                            std::string("the point 495000,5629000 is outside the scene (no ground on its vertical)")));
+  // Before the load, against the DEM's extent.
+  EXPECT_EQ(option_error([&] { session::load_scene(o); }),
+            std::make_pair(std::string("--at-crs"), "the point 495000,5629000 is outside the DEM " + *o.dem));
   o.at_crs = "EPSG:999999,1,2";
   const auto e = option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); });
   EXPECT_EQ(e.first, "--at-crs");

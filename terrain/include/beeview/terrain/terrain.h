@@ -82,6 +82,10 @@ geo::GeoReference terrain_georeference(const TerrainInfo& info);
 // Throws InputError naming the file (an all-nodata DEM, unreadable data).
 Terrain load_terrain(const TerrainOptions& options, const std::function<void(const std::string&)>& progress = {});
 
+// Whether a geodetic point lies over the DEM's extent (its pixel area), as
+// inspect_terrain described it. Cheap: for checks before the load.
+bool over_dem(const TerrainInfo& info, const geo::LatLonHeight& p);
+
 // Metadata of one raster (RasterSummary); throws InputError naming the file.
 RasterSummary read_raster_summary(const std::string& path);
 
