@@ -1,8 +1,13 @@
 #include "image_io.h"
 
+#include <stdlib.h>
+#include <unistd.h>
+
 #include <cctype>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "beeview/core/input_error.h"
@@ -72,6 +77,45 @@ Pixels read_pixels(const std::string& path, const std::string& what, double max_
     throw InputError(path, 0, "", "cannot decode " + what + ": " + why.substr(tag.size()));
   if (!why.empty()) throw InputError(path, 0, "", "cannot read " + what + ": " + why);
   return without_alpha(std::move(raw));
+}
+
+Pixels read_pixels_from_memory(const std::uint8_t* bytes, std::size_t size, const std::string& label,
+                               const std::string& what, double max_pixels) {
+  if (size == 0) throw InputError(label, 0, "", "cannot read " + what + ": no bytes");
+  static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  const bool is_png = size >= 8 && std::memcmp(bytes, png, 8) == 0;
+  const bool is_jpeg = size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF;
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  if (is_png || is_jpeg) {
+    // fmemopen only reads the buffer (mode "rb").
+    std::unique_ptr<std::FILE, Closer> fp(fmemopen(const_cast<std::uint8_t*>(bytes), size, "rb"));
+    if (!fp) throw std::runtime_error(label + ": fmemopen failed");
+    if (is_png) return without_alpha(read_png_stream(fp.get(), label, what, max_pixels));
+    if (Pixels px; read_jpeg_stream(fp.get(), label, what, max_pixels, &px)) return px;
+  }
+  // Other formats (and CMYK JPEGs): OpenImageIO reads files, so a private temporary one.
+  std::string tmp = (std::filesystem::temp_directory_path() / "beeview-image-XXXXXX").string();
+  const int fd = mkstemp(tmp.data());
+  if (fd < 0) throw std::runtime_error(label + ": cannot create a temporary file for the image");
+  struct Remove {
+    std::string path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove{tmp};
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, bytes + done, size - done);
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (done != size) throw std::runtime_error(label + ": cannot write a temporary file for the image");
+  try {
+    return read_pixels(tmp, what, max_pixels);
+  } catch (const InputError& e) {
+    throw InputError(label, 0, "", e.reason());  // named after the image, not the temporary file
+  }
 }
 
 std::vector<std::uint8_t> rgb_bytes(const Pixels& px) {

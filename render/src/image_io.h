@@ -4,6 +4,7 @@
 // between them.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -18,6 +19,14 @@ namespace beeview::render::detail {
 // "cannot read <what>: ..." or "cannot decode <what>: ..."; more than
 // max_pixels pixels is an error too.
 Pixels read_pixels(const std::string& path, const std::string& what, double max_pixels);
+
+// read_pixels for an image file's bytes held in memory (an image embedded in
+// a glTF file). PNG and JPEG are decoded from memory (fmemopen: libpng and
+// libjpeg read a stream); other formats go through the OpenImageIO plugin,
+// which reads files only, by way of a temporary file that is removed again.
+// `label` names the image in errors: InputError(label, 0, "", ...).
+Pixels read_pixels_from_memory(const std::uint8_t* bytes, std::size_t size, const std::string& label,
+                               const std::string& what, double max_pixels);
 
 // The pixels as 8-bit RGB: grey spread to r = g = b.
 std::vector<std::uint8_t> rgb_bytes(const Pixels& pixels);

@@ -113,10 +113,15 @@ bool encode(jpeg_compress_struct* cinfo, ErrorManager* err, std::FILE* fp, int w
 bool read_jpeg(const std::string& path, const std::string& what, double max_pixels, Pixels* out) {
   File fp(std::fopen(path.c_str(), "rb"));
   if (!fp) throw InputError(path, 0, "", "cannot read " + what + ": Could not open file \"" + path + "\"");
+  return read_jpeg_stream(fp.get(), path, what, max_pixels, out);
+}
+
+bool read_jpeg_stream(std::FILE* fp, const std::string& path, const std::string& what, double max_pixels,
+                      Pixels* out) {
   Decoder d;
   if (!d.created) throw std::runtime_error(path + ": libjpeg could not start: " + d.err.message);
   bool supported = false;
-  if (!read_header(&d, fp.get(), &supported)) throw InputError(path, 0, "", "cannot read " + what + ": " + d.err.message);
+  if (!read_header(&d, fp, &supported)) throw InputError(path, 0, "", "cannot read " + what + ": " + d.err.message);
   if (!supported) return false;
   const int w = static_cast<int>(d.cinfo.image_width), h = static_cast<int>(d.cinfo.image_height);
   const int channels = d.cinfo.out_color_space == JCS_GRAYSCALE ? 1 : 3;

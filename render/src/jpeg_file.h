@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -19,6 +20,10 @@ namespace beeview::render::detail {
 // reading nothing, for other colour spaces (CMYK, YCCK). Throws
 // InputError(path, 0, "", ...) like read_png.
 bool read_jpeg(const std::string& path, const std::string& what, double max_pixels, Pixels* out);
+
+// read_jpeg from an open stream, from its current position; `path` names it in errors.
+bool read_jpeg_stream(std::FILE* fp, const std::string& path, const std::string& what, double max_pixels,
+                      Pixels* out);
 
 // Width and height from the JPEG header; {0, 0} if not a readable JPEG.
 std::pair<int, int> jpeg_size(const std::string& path);

@@ -103,14 +103,18 @@ Pixels read_png(const std::string& path, const std::string& what, double max_pix
   File fp(std::fopen(path.c_str(), "rb"));
   // The messages OpenImageIO gave before (tests/bad_inputs).
   if (!fp) throw InputError(path, 0, "", "cannot read " + what + ": Could not open file \"" + path + "\"");
+  return read_png_stream(fp.get(), path, what, max_pixels);
+}
+
+Pixels read_png_stream(std::FILE* fp, const std::string& path, const std::string& what, double max_pixels) {
   unsigned char signature[8] = {};
-  if (std::fread(signature, 1, 8, fp.get()) != 8 || png_sig_cmp(signature, 0, 8) != 0)
+  if (std::fread(signature, 1, 8, fp) != 8 || png_sig_cmp(signature, 0, 8) != 0)
     throw InputError(path, 0, "", "cannot read " + what + ": Not a PNG file");
   Reader r;
   if (!r.png || !r.info) throw std::runtime_error(path + ": libpng could not start");
   png_set_sig_bytes(r.png, 8);
   ReadHeader h;
-  if (!read_header(r.png, r.info, fp.get(), &h))
+  if (!read_header(r.png, r.info, fp, &h))
     throw InputError(path, 0, "", "cannot read " + what + ": " + r.sink.message);
   if (h.width < 1 || h.height < 1 || h.channels < 1) throw InputError(path, 0, "", what + " has no pixels");
   if (static_cast<double>(h.width) * h.height > max_pixels)

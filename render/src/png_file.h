@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +31,10 @@ struct Pixels {
 // Reads a PNG file. Throws InputError(path, 0, "", what + ": " + libpng's
 // reason) if it cannot be read or decoded, or has more than max_pixels pixels.
 Pixels read_png(const std::string& path, const std::string& what, double max_pixels);
+
+// read_png from an open stream (e.g. fmemopen over bytes in memory), read
+// from its current position; `path` names it in errors.
+Pixels read_png_stream(std::FILE* fp, const std::string& path, const std::string& what, double max_pixels);
 
 // Width and height from the PNG header; {0, 0} if the file is not a readable PNG.
 std::pair<int, int> png_size(const std::string& path);

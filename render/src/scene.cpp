@@ -166,7 +166,9 @@ Scene SceneBuilder::build(TextureFilter filter) && {
   }
   rtcCommitScene(impl->scene);
   if (!impl->error.empty()) throw std::runtime_error("building the scene failed: " + impl->error);
-  return Scene(std::move(impl), std::move(shading), std::move(materials_), std::move(textures_), filter);
+  Scene out(std::move(impl), std::move(shading), std::move(materials_), std::move(textures_), filter);
+  out.warnings_ = std::move(warnings_);
+  return out;
 }
 
 Scene::Scene(std::unique_ptr<Impl> impl, std::vector<Mesh> meshes, std::vector<Material> materials,

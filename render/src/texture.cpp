@@ -41,6 +41,11 @@ Texture Texture::load(const std::string& path) {
   return Texture(px.width, px.height, detail::rgb_bytes(px));
 }
 
+Texture Texture::decode(const std::uint8_t* bytes, std::size_t size, const std::string& label) {
+  const detail::Pixels px = detail::read_pixels_from_memory(bytes, size, label, "texture image", 1.0e9);
+  return Texture(px.width, px.height, detail::rgb_bytes(px));
+}
+
 namespace {
 
 // One 16-lane pass, written branch-free so that the compiler vectorises it

@@ -60,6 +60,8 @@ class SceneBuilder {
   // Optionally fixes the local origin (world metres); default: the centre of
   // the bounding box rounded to whole metres.
   void set_origin(const Eigen::Vector3d& origin_m) { origin_ = origin_m; }
+  // A loader's warning, handed on as the built Scene's warnings().
+  void add_warning(std::string warning) { warnings_.push_back(std::move(warning)); }
   class Scene build(TextureFilter filter) &&;
 
  private:
@@ -76,6 +78,7 @@ class SceneBuilder {
   std::vector<Material> materials_;
   std::vector<MeshData> meshes_;
   std::optional<Eigen::Vector3d> origin_;
+  std::vector<std::string> warnings_;
 };
 
 class Scene {
@@ -98,7 +101,7 @@ class Scene {
   std::size_t triangle_count() const;
   std::size_t vertex_count() const;
   std::size_t texture_bytes() const;
-  // load_obj's warnings ("file:line: ...", e.g. a usemtl naming no material),
+  // The loader's warnings ("file:line: ...", e.g. a usemtl naming no material),
   // at most 20, then "file: and N more warnings"; for the app to print.
   const std::vector<std::string>& warnings() const;
 

@@ -42,6 +42,10 @@ class Texture {
   // expanded, alpha dropped (not composited), float images clamped to [0, 1].
   // Throws InputError(path, 0, "", ...) if it cannot be read.
   static Texture load(const std::string& path);
+  // The same for an image file's bytes held in memory (size bytes; e.g. an
+  // image embedded in a glTF file); `label` names it in errors:
+  // InputError(label, 0, "", ...).
+  static Texture decode(const std::uint8_t* bytes, std::size_t size, const std::string& label);
 
   int width() const { return width_; }
   // Memory held by the texels (bytes).
