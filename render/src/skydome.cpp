@@ -74,6 +74,17 @@ Skydome::Skydome(Texture panorama, const Eigen::Vector3d& centre, double radius,
   }
 }
 
+Skydome Skydome::sky_only(Texture sky_image, Rgb below_horizon, const Eigen::Vector3d& up,
+                          const Eigen::Vector3d& north) {
+  // The wall between 2e30 and 1e30 m below the centre: a ray from within 1e9 m
+  // (kMaxCoordinate_m) that meets the 1 m cylinder leaves it within 1e6 m
+  // (rays within 1e-6 of the axis count as vertical), far above the wall.
+  SkyColours colours;
+  colours.ground = below_horizon;
+  return Skydome(Texture(2, 2, std::vector<std::uint8_t>(12, 0)), Eigen::Vector3d::Zero(), 1.0, -2e30, -1e30, 0.0,
+                 up, north, colours, std::move(sky_image));
+}
+
 Rgb Skydome::sky(float du, float dn, float de) const {
   const float len = std::sqrt(du * du + dn * dn + de * de);
   const float s = du / len;  // sin(elevation)

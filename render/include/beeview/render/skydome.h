@@ -36,6 +36,13 @@ class Skydome {
           double heading0_deg, const Eigen::Vector3d& up, const Eigen::Vector3d& north, SkyColours sky = {},
           std::optional<Texture> sky_image = std::nullopt);
 
+  // A sky without a wall: rays above the horizon of `up` see `sky_image`
+  // (equirectangular, row 0 = zenith, column 0 = north, as above), the others
+  // `below_horizon`. (The wall is put far below any viewer, where no ray
+  // reaches it, so the renderer's skydome paths serve it unchanged.)
+  static Skydome sky_only(Texture sky_image, Rgb below_horizon, const Eigen::Vector3d& up,
+                          const Eigen::Vector3d& north);
+
   // Colour seen along `direction` (scene frame, any length > 0) from `origin_m`.
   Rgb colour(const Eigen::Vector3d& origin_m, const Eigen::Vector3d& direction) const;
 
