@@ -1,11 +1,13 @@
 // beeview render: what a bee (or a pinhole / panoramic camera) sees.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "beeview/core/atomic_file.h"
 #include "beeview/core/input_error.h"
 #include "beeview/render/image.h"
 #include "beeview/render/renderer.h"
+#include "beeview/session/gltf_view.h"
 #include "beeview/session/pose.h"
 #include "beeview/session/view_setup.h"
 #include "cli_common.h"
@@ -42,11 +44,13 @@ void add_render(CLI::App& app) {
       "render",
       "Render a view. Without arguments: the bee view of the demo terrain from 5 m above the ground, to bee-view.png.");
   o->cmd = cmd;
-  add_view_options(cmd, o->view);
+  ViewOptionSet set;
+  set.gltf_camera = true;
+  add_view_options(cmd, o->view, set);
   const render::PinholeCamera pin0;
   const render::PanoramicCamera pano0;
   char help[200];
-  cmd->add_option("--camera", o->camera, "camera")->check(CLI::IsMember({"bee", "pinhole", "panoramic"}))->capture_default_str();
+  cmd->add_option("--camera", o->camera, "camera (with --gltf-camera: the file's camera's kind)")->check(CLI::IsMember({"bee", "pinhole", "panoramic"}))->capture_default_str();
   cmd->add_option("--ommatidium-px", o->ommatidium_px, "pixels per ommatidium in the bee image")
       ->check(int_in(1, 64))
       ->capture_default_str();
@@ -78,6 +82,14 @@ void add_render(CLI::App& app) {
       if (std::filesystem::exists(out) && !o->force)
         throw CLI::ValidationError("--out", "default output '" + out + "' exists; pass -o FILE or --force");
     }
+    // With --gltf-camera the file says which camera it is (docs/gltf.md).
+    const bool gltf_camera = o->view.gltf_camera.has_value();
+    if (gltf_camera) {
+      for (const char* name : {"--camera", "--hfov", "--vfov"})
+        if (o->cmd->get_option(name)->count() > 0)
+          throw CLI::ValidationError(name, "--gltf-camera's file gives the camera and its field of view; give " +
+                                               std::string(name) + " or --gltf-camera, not both");
+    }
     // Options of one camera are errors with another, never silently ignored.
     static const char* const kBeeOnly[] = {"--ommatidium-px", "--agent", "--eye", "--eye-file", "--eye-scale-m-per-mm",
                                            "--acceptance-rule", "--acceptance-deg", "--eye-layout", "--species",
@@ -87,7 +99,7 @@ void add_render(CLI::App& app) {
       for (const char* name : kBeeOnly)
         if (o->cmd->get_option(name)->count() > 0)
           throw CLI::ValidationError(name, "applies to the bee camera only (--camera bee), not --camera " + o->camera);
-    if (o->camera == "bee")
+    if (o->camera == "bee" && !gltf_camera)
       for (CLI::Option* opt : {o->width_opt, o->height_opt, o->hfov_opt, o->vfov_opt})
         if (opt->count() > 0)
           throw CLI::ValidationError(opt->get_name(), "applies to --camera pinhole or panoramic, not the bee camera");
@@ -125,7 +137,8 @@ void add_render(CLI::App& app) {
     const std::unique_ptr<geo::GeoReference> georef = session::load_georeference(o->view);
     session::check_view_options(o->view, georef.get());
     const render::Sampler sampler = session::make_sampler(o->view);
-    const render::CompoundEye eye = session::make_eye(o->view, stderr_messages());
+    std::optional<render::CompoundEye> eye;
+    if (!gltf_camera) eye.emplace(session::make_eye(o->view, stderr_messages()));
 
     const session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
     std::cerr << "beeview: loaded " << scene.path << " (" << scene.scene->triangle_count() << " triangles, "
@@ -133,7 +146,34 @@ void add_render(CLI::App& app) {
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
     for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
     std::vector<std::string> notes;
-    const render::Pose pose = session::make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    render::Pose pose;
+    std::string camera = o->camera;
+    if (gltf_camera) {
+      session::GltfView view = session::make_gltf_view(o->view, scene, *o->width_opt ? o->width : 0,
+                                                       *o->height_opt ? o->height : 0, stderr_messages());
+      camera = session::to_string(view.kind);
+      // The checks above, now that the file has said which camera it is.
+      if (camera != "bee")
+        for (const char* name : kBeeOnly)
+          if (o->cmd->get_option(name)->count() > 0)
+            throw CLI::ValidationError(name, "applies to a bee camera; --gltf-camera '" + *o->view.gltf_camera +
+                                                 "' is a " + camera + " camera");
+      if (camera == "bee")
+        for (CLI::Option* opt : {o->width_opt, o->height_opt})
+          if (opt->count() > 0)
+            throw CLI::ValidationError(opt->get_name(), "applies to pinhole and panoramic cameras; --gltf-camera '" +
+                                                            *o->view.gltf_camera + "' is a compound eye");
+      if (camera != "bee" && o->view.texture_filter == "filtered")
+        throw CLI::ValidationError("--texture-filter", "filtered lookups follow the bee's acceptance cones: a bee "
+                                                       "camera only");
+      pose = view.pose;
+      pin = view.pinhole;
+      pano = view.panoramic;
+      if (view.eye) eye = std::move(view.eye);
+      notes = view.notes;
+    } else {
+      pose = session::make_pose(o->view, *scene.scene, scene.georef.get(), &notes);
+    }
     if (o->background_opt->count() && scene.skydome && scene.effects.skydome)
       notes.push_back("--background is not seen: the skydome takes every ray that misses the scene (--no-skydome "
                       "shows the background)");
@@ -144,14 +184,14 @@ void add_render(CLI::App& app) {
 
     render::Image image;
     std::string agent;
-    if (o->camera == "pinhole") {
+    if (camera == "pinhole") {
       image = renderer.render(pin, pose);
-    } else if (o->camera == "panoramic") {
+    } else if (camera == "panoramic") {
       image = renderer.render(pano, pose);
     } else {
-      const auto colours = renderer.render(eye, sampler, pose);
-      image = eye.paint(colours, o->ommatidium_px);
-      if (!o->agent.empty()) agent = npy_agent ? render::agent_npy(eye, colours) : render::agent_csv(eye, colours);
+      const auto colours = renderer.render(*eye, sampler, pose);
+      image = eye->paint(colours, o->ommatidium_px);
+      if (!o->agent.empty()) agent = npy_agent ? render::agent_npy(*eye, colours) : render::agent_csv(*eye, colours);
     }
     render::write_image(image, out);
     if (!o->agent.empty()) {
@@ -161,12 +201,12 @@ void add_render(CLI::App& app) {
         std::filesystem::remove(out);  // all outputs or none
         throw;
       }
-      std::cerr << "beeview: wrote " << o->agent << " (" << eye.size() << " ommatidia)\n";
+      std::cerr << "beeview: wrote " << o->agent << " (" << eye->size() << " ommatidia)\n";
     }
-    std::cerr << "beeview: wrote " << out << " (" << image.width() << "x" << image.height() << ", " << o->camera
+    std::cerr << "beeview: wrote " << out << " (" << image.width() << "x" << image.height() << ", " << camera
               << " camera at " << session::describe_pose(o->view, pose, scene.georef.get());
-    if (o->camera == "bee")
-      std::cerr << ", " << eye.size() << " ommatidia x " << sampler.sample_count() << " " << render::to_string(sampler.kind()) << " samples";
+    if (camera == "bee")
+      std::cerr << ", " << eye->size() << " ommatidia x " << sampler.sample_count() << " " << render::to_string(sampler.kind()) << " samples";
     std::cerr << ")\n";
   });
 }

@@ -11,8 +11,16 @@
 namespace beeview::app {
 
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set) {
-  CLI::Option* scene = cmd->add_option("--scene", o.scene, "Wavefront OBJ scene (default: the demo terrain, built once and cached)")
-      ->check(CLI::ExistingFile);
+  CLI::Option* scene =
+      cmd->add_option("--scene", o.scene,
+                      "scene: Wavefront OBJ or glTF 2.0 (.gltf, .glb; docs/gltf.md) (default: the demo terrain, built once and cached)")
+          ->check(CLI::ExistingFile);
+  if (set.gltf_camera)
+    cmd->add_option("--gltf-camera", o.gltf_camera,
+                    "render from this camera of the glTF scene: its node's pose and its kind (perspective: pinhole "
+                    "view with its yfov and aspect; CompoundRay compound eye: bee view with its .eye file; "
+                    "panoramic); excludes the pose and eye-geometry options")
+        ->needs(scene);
   cmd->add_option("--demo-triangles", o.demo_triangles, "triangles of the demo scene (without --scene)")
       ->check(int_in(render::kMinDemoTriangles, render::kMaxDemoTriangles))
       ->excludes(scene)

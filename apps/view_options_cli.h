@@ -19,6 +19,7 @@ struct ViewOptionSet {
   bool effects = true;          // --effects, --no-effects, --sun, --sun-ambient, --no-shadows, --haze
   bool acceptance_rule = true;  // --acceptance-rule
   bool eye_layout = true;       // --eye-layout (commands that paint the bee image)
+  bool gltf_camera = false;     // --gltf-camera (commands that render one view: render)
 };
 // Registers the view options of `set` on cmd, bound to o's fields.
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set = {});

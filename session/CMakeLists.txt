@@ -7,6 +7,7 @@ add_library(beeview_session STATIC
   src/eye_options.cpp
   src/view_options.cpp
   src/view_setup.cpp
+  src/gltf_view.cpp
   src/pose.cpp
   src/fingerprint.cpp
   src/demo_cache.cpp

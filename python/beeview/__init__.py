@@ -84,6 +84,7 @@ class Renderer(_core.Renderer):
     ('linear', 'fritsch-carlson', 'fitted'), profile ('clean', 'thesis'),
     effects / skydome (None: the scene's file, False: none, or a path),
     acceptance_rule ('constant', 'local'), eye_scale_m_per_mm (.eye files),
+    gltf_camera (a camera of a glTF scene by name: its mode, pose and eye; docs/gltf.md),
     demo_triangles (scene=None).
 
     Settings (keywords and properties, as the thesis' setters in snake_case;
@@ -106,7 +107,7 @@ class Renderer(_core.Renderer):
 
     def __init__(self, scene=None, eye=None, species=None, georef=None, *, axes="y-up", border="linear",
                  profile="clean", effects=None, skydome=None, acceptance_rule=None, eye_scale_m_per_mm=1e-3,
-                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, **settings):
+                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, gltf_camera=None, **settings):
         unknown = sorted(set(settings) - set(SETTINGS))
         if unknown:
             raise TypeError(f"Renderer() got unknown settings {unknown}; valid settings: {', '.join(SETTINGS)}")
@@ -131,7 +132,7 @@ class Renderer(_core.Renderer):
                          skydome=skydome_file, no_skydome=no_skydome,
                          texture_filter=texture_filter or "",
                          acceptance_rule=acceptance_rule or "", demo_triangles=demo_triangles,
-                         eye_scale_m_per_mm=eye_scale_m_per_mm)
+                         eye_scale_m_per_mm=eye_scale_m_per_mm, gltf_camera=gltf_camera or "")
         for name in SETTINGS:
             if name in settings:
                 setattr(self, name, settings[name])

@@ -13,7 +13,7 @@ void bind_renderer(py::module_& m) {
                     std::optional<std::string> species, std::optional<std::string> georef, std::string axes,
                     std::string border, std::string profile, std::string effects, bool no_effects,
                     std::string skydome, bool no_skydome, std::string texture_filter, std::string acceptance_rule,
-                    long demo_triangles, double eye_scale_m_per_mm) {
+                    long demo_triangles, double eye_scale_m_per_mm, std::string gltf_camera) {
           LoadArgs a;
           a.axes = axes;
           a.border = border;
@@ -26,6 +26,7 @@ void bind_renderer(py::module_& m) {
           a.acceptance_rule = acceptance_rule;
           a.demo_triangles = demo_triangles;
           a.eye_scale_m_per_mm = eye_scale_m_per_mm;
+          a.gltf_camera = gltf_camera;
           return std::make_unique<PyRenderer>(scene, eye_path, eye_directions, species, georef, a);
         }),
         py::arg("scene") = py::none(), py::arg("eye_path") = py::none(), py::arg("eye_directions") = py::none(),
@@ -33,7 +34,7 @@ void bind_renderer(py::module_& m) {
         py::arg("border") = "linear", py::arg("profile") = "clean", py::arg("effects") = "",
         py::arg("no_effects") = false, py::arg("skydome") = "", py::arg("no_skydome") = false,
         py::arg("texture_filter") = "", py::arg("acceptance_rule") = "", py::arg("demo_triangles") = render::kDefaultDemoTriangles,
-        py::arg("eye_scale_m_per_mm") = 1e-3);
+        py::arg("eye_scale_m_per_mm") = 1e-3, py::arg("gltf_camera") = "");
   c.def_property("mode", &PyRenderer::mode, &PyRenderer::set_mode, "'bee', 'panoramic' or 'pinhole'");
   c.def_property("position", &PyRenderer::position, &PyRenderer::set_position, "camera position x, y, z (scene metres)");
   c.def_property("direction", &PyRenderer::direction, &PyRenderer::set_direction,

@@ -30,6 +30,7 @@
 #include "beeview/render/quality.h"
 #include "bindings.h"
 #include "numpy_util.h"
+#include "beeview/session/gltf_view.h"
 #include "beeview/session/pose.h"
 #include "beeview/session/view_setup.h"
 
@@ -67,6 +68,7 @@ struct LoadArgs {
   bool no_effects = false, no_skydome = false;
   long demo_triangles = render::kDefaultDemoTriangles;
   double eye_scale_m_per_mm = 1e-3;
+  std::string gltf_camera;  // "": none
 };
 
 class PyRenderer {
@@ -105,9 +107,23 @@ class PyRenderer {
       for (const auto& p : pairs_arg(eye_directions, "eye")) o.eye_directions.push_back({p[0], p[1]});
       if (o.eye_directions.empty()) throw py::value_error("eye: the array has no rows");
     }
+    if (!a.gltf_camera.empty()) o.gltf_camera = a.gltf_camera;
     sampler_ = std::make_unique<render::Sampler>(session::make_sampler(o));
     {
       py::gil_scoped_release nogil;  // loading takes seconds: let other threads run
+      if (o.gltf_camera) {
+        // The file's camera gives the mode, the pose and (a compound eye) the eye (docs/gltf.md).
+        scene_ = session::load_scene(o, stderr_messages());
+        session::GltfView v = session::make_gltf_view(o, scene_, 0, 0);
+        mode_ = v.kind == session::GltfView::Kind::Bee         ? Mode::Bee
+                : v.kind == session::GltfView::Kind::Panoramic ? Mode::Panoramic
+                                                               : Mode::Pinhole;
+        pose_ = v.pose;
+        pinhole_ = v.pinhole;
+        panoramic_ = v.panoramic;
+        eye_ = std::make_unique<render::CompoundEye>(v.eye ? std::move(*v.eye) : session::make_eye(opts_));
+        for (const std::string& n : v.notes) stderr_messages()("note: " + n);
+      } else {
       eye_ = std::make_unique<render::CompoundEye>(session::make_eye(o));
       scene_ = session::load_scene(o, stderr_messages());
       try {
@@ -118,6 +134,7 @@ class PyRenderer {
         if (e.field() != "--height-above-ground" && e.field() != "--scene") throw;
         pose_ = render::Pose();
         pose_.set_position((scene_.scene->bounds_min() + scene_.scene->bounds_max()) / 2);
+      }
       }
     }
     renderer_ = std::make_unique<render::Renderer>(*scene_.scene);

@@ -108,6 +108,10 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
 std::string describe_pose(const ViewOptions& o, const render::Pose& pose, const geo::GeoReference* georef) {
   char buf[320];
   const Eigen::Vector3d& p = pose.position();
+  if (o.gltf_camera) {
+    std::snprintf(buf, sizeof buf, "glTF camera '%s' (scene %.6g,%.6g,%.6g)", o.gltf_camera->c_str(), p.x(), p.y(), p.z());
+    return buf;
+  }
   std::string where;
   if (georef && o.position.empty()) {
     const geo::LatLonHeight lla = georef->lla_from_scene(p);

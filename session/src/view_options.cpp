@@ -9,6 +9,7 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/render/camera.h"
+#include "beeview/render/gltf.h"
 
 namespace beeview::session {
 
@@ -136,6 +137,28 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
   }
   if (o.eye_file && (!std::isfinite(o.eye_scale_m_per_mm) || !(o.eye_scale_m_per_mm > 0)))
     throw OptionError("--eye-scale-m-per-mm", "must be a finite number > 0");
+  if (o.gltf_camera) check_gltf_camera_options(o);
+}
+
+void check_gltf_camera_options(const ViewOptions& o) {
+  // The pose and the eye come from the file's camera (docs/gltf.md): the
+  // options that would give them too are errors, not silently overridden.
+  if (!o.scene || !render::is_gltf_path(*o.scene))
+    throw OptionError("--gltf-camera", "needs a glTF scene (--scene FILE.gltf or FILE.glb)");
+  const std::pair<bool, const char*> pose[] = {
+      {!o.position.empty(), "--position"},      {!o.direction.empty(), "--direction"},
+      {!o.look_at.empty(), "--look-at"},        {o.up != std::vector<double>{0, 1, 0}, "--up"},
+      {o.height_above_ground_m.has_value(), "--height-above-ground"},
+      {o.yaw_deg != 0, "--yaw"},                {o.pitch_deg != 0, "--pitch"},
+      {o.roll_deg != 0, "--roll"},              {!o.at_lla.empty(), "--at-lla"},
+      {o.at_utm.has_value(), "--at-utm"},       {!o.at_radar.empty(), "--at-radar"},
+      {o.heading_deg.has_value(), "--heading"}, {o.eye_file.has_value(), "--eye-file"},
+      {o.eye_csv.has_value(), "--eye"},         {!o.eye_directions.empty(), "--eye"},
+      {!o.eye_offset.empty(), "--eye-offset"}};
+  for (const auto& [given, name] : pose)
+    if (given)
+      throw OptionError(name, std::string("the view of --gltf-camera comes from the file's camera (its node's pose, "
+                                          "its eye): give ") + name + " or --gltf-camera, not both");
 }
 
 }  // namespace beeview::session

@@ -12,6 +12,7 @@
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/render/quality.h"
 #include "beeview/session/demo_cache.h"
+#include "beeview/session/gltf_view.h"
 #include "beeview/session/pose.h"
 
 namespace beeview::session {
@@ -80,7 +81,10 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
                                       : render::AxisConvention::YUpRightHanded;
   so.filter = o.texture_filter ? render::parse_texture_filter(*o.texture_filter) : render::TextureFilter::Bilinear;
   const auto t0 = std::chrono::steady_clock::now();
-  out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+  if (render::is_gltf_path(out.path))
+    load_gltf_scene(o, so, out);  // gltf_view.cpp
+  else
+    out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
   if (declared_filter && !o.texture_filter) out.scene->set_filter(*declared_filter);
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   malloc_trim(0);  // hand the loader's temporary memory back to the system
@@ -92,7 +96,8 @@ void configure_renderer(render::Renderer& renderer, const LoadedScene& scene) {
   renderer.set_effects(scene.effects);
 }
 
-render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages) {
+render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages,
+                             std::optional<render::CompoundEye> from_gltf, const std::string& gltf_label) {
   const eye::Species species = load_species(o.eye);
   if (o.acceptance_deg && !(*o.acceptance_deg > 0 && std::isfinite(*o.acceptance_deg)))
     throw OptionError("--acceptance-deg", "must be a positive number of degrees");
@@ -100,7 +105,10 @@ render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages) 
   // The constant angle, and the local rule's value at the frontal ommatidium.
   const double acceptance = o.acceptance_deg.value_or(species.acceptance_deg);
   std::optional<render::CompoundEye> made;
-  if (o.eye_file) {
+  if (from_gltf) {
+    made = std::move(from_gltf);
+    if (o.acceptance_deg || o.acceptance_rule == "constant") made->set_acceptance_deg(acceptance);
+  } else if (o.eye_file) {
     if (!std::isfinite(o.eye_scale_m_per_mm) || !(o.eye_scale_m_per_mm > 0))
       throw OptionError("--eye-scale-m-per-mm", "must be a finite number > 0");
     made.emplace(render::load_eye_file_eye(*o.eye_file, o.eye_scale_m_per_mm));
@@ -124,7 +132,8 @@ render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages) 
   }
   render::CompoundEye& eye = *made;
   if (o.acceptance_rule == "local") {
-    const std::string label = o.eye_file                  ? *o.eye_file
+    const std::string label = !gltf_label.empty()         ? gltf_label
+                              : o.eye_file                ? *o.eye_file
                               : o.eye_csv                 ? *o.eye_csv
                               : !o.eye_directions.empty() ? std::string("<eye array>")
                                                           : std::string("<zone-model eye>");

@@ -76,8 +76,11 @@ TEST_P(Corpus, GivesItsExactErrorAndWritesNothing) {
   std::istringstream lines(run.err);
   std::string line;
   bool found = false;
-  while (std::getline(lines, line)) found = found || line == "beeview: error: " + expect;
-  EXPECT_TRUE(found) << "expected: beeview: error: " << expect << "\ngot:\n" << run.err;
+  // An option's error is printed as the command line prints its own: the
+  // line starts with the option ("--gltf-camera: ..."), no prefix.
+  const std::string want = expect.rfind("--", 0) == 0 ? expect : "beeview: error: " + expect;
+  while (std::getline(lines, line)) found = found || line == want;
+  EXPECT_TRUE(found) << "expected: " << want << "\ngot:\n" << run.err;
   EXPECT_EQ(files_in(dir.path()), before);
 }
 

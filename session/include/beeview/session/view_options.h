@@ -20,7 +20,7 @@ namespace beeview::session {
 
 struct ViewOptions {
   // The scene.
-  std::optional<std::string> scene;  // Wavefront OBJ; not given: the cached demo terrain
+  std::optional<std::string> scene;  // Wavefront OBJ or glTF (.gltf, .glb); not given: the cached demo terrain
   long demo_triangles = render::kDefaultDemoTriangles;  // of the demo terrain, [kMinDemoTriangles, kMaxDemoTriangles]
   std::string axes = "y-up";                             // y-up, z-up or left-handed
   std::optional<std::string> texture_filter;  // bilinear, nearest, filtered; not given: the effects file's, else bilinear
@@ -65,6 +65,10 @@ struct ViewOptions {
   std::optional<double> sun_ambient;   // [0, 1]
   bool no_shadows = false;
   std::optional<double> haze_m;        // haze extinction distance, > 0
+  // A camera of a glTF scene by name: its node gives the pose, its kind the
+  // view (pinhole, panoramic or a compound eye with its .eye file; docs/gltf.md).
+  // Excludes the pose options and the eye-geometry options.
+  std::optional<std::string> gltf_camera;
 };
 
 // Height above the ground of the default view (metres), when no position is given.
@@ -77,6 +81,10 @@ inline constexpr int kMaxSamples = 100'000;
 // at_lla, at_utm, at_radar and heading_deg can be used. Throws OptionError
 // naming the option. Cheap: call before any work.
 void check_view_options(const ViewOptions& o, const geo::GeoReference* georef);
+
+// The part of check_view_options for gltf_camera: a glTF scene, and none of
+// the pose or eye-geometry options (OptionError naming the first given).
+void check_gltf_camera_options(const ViewOptions& o);
 
 // The georeference sidecar looked for: the georef_file, else
 // <scene>.georef.json ("<scene>.georef.json" for the demo).

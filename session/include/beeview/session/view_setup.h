@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "beeview/render/camera.h"
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/effects.h"
+#include "beeview/render/gltf.h"
 #include "beeview/render/renderer.h"
 #include "beeview/render/sampler.h"
 #include "beeview/render/scene.h"
@@ -27,12 +29,14 @@ struct LoadedScene {
   std::unique_ptr<render::Scene> scene;
   std::unique_ptr<render::Skydome> skydome;   // null: none
   std::unique_ptr<geo::GeoReference> georef;  // null: the scene has no sidecar
-  std::string path;                            // the OBJ file read
+  std::string path;                            // the scene file read (OBJ, glTF)
   double load_s = 0;                           // seconds spent reading it
   bool demo = false;                           // the cached demo terrain
   render::Effects effects;         // declared by the scene's effects file and the options
   std::string effects_source;      // the effects file used, or empty
   std::vector<std::string> notes;  // what the user should know (an option that changes nothing here)
+  bool gltf = false;                             // a glTF scene (gltf_view.h) ...
+  std::vector<render::GltfCamera> gltf_cameras;  // ... and its cameras
 };
 
 // Loads the scene and its sidecars. Checks every option first
@@ -51,7 +55,12 @@ std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o);
 // species' zone model; acceptance angles by acceptance_rule and
 // acceptance_deg; layout by eye_layout. `messages` hears the local rule's
 // calibration (its factor k and the range of angles it gives).
-render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages = {});
+// from_gltf: an eye made elsewhere (a glTF camera's, gltf_view.h), to which
+// acceptance_deg, acceptance_rule and eye_layout apply as to a .eye eye;
+// `label` names its file.
+render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages = {},
+                             std::optional<render::CompoundEye> from_gltf = std::nullopt,
+                             const std::string& label = "");
 // The sampler of quality, samples and sampler (render/quality.h: one table
 // of presets, with their measured error and time in docs/renderer.md).
 render::Sampler make_sampler(const ViewOptions& o);
