@@ -1,9 +1,11 @@
 """The option-space test's inputs (option_space.py): the small scenes, eyes,
 tracks and manifests made once per run, the valid values of options whose
 type says too little, and each command's base runs."""
+import base64
 import json
 import os
 import shutil
+import struct
 import subprocess
 
 
@@ -59,6 +61,19 @@ class Fixtures:
         self.demo_fx = os.path.join(root, "demo_fx", "scene.obj")
         self.write("demo_fx/scene.effects.json", '{"haze": {"distance_m": 25}}\n')
         self.ground = self.write("ground.obj", "v -50 0 -50\nv 50 0 -50\nv 50 1 50\nv -50 0 50\nf 1 2 3\nf 1 3 4\n")
+        # The same ground as glTF, with a compound-eye camera "cam" (the small .eye file) for --gltf-camera.
+        ground = struct.pack("<12f", -50, 0, -50, 50, 0, -50, 50, 1, 50, -50, 0, 50) + struct.pack("<6I", 0, 1, 2, 0, 2, 3)
+        self.gltf = self.write("ground.gltf", json.dumps({
+            "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+            "nodes": [{"mesh": 0}, {"camera": 0, "translation": [3, 8, -4]}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
+                          {"bufferView": 1, "componentType": 5125, "count": 6, "type": "SCALAR"}],
+            "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
+            "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64," +
+                         base64.b64encode(ground).decode()}],
+            "cameras": [{"name": "cam", "type": "perspective", "perspective": {"yfov": 1, "znear": 0.01},
+                         "extras": {"compound-eye": "true", "compound-structure": "small.eye"}}]}))
 
     def write(self, name, text):
         path = os.path.join(self.root, name)
@@ -83,6 +98,7 @@ def table(fx):
         "--setup": ["module load embree"], "--counts": ["4,16"], "--methods": ["square"], "--distances": ["2,1"],
         "--seed": ["7"], "--from": ["-20"], "--to": ["20"], "--step": ["2"], "--fps": ["2"],
         "--reference-samples": ["200"], "--demo-triangles": ["12000"], "--triangles": ["12000"],
+        "--gltf-camera": ["cam"],
     }
 
 
@@ -94,6 +110,7 @@ def requires(fx):
             "--no-effects": ["--scene", fx.demo_fx],
             "--eye-scale-m-per-mm": ["--eye-file", fx.eye_file], "--track-format": ["--track", fx.track],
             "--distances": ["--position", "0,3,10", "--look-at", "0,2,0"], "--nodes": ["--calibrate", "1"],
+            "--gltf-camera": ["--scene", fx.gltf],
             # A plain OBJ has no georeference: the flight's track in scene coordinates.
             ("flight", "--scene"): ["--track", fx.track, "--track-format", "scene"]}
 
