@@ -17,7 +17,7 @@ void add_demo_site(CLI::App& app) {
   cmd->add_option("--out", *out, "output folder (created if missing)")->check(output_folder())->required();
   cmd->add_option("--dem-size", o->dem_posts, "DEM posts per side")->check(int_in(16, 30000))->capture_default_str();
   cmd->add_option("--post-m", o->post_m, "DEM post spacing in metres")
-      ->check(CLI::Range(1e-3, 1000.0))
+      ->check(number_in(0, 1000, true))
       ->capture_default_str();
   cmd->add_option("--ortho-per-post", o->ortho_per_post, "orthophoto pixels per DEM post (per side)")
       ->check(int_in(1, 20))

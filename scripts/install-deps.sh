@@ -11,7 +11,7 @@ PACKAGES=(
   # libraries (see docs/ or the toolchain notes for the find_package names)
   libeigen3-dev libceres-dev libgeographiclib-dev geographiclib-tools libembree-dev
   libopenimageio-dev openimageio-tools python3-imath libpng-dev libjpeg62-turbo-dev
-  libcli11-dev libgtest-dev libgmock-dev libtbb-dev libtinyobjloader-dev libbenchmark-dev
+  libcli11-dev libgtest-dev libgmock-dev libtbb-dev libtinyobjloader-dev libtinygltf-dev libbenchmark-dev
   nlohmann-json3-dev
   # field sites: GeoTIFF DEMs and orthophotos in any CRS (GDAL/PROJ)
   libgdal-dev

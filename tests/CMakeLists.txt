@@ -32,19 +32,20 @@ target_link_libraries(geo_tests PRIVATE beeview_geo)
 
 beeview_test(render_tests render test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp
   test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp
-  test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp test_cone_offsets.cpp)
-target_link_libraries(render_tests PRIVATE beeview_render)
+  test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp test_cone_offsets.cpp
+  test_gltf.cpp)
+target_link_libraries(render_tests PRIVATE beeview_render nlohmann_json::nlohmann_json)
 # The kernels' view of a scene and the image formats are internal (render/src).
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
 # What the command line and Python share (session/): view options, seasons.
-beeview_test(session_tests session test_season.cpp test_view_options.cpp test_terrain_view.cpp)
+beeview_test(session_tests session test_season.cpp test_view_options.cpp test_terrain_view.cpp test_gltf_view.cpp)
 target_link_libraries(session_tests PRIVATE beeview_session)
 
 # The command line, run as a user would (exit codes, files, messages).
 beeview_test(cli_tests cli test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp
   test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp
-  test_cli_season.cpp)
+  test_cli_season.cpp test_cli_gltf.cpp)
 target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests beeview)
 

@@ -87,6 +87,7 @@ class Renderer(_core.Renderer):
     ('linear', 'fritsch-carlson', 'fitted'), profile ('clean', 'thesis'),
     effects / skydome (None: the scene's file, False: none, or a path),
     acceptance_rule ('constant', 'local'), eye_scale_m_per_mm (.eye files),
+    gltf_camera (a camera of a glTF scene by name: its mode, pose and eye; docs/gltf.md),
     demo_triangles (scene=None).
 
     Settings (keywords and properties, as the thesis' setters in snake_case;
@@ -109,7 +110,7 @@ class Renderer(_core.Renderer):
 
     def __init__(self, scene=None, eye=None, species=None, georef=None, *, axes="y-up", border="linear",
                  profile="clean", effects=None, skydome=None, acceptance_rule=None, eye_scale_m_per_mm=1e-3,
-                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, dem=None, ortho=None, **settings):
+                 demo_triangles=_core.DEFAULT_DEMO_TRIANGLES, gltf_camera=None, dem=None, ortho=None, **settings):
         unknown = sorted(set(settings) - set(SETTINGS))
         if unknown:
             raise TypeError(f"Renderer() got unknown settings {unknown}; valid settings: {', '.join(SETTINGS)}")
@@ -135,7 +136,7 @@ class Renderer(_core.Renderer):
                          texture_filter=texture_filter or "",
                          acceptance_rule=acceptance_rule or "", demo_triangles=demo_triangles,
                          eye_scale_m_per_mm=eye_scale_m_per_mm, dem=_path(dem, "dem") or "",
-                         ortho=_path(ortho, "ortho") or "")
+                         ortho=_path(ortho, "ortho") or "", gltf_camera=gltf_camera or "")
         for name in SETTINGS:
             if name in settings:
                 setattr(self, name, settings[name])

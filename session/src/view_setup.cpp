@@ -12,6 +12,7 @@
 #include "beeview/eyemodel/ommatidia_csv.h"
 #include "beeview/render/quality.h"
 #include "beeview/session/demo_cache.h"
+#include "beeview/session/gltf_view.h"
 #include "beeview/session/pose.h"
 
 namespace beeview::session {
@@ -114,6 +115,8 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
     out.scene->set_filter(so.filter);
     out.terrain = std::move(t.info);
     out.notes.push_back("terrain: " + out.terrain->heights);
+  } else if (render::is_gltf_path(out.path)) {
+    load_gltf_scene(o, so, out);  // gltf_view.cpp
   } else {
     out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
   }
@@ -128,7 +131,8 @@ void configure_renderer(render::Renderer& renderer, const LoadedScene& scene) {
   renderer.set_effects(scene.effects);
 }
 
-render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages) {
+render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages,
+                             std::optional<render::CompoundEye> from_gltf, const std::string& gltf_label) {
   const eye::Species species = load_species(o.eye);
   if (o.acceptance_deg && !(*o.acceptance_deg > 0 && std::isfinite(*o.acceptance_deg)))
     throw OptionError("--acceptance-deg", "must be a positive number of degrees");
@@ -136,7 +140,10 @@ render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages) 
   // The constant angle, and the local rule's value at the frontal ommatidium.
   const double acceptance = o.acceptance_deg.value_or(species.acceptance_deg);
   std::optional<render::CompoundEye> made;
-  if (o.eye_file) {
+  if (from_gltf) {
+    made = std::move(from_gltf);
+    if (o.acceptance_deg || o.acceptance_rule == "constant") made->set_acceptance_deg(acceptance);
+  } else if (o.eye_file) {
     if (!std::isfinite(o.eye_scale_m_per_mm) || !(o.eye_scale_m_per_mm > 0))
       throw OptionError("--eye-scale-m-per-mm", "must be a finite number > 0");
     made.emplace(render::load_eye_file_eye(*o.eye_file, o.eye_scale_m_per_mm));
@@ -160,7 +167,8 @@ render::CompoundEye make_eye(const ViewOptions& o, const MessageSink& messages) 
   }
   render::CompoundEye& eye = *made;
   if (o.acceptance_rule == "local") {
-    const std::string label = o.eye_file                  ? *o.eye_file
+    const std::string label = !gltf_label.empty()         ? gltf_label
+                              : o.eye_file                ? *o.eye_file
                               : o.eye_csv                 ? *o.eye_csv
                               : !o.eye_directions.empty() ? std::string("<eye array>")
                                                           : std::string("<zone-model eye>");

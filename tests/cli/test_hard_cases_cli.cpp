@@ -43,7 +43,7 @@ std::vector<FloatOption> float_options(const std::string& command) {
 }
 
 // The commands with FLOAT options (HardCases.CommandListCoversEveryCommandWithFloatOptions checks this list).
-const char* const kCommandsWithFloats[] = {"eye border",     "eye export",    "eye fit-border", "render",
+const char* const kCommandsWithFloats[] = {"eye border",     "eye export",    "eye fit-border", "render", "demo-site",
                                            "bench render",   "bench accuracy", "bench effects",  "flight"};
 
 // Every leaf command of `beeview --help` ("eye border", "render", ...).
