@@ -32,7 +32,7 @@ void add_render(CLI::App& app) {
     int ommatidium_px = 4;
     int width = 0, height = 0;
     double hfov = 0, vfov = 0;
-    std::vector<double> background{0.62, 0.76, 0.94};
+    std::vector<double> background{session::kDefaultBackground.r, session::kDefaultBackground.g, session::kDefaultBackground.b};
     CLI::Option* background_opt = nullptr;
     std::string out, agent;
     bool force = false;
@@ -179,8 +179,8 @@ void add_render(CLI::App& app) {
                       "shows the background)");
     for (const std::string& n : notes) std::cerr << "beeview: note: " << n << "\n";
     render::Renderer renderer(*scene.scene);
-    renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});
     session::configure_renderer(renderer, scene);
+    renderer.set_background({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z())});
 
     render::Image image;
     std::string agent;

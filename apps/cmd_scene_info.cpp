@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "beeview/render/gltf.h"
 #include "beeview/render/scene.h"
 #include "beeview/session/view_setup.h"
 #include "beeview/terrain/terrain.h"
@@ -36,9 +37,10 @@ void add_scene_info(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = scene->add_subcommand(
       "info",
-      "Print what a scene holds: an OBJ's meshes, triangles, textures and their sizes and bounds, and its "
-      "georeference; a DEM raster's CRS, extent and posts (with --ortho, the orthophoto's too).");
-  cmd->add_option("file", o->file, "the scene: a Wavefront OBJ, or a DEM raster GDAL reads")
+      "Print what a scene holds: an OBJ's or glTF's meshes, triangles, textures and their sizes, bounds and "
+      "georeference, and a glTF's cameras and eyes; a DEM raster's CRS, extent and posts (with --ortho, the "
+      "orthophoto's too).");
+  cmd->add_option("file", o->file, "the scene: a Wavefront OBJ, a glTF 2.0 file (.gltf, .glb), or a DEM raster GDAL reads")
       ->check(CLI::ExistingFile)
       ->required();
   cmd->add_option("--ortho", o->ortho, "with a DEM: the orthophoto to drape on it")->check(CLI::ExistingFile);
@@ -48,14 +50,15 @@ void add_scene_info(CLI::App& app) {
   cmd->callback([o]() {
     std::string ext = std::filesystem::path(o->file).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".obj") {
-      if (o->ortho) throw CLI::ValidationError("--ortho", "drapes an orthophoto on a DEM, not on an OBJ scene");
+    if (ext == ".obj" || render::is_gltf_path(o->file)) {
+      if (o->ortho) throw CLI::ValidationError("--ortho", "drapes an orthophoto on a DEM, not on a mesh scene");
       session::ViewOptions v;
       v.scene = o->file;
       v.axes = o->axes;
       const session::LoadedScene ls = session::load_scene(v, stderr_messages());
       const render::Scene& s = *ls.scene;
-      std::printf("scene         %s (Wavefront OBJ, read in %.2f s)\n", o->file.c_str(), ls.load_s);
+      std::printf("scene         %s (%s, read in %.2f s)\n", o->file.c_str(), ls.gltf ? "glTF 2.0" : "Wavefront OBJ",
+                  ls.load_s);
       std::printf("triangles     %zu (%zu vertices)\n", s.triangle_count(), s.vertex_count());
       std::printf("materials     %zu\n", s.materials().size());
       for (const auto& m : s.materials())
@@ -67,6 +70,25 @@ void add_scene_info(CLI::App& app) {
       const Eigen::Vector3d lo = s.bounds_min(), hi = s.bounds_max();
       std::printf("bounds        x %.6g .. %.6g, y %.6g .. %.6g, z %.6g .. %.6g m\n", lo.x(), hi.x(), lo.y(), hi.y(),
                   lo.z(), hi.z());
+      if (ls.gltf) {
+        std::printf("cameras       %zu\n", ls.gltf_cameras.size());
+        for (const auto& c : ls.gltf_cameras) {
+          const Eigen::Vector3d f = -c.rotation.col(2);
+          std::printf("  %-20s at %.6g,%.6g,%.6g looking %.4f,%.4f,%.4f: ", c.name.empty() ? "(unnamed)" : c.name.c_str(),
+                      c.position_m.x(), c.position_m.y(), c.position_m.z(), f.x(), f.y(), f.z());
+          if (c.compound_eye)
+            std::printf("compound eye %s%s%s\n", c.compound_structure.c_str(),
+                        c.compound_projection.empty() ? "" : ", projection ", c.compound_projection.c_str());
+          else if (c.panoramic)
+            std::printf("panoramic\n");
+          else if (c.perspective)
+            std::printf("perspective, yfov %.4g deg%s\n", c.yfov_rad * 180 / 3.14159265358979323846,
+                        c.aspect_ratio ? (", aspect " + std::to_string(*c.aspect_ratio)).c_str() : "");
+          else
+            std::printf("orthographic (not supported)\n");
+        }
+        if (ls.skydome) std::printf("background    the scene's background shader (simple_sky)\n");
+      }
       if (ls.georef) {
         const auto& g = ls.georef->origin();
         std::printf("georeference  origin lat %.7f, lon %.7f, h %.2f m%s\n", g.lat_deg, g.lon_deg, g.height_m,

@@ -45,3 +45,19 @@ $B bench accuracy --out docs/accuracy
 $B bench accuracy --scene $C --position 0,0,2 --look-at 0,0,0 --distances 2,1,0.5,0.25,0.1 --out docs/accuracy/canvas
 # --- Effects on demand (docs/effects/): each effect declared vs not (about 20 s).
 $B bench effects --runs 7 --out docs/effects
+
+# --- Field sites (docs/field-sites.md): a 2 km synthetic site from GeoTIFFs,
+# a bee view at a place given in the site's CRS, the site from above, and the
+# demo radar flight over it (the demo world's radar position in the sidecar).
+S=$(mktemp -d)
+$B demo-site --dem-size 2000 --out "$S"
+printf '{"origin": {"lat_deg": 0, "lon_deg": 0, "height_m": 0},\n "radar": {"lat_deg": 50.8153, "lon_deg": 8.8782, "height_m": 245.0}}\n' > "$S/dem.georef.json"
+$B render --dem "$S/dem.tif" --ortho "$S/ortho.tif" --at-crs EPSG:25832,491500,5629350 --height-above-ground 3 \
+  --heading 45 -o docs/field-sites/bee_view.png
+$B render --dem "$S/dem.tif" --ortho "$S/ortho.tif" --camera pinhole --position 0,600,0 --direction 0,-1,0 --up 0,0,-1 \
+  --width 600 --height 600 --vfov 100 -o docs/field-sites/from_above.png
+T=$(mktemp -d)
+$B flight --dem "$S/dem.tif" --ortho "$S/ortho.tif" --samples 132 --fps 1 --out "$T" --no-movie
+oiiotool "$T"/frames/frame_000000.png "$T"/frames/frame_000030.png "$T"/frames/frame_000050.png \
+  "$T"/frames/frame_000070.png "$T"/frames/frame_000100.png --mosaic 5x1 -o docs/field-sites/flight_frames.png
+rm -rf "$S" "$T"

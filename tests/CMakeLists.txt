@@ -45,7 +45,7 @@ target_link_libraries(session_tests PRIVATE beeview_session)
 # The command line, run as a user would (exit codes, files, messages).
 beeview_test(cli_tests cli test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp
   test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp
-  test_cli_season.cpp test_cli_gltf.cpp)
+  test_cli_season.cpp test_cli_gltf.cpp test_cli_field_site.cpp)
 target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests beeview)
 

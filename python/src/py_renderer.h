@@ -527,7 +527,7 @@ class PyRenderer {
   Eigen::Vector3d up_hint_{0, 1, 0};
   Mode mode_ = Mode::Bee;
   int ommatidium_px_ = 4;
-  render::Rgb background_{0.62f, 0.76f, 0.94f};  // `beeview render`'s default
+  render::Rgb background_ = session::kDefaultBackground;  // `beeview render`'s default
   mutable std::mutex mutex_;
   bool agent_built_ = false;
   py::array agent_eye_, agent_index_, agent_azimuth_, agent_elevation_;

@@ -127,6 +127,7 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
 }
 
 void configure_renderer(render::Renderer& renderer, const LoadedScene& scene) {
+  renderer.set_background(kDefaultBackground);
   renderer.set_skydome(scene.skydome.get());
   renderer.set_effects(scene.effects);
 }

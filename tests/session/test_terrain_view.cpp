@@ -125,3 +125,24 @@ TEST(TerrainView, ARadarSidecarCombinesWithTheDemsGeoreference) {
   EXPECT_NEAR(p.x(), 50, 0.5);
   EXPECT_NEAR(p.z(), -20, 0.5);
 }
+
+TEST(TerrainView, MissesGetRendersDefaultBackgroundInEveryJob) {
+  // configure_renderer (flights, seasons, benchmarks, Python) gives rays that
+  // hit nothing `beeview render`'s default background, not the renderer's
+  // own grey: a field site without a skydome has the same sky everywhere.
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);
+  const session::LoadedScene ls = session::load_scene(o);
+  render::Renderer r(*ls.scene);
+  session::configure_renderer(r, ls);
+  render::PinholeCamera cam;
+  cam.width = cam.height = 4;
+  render::Pose pose;
+  pose.set_position({0, 50, 0});
+  pose.set_direction({0, 1, 0}, {0, 0, -1});
+  const render::Image img = r.render(cam, pose);
+  EXPECT_FLOAT_EQ(img.at(1, 1, 0), 0.62f);
+  EXPECT_FLOAT_EQ(img.at(1, 1, 1), 0.76f);
+  EXPECT_FLOAT_EQ(img.at(1, 1, 2), 0.94f);
+}

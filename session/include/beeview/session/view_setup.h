@@ -45,7 +45,11 @@ struct LoadedScene {
 // (check_view_options), then the georeference, skydome and effects sidecars,
 // and only then generates (demo; `messages` hears about it) or reads the scene.
 LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages = {});
-// Gives the renderer the loaded scene's skydome and declared effects.
+// The colour of rays that hit nothing (without a skydome): `beeview render`'s
+// --background default, also for flights, seasons, the benchmarks and Python.
+inline constexpr render::Rgb kDefaultBackground{0.62f, 0.76f, 0.94f};
+// Gives the renderer the loaded scene's skydome and declared effects, and
+// kDefaultBackground (set another background after this call).
 void configure_renderer(render::Renderer& renderer, const LoadedScene& scene);
 
 // The scene's georeference without loading the scene: the demo world's, a

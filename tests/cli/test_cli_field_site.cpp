@@ -1,0 +1,42 @@
+// Field sites from rasters on the command line: demo-site writes them, scene
+// info describes them, render sees them; the same for the other scene kinds.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cli_util.h"
+#include "test_util.h"
+
+using beeview::test::out_of;
+using beeview::test::run_cli;
+using beeview::test::TempDir;
+
+TEST(CliFieldSite, DemoSiteSceneInfoAndRenderAgree) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-site --dem-size 40 --post-m 2 --ortho-per-post 3 --out site", dir.path()).exit_code, 0);
+  // What scene info says follows from the options: 40 x 40 posts of 2 m, a 120 x 120 photo of 2/3 m pixels,
+  // centred on the default site centre 491420, 5629290 (so 491380 .. 491460).
+  ASSERT_EQ(run_cli("scene info site/dem.tif --ortho site/ortho.tif", dir.path()).exit_code, 0);
+  const std::string info = out_of(dir.path());
+  for (const char* line : {"  size        40 x 40 pixels, 1 band (Float32)\n",
+                           "  CRS         ETRS89 / UTM zone 32N, EPSG:25832\n",
+                           "  pixel       2 x 2 CRS units\n",
+                           "  extent      x 491380 .. 491460, y 5629250 .. 5629330\n",
+                           "  terrain     up to 3042 triangles (2 per cell; nodata cells are holes)\n",
+                           "  size        120 x 120 pixels, 3 bands (Byte)\n",
+                           "  pixel       0.666667 x 0.666667 CRS units\n"})
+    EXPECT_NE(info.find(line), std::string::npos) << line << "in:\n" << info;
+  // A bee view at a place given in the DEM's CRS, 3 m above the ground.
+  const auto r = run_cli("render --dem site/dem.tif --ortho site/ortho.tif --at-crs EPSG:25832,491410,5629300 "
+                         "--height-above-ground 3 --quality fast -o bee.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 m above the ground"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(3042 triangles"), std::string::npos) << r.err;
+  // OBJ scenes: the thesis canvas is one textured quad.
+  ASSERT_EQ(run_cli("scene info '" + beeview::test::data_path("data/test_canvas/test_scene.obj") + "'", dir.path()).exit_code, 0);
+  EXPECT_NE(out_of(dir.path()).find("triangles     2 (4 vertices)\n"), std::string::npos) << out_of(dir.path());
+  // --ortho drapes on a DEM only.
+  const auto bad = run_cli("scene info '" + beeview::test::data_path("data/test_canvas/test_scene.obj") + "' --ortho site/ortho.tif", dir.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--ortho: drapes an orthophoto on a DEM, not on a mesh scene"), std::string::npos) << bad.err;
+}
