@@ -8,6 +8,7 @@ find_package(benchmark REQUIRED)                  # benchmark::benchmark
 find_package(embree 3 REQUIRED)                   # embree
 find_package(TBB REQUIRED)                        # TBB::tbb
 find_package(tinyobjloader REQUIRED)              # tinyobjloader::tinyobjloader
+find_package(assimp CONFIG REQUIRED)              # assimp::assimp (PLY scenes)
 find_package(Ceres REQUIRED)                      # Ceres::ceres
 
 # OpenImageIO: the config needs openimageio-tools installed, and its target

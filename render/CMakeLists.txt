@@ -1,4 +1,4 @@
-# Renderer: scenes (tinyobjloader, textures), cameras, the acceptance-function
+# Renderer: scenes (OBJ: tinyobjloader, PLY: Assimp; textures), cameras, the acceptance-function
 # sampler, Embree ray casting (TBB threads), images. PNG and JPEG go through
 # libpng and libjpeg-turbo; every other image format through OpenImageIO, in a
 # plugin loaded on first use (src/png_file.h says why: 0.33 s per process).
@@ -27,6 +27,7 @@ add_library(beeview_render STATIC
   src/scene.cpp
   src/scene_kernels.cpp
   src/obj_loader.cpp
+  src/ply_loader.cpp
   src/uv_plane_fit.cpp
   src/camera.cpp
   src/sampler.cpp
@@ -41,7 +42,7 @@ add_library(beeview_render STATIC
   src/accuracy.cpp)
 target_include_directories(beeview_render PUBLIC include)
 target_link_libraries(beeview_render PUBLIC beeview_eyemodel Eigen3::Eigen embree
-  PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS} tinyobjloader::tinyobjloader_double TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS} tinyobjloader::tinyobjloader_double assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 # Every program with the renderer can load the plugin: it is built with it.
 add_dependencies(beeview_render beeview_oiio)
 set_source_files_properties(src/image_plugin.cpp PROPERTIES

@@ -11,7 +11,7 @@ PACKAGES=(
   # libraries (see docs/ or the toolchain notes for the find_package names)
   libeigen3-dev libceres-dev libgeographiclib-dev geographiclib-tools libembree-dev
   libopenimageio-dev openimageio-tools python3-imath libpng-dev libjpeg62-turbo-dev
-  libcli11-dev libgtest-dev libgmock-dev libtbb-dev libtinyobjloader-dev libbenchmark-dev
+  libcli11-dev libgtest-dev libgmock-dev libtbb-dev libtinyobjloader-dev libassimp-dev libbenchmark-dev
   nlohmann-json3-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib
   ffmpeg libavcodec-dev libavformat-dev libswscale-dev

@@ -32,7 +32,7 @@ target_link_libraries(geo_tests PRIVATE beeview_geo)
 
 beeview_test(render_tests render test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp
   test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp
-  test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp test_cone_offsets.cpp)
+  test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp test_cone_offsets.cpp test_ply.cpp)
 target_link_libraries(render_tests PRIVATE beeview_render)
 # The kernels' view of a scene and the image formats are internal (render/src).
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)

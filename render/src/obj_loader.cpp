@@ -37,15 +37,6 @@ namespace beeview::render {
 
 namespace {
 
-Eigen::Vector3d convert_axes(double x, double y, double z, AxisConvention axes) {
-  switch (axes) {
-    case AxisConvention::YUpRightHanded: return {x, y, z};
-    case AxisConvention::ZUpRightHanded: return {x, z, -y};
-    case AxisConvention::YUpLeftHanded: return {x, y, -z};
-  }
-  return {x, y, z};
-}
-
 // A face record's references: each corner v[/vt[/vn]] must name a vertex (and
 // texture coordinate) defined on an earlier line: 1-based, or negative
 // (relative to the last one). tinyobjloader drops a face that does not, without
@@ -548,7 +539,7 @@ Scene Scene::load_obj(const std::string& path, const SceneOptions& options) {
         if (last_group_v[v] != gi) {  // first use of this vertex in this group
           last_group_v[v] = gi;
           vmap[v] = static_cast<std::int32_t>(g.positions.size() / 3);
-          const Eigen::Vector3d p = convert_axes(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
+          const Eigen::Vector3d p = detail::to_world_axes(attrib.vertices[3 * v], attrib.vertices[3 * v + 1],
                                                  attrib.vertices[3 * v + 2], options.axes);
           g.positions.insert(g.positions.end(), {p.x(), p.y(), p.z()});
         }

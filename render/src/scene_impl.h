@@ -1,5 +1,5 @@
 // Scene's private state, shared by its source files: scene.cpp (the builder),
-// scene_kernels.cpp (what the ray kernels read), obj_loader.cpp; and the
+// scene_kernels.cpp (what the ray kernels read), obj_loader.cpp, ply_loader.cpp; and the
 // planar-uv fit of uv_plane_fit.cpp.
 #pragma once
 
@@ -35,6 +35,17 @@ struct Scene::Impl {
 };
 
 namespace detail {
+
+// A scene file's point (x, y, z) in beeview's right-handed, y-up world, as
+// SceneOptions::axes says the file's axes are (scene.h, AxisConvention).
+inline Eigen::Vector3d to_world_axes(double x, double y, double z, AxisConvention axes) {
+  switch (axes) {
+    case AxisConvention::YUpRightHanded: return {x, y, z};
+    case AxisConvention::ZUpRightHanded: return {x, z, -y};
+    case AxisConvention::YUpLeftHanded: return {x, y, -z};
+  }
+  return {x, y, z};
+}
 
 // The affine map uv = A (p - c) + uv_c (p in scene-local metres, c the mesh's
 // centroid as a float, uv_c the uv there) that reproduces every corner's uv to

@@ -7,12 +7,31 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "beeview/render/scene.h"
 #include "beeview/core/angles.h"
 #include "beeview/render/texture.h"
 
 namespace beeview::test {
+
+// Double-precision ray-triangle intersection (Möller and Trumbore 1997, "Fast,
+// minimum storage ray-triangle intersection"): the ray o + t d meets triangle
+// (a, b, c) at t > 0 with barycentrics u (of b) and v (of c).
+inline bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+                      const Eigen::Vector3d& b, const Eigen::Vector3d& c, double& t, double& u, double& v) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::fabs(det) < 1e-15) return false;
+  const Eigen::Vector3d s = o - a;
+  u = s.dot(p) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  v = d.dot(q) / det;
+  if (v < 0 || u + v > 1) return false;
+  t = e2.dot(q) / det;
+  return t > 0;
+}
 
 // Adds a UV sphere of radius r around c (48 x 24 quads) with material
 // `material` to a builder: uv = (longitude / 2 pi, (latitude + pi/2) / pi).

@@ -16,6 +16,7 @@
 #include "beeview/core/angles.h"
 #include "beeview/core/input_error.h"
 #include "beeview/render/renderer.h"
+#include "scene_util.h"
 #include "test_util.h"
 #include "texture_builder.h"
 
@@ -64,21 +65,7 @@ Mesh uv_sphere(const Eigen::Vector3d& c, double r, int nlon, int nlat) {
   return m;
 }
 
-// Double-precision ray-triangle intersection (Möller–Trumbore).
-bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-               const Eigen::Vector3d& c, double& t, double& u, double& v) {
-  const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
-  const double det = e1.dot(p);
-  if (std::fabs(det) < 1e-15) return false;
-  const Eigen::Vector3d s = o - a;
-  u = s.dot(p) / det;
-  if (u < 0 || u > 1) return false;
-  const Eigen::Vector3d q = s.cross(e1);
-  v = d.dot(q) / det;
-  if (v < 0 || u + v > 1) return false;
-  t = e2.dot(q) / det;
-  return t > 0;
-}
+using beeview::test::intersect;
 
 double channel_error(const Rgb& a, const Rgb& b) {
   return (std::fabs(a.r - b.r) + std::fabs(a.g - b.g) + std::fabs(a.b - b.b)) / 3;

@@ -26,7 +26,7 @@ class SceneKernels;   // what the ray kernels read (render/src/scene_kernels.h)
 
 // How the scene file's axes map to beeview's right-handed, y-up world.
 enum class AxisConvention {
-  YUpRightHanded,  // OBJ default: taken as is
+  YUpRightHanded,  // OBJ and PLY default: taken as is
   ZUpRightHanded,  // (x, y, z) -> (x, z, -y)  (e.g. GIS / Blender z-up exports)
   YUpLeftHanded,   // (x, y, z) -> (x, y, -z)
 };
@@ -44,7 +44,7 @@ struct Material {
 };
 
 // Builds a Scene from meshes given in world coordinates (already in beeview's
-// frame). Used by the OBJ loader, the demo-scene generator and tests.
+// frame). Used by the OBJ and PLY loaders, the demo-scene generator and tests.
 class SceneBuilder {
  public:
   int add_texture(Texture texture);
@@ -85,6 +85,15 @@ class Scene {
   // absolute ones as they are; each must be a regular file of at most 256 MiB.
   // Throws InputError naming the file (and line/field where known).
   static Scene load_obj(const std::string& path, const SceneOptions& options = {});
+  // Loads a Stanford PLY mesh (ASCII or binary; Assimp) with faces (polygons
+  // triangulated), optional per-vertex colours (uchar 0-255 or float 0-1) and
+  // texture coordinates (per vertex: texture_u/texture_v or s/t; per face:
+  // a texcoord list) with the texture a "comment TextureFile NAME" header
+  // line names, relative to the PLY's folder (docs/renderer.md, PLY scenes).
+  // Coordinates in metres. Throws InputError naming the file (and line/field
+  // where known): a malformed or truncated file, a face index out of range,
+  // non-finite values, a missing texture, no faces.
+  static Scene load_ply(const std::string& path, const SceneOptions& options = {});
 
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
@@ -98,7 +107,7 @@ class Scene {
   std::size_t triangle_count() const;
   std::size_t vertex_count() const;
   std::size_t texture_bytes() const;
-  // load_obj's warnings ("file:line: ...", e.g. a usemtl naming no material),
+  // The loader's warnings ("file:line: ...", e.g. a usemtl naming no material),
   // at most 20, then "file: and N more warnings"; for the app to print.
   const std::vector<std::string>& warnings() const;
 
