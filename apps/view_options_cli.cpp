@@ -11,7 +11,7 @@
 namespace beeview::app {
 
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set) {
-  CLI::Option* scene = cmd->add_option("--scene", o.scene, "Wavefront OBJ scene (default: the demo terrain, built once and cached)")
+  CLI::Option* scene = cmd->add_option("--scene", o.scene, "scene file: Wavefront OBJ or PLY (by its extension, .ply in any case; default: the demo terrain, built once and cached)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--demo-triangles", o.demo_triangles, "triangles of the demo scene (without --scene)")
       ->check(int_in(render::kMinDemoTriangles, render::kMaxDemoTriangles))

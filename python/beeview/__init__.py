@@ -71,7 +71,7 @@ class Renderer(_core.Renderer):
 
     Renderer(scene=None, eye=None, species=None, georef=None, **settings)
 
-    scene: Wavefront OBJ file; None renders the demo terrain (generated once
+    scene: Wavefront OBJ or PLY file (.ply, any case); None renders the demo terrain (generated once
         and cached, see beeview.demo_scene). Sidecars next to it are read as
         by `beeview render`: <scene>.georef.json, .skydome.json, .effects.json.
     eye: an ommatidia CSV of the right eye, a .eye file (both eyes), or an

@@ -2,6 +2,7 @@
 same views rendered by the command line."""
 
 import os
+import shutil
 import unittest
 
 import numpy as np
@@ -91,6 +92,20 @@ class MatchesTheCommandLine(TempDirTest):
         np.testing.assert_array_equal(cli[:, 2], a["azimuth"])
         np.testing.assert_array_equal(cli[:, 3], a["elevation"])
         np.testing.assert_array_equal(cli[:, 4:7], a["color"].astype(np.float64))
+
+    def test_ply_scene_renders_as_the_same_scene_in_obj(self):
+        # The test canvas as a PLY (texture named by a TextureFile comment), with the
+        # two triangles tinyobjloader makes of the OBJ's quad: the same bee view.
+        shutil.copy(os.path.join(os.path.dirname(CANVAS), "test_image.ppm"), self.path("canvas.ppm"))
+        with open(self.path("canvas.ply"), "w") as f:
+            f.write("ply\nformat ascii 1.0\ncomment TextureFile canvas.ppm\nelement vertex 4\nproperty float x\n"
+                    "property float y\nproperty float z\nproperty float s\nproperty float t\nelement face 2\n"
+                    "property list uchar int vertex_indices\nend_header\n1 -1 0 0.0001 0.0001\n1 1 0 0.9999 0.0001\n"
+                    "-1 -1 0 0.0001 0.9999\n-1 1 0 0.9999 0.9999\n3 0 1 3\n3 0 3 2\n")
+        ply = beeview.Renderer(self.path("canvas.ply"), num_samples=16, position=[0.3, 0.2, 2.5])
+        ply.look_at([0, 0.1, 0])
+        self.assertEqual(ply.settings()["scene"], self.path("canvas.ply"))
+        np.testing.assert_array_equal(ply.render(), self.python_view().render())
 
     def test_pinhole_and_panoramic(self):
         cli_ok("render", *self.VIEW, "--camera", "pinhole", "--width", "96", "--height", "64", "--vfov", "70",

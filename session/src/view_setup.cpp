@@ -2,6 +2,8 @@
 
 #include <malloc.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,7 +82,11 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
                                       : render::AxisConvention::YUpRightHanded;
   so.filter = o.texture_filter ? render::parse_texture_filter(*o.texture_filter) : render::TextureFilter::Bilinear;
   const auto t0 = std::chrono::steady_clock::now();
-  out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+  // The scene's format by its extension: .ply (any case) is PLY, anything else OBJ.
+  std::string ext = std::filesystem::path(out.path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  out.scene = std::make_unique<render::Scene>(ext == ".ply" ? render::Scene::load_ply(out.path, so)
+                                                            : render::Scene::load_obj(out.path, so));
   if (declared_filter && !o.texture_filter) out.scene->set_filter(*declared_filter);
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   malloc_trim(0);  // hand the loader's temporary memory back to the system

@@ -160,6 +160,32 @@ TEST(Cli, RenderBeeViewWithAgentOutput) {
   EXPECT_GE(npy.size(), 2u * 5464 * 7 * 8);
 }
 
+// A scene given as PLY (--scene x.ply, any case of the extension) renders as
+// the same scene given as OBJ: the test canvas (data/test_canvas) written as
+// a PLY with its texture named in a TextureFile comment, and its two
+// triangles as tinyobjloader makes them of the OBJ's quad, gives the same bee
+// view and agent output, byte for byte.
+TEST(Cli, PlySceneRendersAsTheSameSceneInObj) {
+  TempDir dir;
+  const std::string canvas = BEEVIEW_SOURCE_DIR "/data/test_canvas/";
+  std::filesystem::copy_file(canvas + "test_image.ppm", dir.file("canvas.ppm"));
+  write_text(dir.file("canvas.PLY"),
+             "ply\nformat ascii 1.0\ncomment TextureFile canvas.ppm\nelement vertex 4\nproperty float x\n"
+             "property float y\nproperty float z\nproperty float s\nproperty float t\nelement face 2\n"
+             "property list uchar int vertex_indices\nend_header\n1 -1 0 0.0001 0.0001\n1 1 0 0.9999 0.0001\n"
+             "-1 -1 0 0.0001 0.9999\n-1 1 0 0.9999 0.9999\n3 0 1 3\n3 0 3 2\n");
+  const std::string view = " --position 0.3,0.2,2.5 --look-at 0,0.1,0 --samples 4";
+  const CliRun obj = run_cli("render --scene '" + canvas + "test_scene.obj'" + view + " -o obj.png --agent obj.csv", dir.path());
+  ASSERT_EQ(obj.exit_code, 0) << obj.err;
+  const CliRun ply = run_cli("render --scene canvas.PLY" + view + " -o ply.png --agent ply.csv", dir.path());
+  ASSERT_EQ(ply.exit_code, 0) << ply.err;
+  EXPECT_NE(ply.err.find("loaded canvas.PLY (2 triangles"), std::string::npos) << ply.err;
+  EXPECT_EQ(ply.err.find("warning"), std::string::npos) << ply.err;
+  EXPECT_EQ(read_text(dir.file("ply.png")), read_text(dir.file("obj.png")));
+  EXPECT_EQ(read_text(dir.file("ply.csv")), read_text(dir.file("obj.csv")));
+  EXPECT_GT(read_text(dir.file("ply.csv")).size(), 100000u);
+}
+
 TEST(Cli, RenderPinholeAndPanoramicSizes) {
   TempDir dir;
   const std::string scene = "--scene '" + small_demo(shared_dir()) + "'";

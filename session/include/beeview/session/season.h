@@ -4,7 +4,7 @@
 // same assignment from the manifest alone.
 //
 // Manifest (paths relative to the manifest's folder):
-//   {"scene": "terrain.obj",                        (optional; default: the demo terrain)
+//   {"scene": "terrain.obj",                        (optional, OBJ or PLY; default: the demo terrain)
 //    "flights": [
 //      {"name": "bee12",                            (optional; default: the track file's stem)
 //       "track": "tracks/bee12.csv",                (or "demo": the built-in demo flight)

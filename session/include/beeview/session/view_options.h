@@ -20,7 +20,7 @@ namespace beeview::session {
 
 struct ViewOptions {
   // The scene.
-  std::optional<std::string> scene;  // Wavefront OBJ; not given: the cached demo terrain
+  std::optional<std::string> scene;  // Wavefront OBJ or PLY (.ply); not given: the cached demo terrain
   long demo_triangles = render::kDefaultDemoTriangles;  // of the demo terrain, [kMinDemoTriangles, kMaxDemoTriangles]
   std::string axes = "y-up";                             // y-up, z-up or left-handed
   std::optional<std::string> texture_filter;  // bilinear, nearest, filtered; not given: the effects file's, else bilinear

@@ -27,7 +27,7 @@ struct LoadedScene {
   std::unique_ptr<render::Scene> scene;
   std::unique_ptr<render::Skydome> skydome;   // null: none
   std::unique_ptr<geo::GeoReference> georef;  // null: the scene has no sidecar
-  std::string path;                            // the OBJ file read
+  std::string path;                            // the scene file read (OBJ or PLY)
   double load_s = 0;                           // seconds spent reading it
   bool demo = false;                           // the cached demo terrain
   render::Effects effects;         // declared by the scene's effects file and the options
