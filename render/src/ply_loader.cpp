@@ -353,6 +353,8 @@ void check_elements(const std::string& path, PlyScan& scan) {
       if (e.count > std::numeric_limits<std::uint32_t>::max())
         throw InputError(path, e.line, "vertex", "more than 2^32 - 1 vertices");
     } else if (e.name == "face") {
+      if (!have_vertex)  // (Assimp's reader refuses such a file, without its line)
+        throw InputError(path, e.line, "face", "the face element comes before the vertex element");
       have_face = true;
       scan.face_count = e.count;
       scan.face_element = i;

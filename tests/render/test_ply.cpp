@@ -367,6 +367,9 @@ TEST(Ply, MalformedFilesNameFileLineAndField) {
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
        ":3: vertex: the vertex element has no property 'z'"},
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty quux x\n", ":4: property: unknown type 'quux'"},
+      {"ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nelement vertex 3\nproperty float "
+       "x\nproperty float y\nproperty float z\nend_header\n3 0 1 2\n0 0 0\n1 0 0\n0 1 0\n",
+       ":3: face: the face element comes before the vertex element"},
       {"ply\nformat text 1.0\n", ":2: format: unknown format 'text' (ascii, binary_little_endian or binary_big_endian)"},
       {"solid obj\n", ":1: not a PLY file: the first line is not 'ply'"},
       {"ply\nformat ascii 1.0\nelement vertex 3\n", ":3: the header has no end_header line"},
