@@ -68,7 +68,7 @@ void add_render(CLI::App& app) {
       ->capture_default_str();
   CLI::Option* out = cmd->add_option("-o,--out", o->out, "output image (default bee-view.png; an existing default is kept unless --force)")
                          ->check(output_file());
-  cmd->add_option("--agent", o->agent, "also write per-ommatidium colours: .csv or .npy (bee camera)")->check(output_file());
+  cmd->add_option("--agent", o->agent, "also write per-ommatidium colours and world-frame viewing directions: .csv or .npy (bee camera)")->check(output_file());
   cmd->add_flag("--force", o->force, "allow replacing the default output file bee-view.png (-o FILE is always replaced)")
       ->excludes(out);
   cmd->callback([o]() {
@@ -151,7 +151,8 @@ void add_render(CLI::App& app) {
     } else {
       const auto colours = renderer.render(eye, sampler, pose);
       image = eye.paint(colours, o->ommatidium_px);
-      if (!o->agent.empty()) agent = npy_agent ? render::agent_npy(eye, colours) : render::agent_csv(eye, colours);
+      if (!o->agent.empty())
+        agent = npy_agent ? render::agent_npy(eye, colours, pose) : render::agent_csv(eye, colours, pose);
     }
     render::write_image(image, out);
     if (!o->agent.empty()) {

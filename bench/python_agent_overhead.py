@@ -5,8 +5,9 @@ bee-eye renders looped in C++, in one process, on one renderer and pose.
     PYTHONPATH=build/python /usr/bin/python3 bench/python_agent_overhead.py [--calls 1000] [--rounds 7]
 
 Each round times `calls` render_agent() calls from Python (the dict and its
-numpy arrays included) and `calls` renders in the C++ loop
-(Renderer._time_agent_renders_cpp), in alternating order. Reports the
+numpy arrays included) and `calls` renders, each with the ommatidia's
+world-frame directions, in the C++ loop (Renderer._time_agent_renders_cpp),
+in alternating order. Reports the
 median per-call times and the median of the per-round ratios (the machine
 is shared and noisy: the ratio within a round is the robust figure).
 """

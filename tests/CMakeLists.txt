@@ -45,7 +45,7 @@ target_link_libraries(session_tests PRIVATE beeview_session)
 beeview_test(cli_tests cli test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp
   test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp
   test_cli_season.cpp)
-target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json)
+target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_dependencies(cli_tests beeview)
 
 # docs/hard-cases.md lists every HardCases test with the property its comment states.

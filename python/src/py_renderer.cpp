@@ -111,7 +111,8 @@ void bind_renderer(py::module_& m) {
   c.def("render", &PyRenderer::render, py::arg("dtype") = py::dtype::of<std::uint8_t>(),
         "image of the current mode, (H, W, 3) uint8 (or float32 in [0, 1])");
   c.def("render_agent", &PyRenderer::render_agent,
-        "per-ommatidium colours of the bee eye: dict of eye, index, azimuth, elevation, color (N x 3 float32)");
+        "per-ommatidium colours of the bee eye: dict of eye, index, azimuth, elevation, color (N x 3 float32) and "
+        "dir (N x 3 float64: unit viewing directions in the world frame for the current pose)");
   c.def("_time_agent_renders_cpp", &PyRenderer::time_agent_renders_cpp, py::arg("count"));
 }
 

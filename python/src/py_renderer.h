@@ -415,10 +415,15 @@ class PyRenderer {
     return image_uint8(image);
   }
 
-  // Per-ommatidium colours of the bee eye (whatever the mode): left eye, then right.
+  // Per-ommatidium colours of the bee eye (whatever the mode): left eye, then
+  // right; with each ommatidium's world-frame viewing direction for the pose rendered.
   py::dict render_agent() {
     std::vector<render::Rgb> colours;
-    locked([&] { colours = renderer_->render(*eye_, *sampler_, pose_); });
+    std::vector<double> dirs;
+    locked([&] {
+      colours = renderer_->render(*eye_, *sampler_, pose_);
+      dirs = render::agent_directions(*eye_, pose_);
+    });
     if (!agent_built_) build_agent_arrays();
     py::dict d;
     d["eye"] = agent_eye_;
@@ -426,11 +431,14 @@ class PyRenderer {
     d["azimuth"] = agent_azimuth_;
     d["elevation"] = agent_elevation_;
     d["color"] = adopt_colours(std::move(colours));
+    const auto n = static_cast<py::ssize_t>(dirs.size() / 3);
+    d["dir"] = adopt(std::move(dirs), {n, 3});
     return d;
   }
 
-  // Seconds for `count` bee-eye renders in C++ alone (no Python between them):
-  // the baseline of the Python overhead benchmark (bench/python_agent_overhead.py).
+  // Seconds for `count` bee-eye renders in C++ alone (no Python between them),
+  // each with the world-frame directions render_agent gives: the baseline of
+  // the Python overhead benchmark (bench/python_agent_overhead.py).
   double time_agent_renders_cpp(int count) {
     if (count < 1) throw py::value_error("count: must be at least 1");
     double seconds = 0;
@@ -438,7 +446,9 @@ class PyRenderer {
       const auto t0 = std::chrono::steady_clock::now();
       for (int i = 0; i < count; ++i) {
         std::vector<render::Rgb> colours = renderer_->render(*eye_, *sampler_, pose_);
-        if (colours.size() != eye_->size()) throw std::logic_error("one colour per ommatidium expected");
+        const std::vector<double> dirs = render::agent_directions(*eye_, pose_);
+        if (colours.size() != eye_->size() || dirs.size() != 3 * eye_->size())
+          throw std::logic_error("one colour and direction per ommatidium expected");
       }
       seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     });

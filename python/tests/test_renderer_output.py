@@ -36,7 +36,8 @@ class Rendering(unittest.TestCase):
         r = canvas()
         a = r.render_agent()
         n = r.settings()["ommatidia"]
-        self.assertEqual(sorted(a), ["azimuth", "color", "elevation", "eye", "index"])
+        self.assertEqual(sorted(a), ["azimuth", "color", "dir", "elevation", "eye", "index"])
+        self.assertEqual((a["dir"].dtype, a["dir"].shape), (np.float64, (n, 3)))
         self.assertEqual((a["color"].dtype, a["color"].shape), (np.float32, (n, 3)))
         for key, dtype in (("eye", np.uint8), ("index", np.int32), ("azimuth", np.float64), ("elevation", np.float64)):
             self.assertEqual((a[key].dtype, a[key].shape), (dtype, (n,)), key)
@@ -53,6 +54,31 @@ class Rendering(unittest.TestCase):
         front = np.where((np.abs(a["azimuth"]) < 5) & (np.abs(a["elevation"]) < 5))[0]
         self.assertGreater(len(front), 4)
         self.assertGreater(np.abs(a["color"][front] - np.float32([0.62, 0.76, 0.94])).max(axis=1).min(), 0.05)
+
+    def test_render_agent_directions_are_the_axes_turned_by_the_pose(self):
+        # dir: each ommatidium's (azimuth, elevation) direction in the camera frame,
+        # (cos e sin a, sin e, -cos e cos a), turned into the world by the pose; unit length.
+        def camera_dirs(a):
+            az, el = np.radians(a["azimuth"]), np.radians(a["elevation"])
+            return np.stack([np.cos(el) * np.sin(az), np.sin(el), -np.cos(el) * np.cos(az)], axis=1)
+
+        def look_rotation(forward):  # camera -> world: columns right, up, backward (+y the up hint)
+            f = np.asarray(forward, float) / np.linalg.norm(forward)
+            right = np.cross(f, [0, 1, 0])
+            right /= np.linalg.norm(right)
+            return np.stack([right, np.cross(right, f), -f], axis=1)
+
+        r = beeview.Renderer(CANVAS, num_samples=1)  # at the origin, looking along -z
+        a = r.render_agent()
+        np.testing.assert_allclose(np.linalg.norm(a["dir"], axis=1), 1, atol=1e-12)
+        np.testing.assert_allclose(a["dir"], camera_dirs(a), atol=1e-6)
+        forward = [0.6, -0.3, 0.74]
+        r.look_at(forward)
+        b = r.render_agent()
+        rotation = look_rotation(forward)
+        np.testing.assert_allclose(b["dir"][0], rotation @ camera_dirs(b)[0], atol=1e-6)  # the first ommatidium
+        np.testing.assert_allclose(b["dir"], camera_dirs(b) @ rotation.T, atol=1e-6)
+        np.testing.assert_allclose(np.linalg.norm(b["dir"], axis=1), 1, atol=1e-12)
 
     def test_render_agent_uses_the_bee_eye_in_every_mode(self):
         r = canvas()
@@ -85,13 +111,14 @@ class MatchesTheCommandLine(TempDirTest):
         cli_ok("render", *self.VIEW, *self.BEE, "-o", self.path("bee.ppm"), "--agent", self.path("agent.npy"))
         r = self.python_view()
         np.testing.assert_array_equal(r.render(), read_ppm(self.path("bee.ppm")))
-        cli = np.load(self.path("agent.npy"))  # eye, index, azimuth, elevation, r, g, b
+        cli = np.load(self.path("agent.npy"))  # eye, index, azimuth, elevation, r, g, b, dir_x, dir_y, dir_z
         a = r.render_agent()
         np.testing.assert_array_equal(cli[:, 0], a["eye"])
         np.testing.assert_array_equal(cli[:, 1], a["index"])
         np.testing.assert_array_equal(cli[:, 2], a["azimuth"])
         np.testing.assert_array_equal(cli[:, 3], a["elevation"])
         np.testing.assert_array_equal(cli[:, 4:7], a["color"].astype(np.float64))
+        np.testing.assert_array_equal(cli[:, 7:10], a["dir"])
 
     def test_ply_scene_renders_as_the_same_scene_in_obj(self):
         # The test canvas as a PLY (texture named by a TextureFile comment), with the

@@ -434,26 +434,40 @@ double agent_azimuth_deg(double azimuth_deg) {
   return a == 0 ? 0.0 : a;  // -0 (the mirrored 0 of the left eye) prints as "-0"
 }
 
-std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours) {
+std::vector<double> agent_directions(const CompoundEye& eye, const Pose& pose) {
+  std::vector<double> out;
+  out.reserve(3 * eye.size());
+  for (int e = 0; e < 2; ++e)
+    for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i) {
+      const Eigen::Vector3d d = (pose.rotation() * eye.direction(e, i)).normalized();
+      out.insert(out.end(), {d.x(), d.y(), d.z()});
+    }
+  return out;
+}
+
+std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose) {
   if (colours.size() != eye.size()) throw InputError("", 0, "colours", "one colour per ommatidium expected");
-  std::string out = "eye,index,azimuth_deg,elevation_deg,r,g,b\n";
-  char buf[256];
+  const std::vector<double> dir = agent_directions(eye, pose);
+  std::string out = "eye,index,azimuth_deg,elevation_deg,r,g,b,dir_x,dir_y,dir_z\n";
+  char buf[320];
   std::size_t k = 0;
   for (int e = 0; e < 2; ++e)
     for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i, ++k) {
       const auto& o = eye.ommatidia(e)[i];
-      std::snprintf(buf, sizeof buf, "%d,%zu,%.17g,%.17g,%.9g,%.9g,%.9g\n", e, i, agent_azimuth_deg(o.azimuth_deg), o.elevation_deg,
-                    colours[k].r, colours[k].g, colours[k].b);
+      std::snprintf(buf, sizeof buf, "%d,%zu,%.17g,%.17g,%.9g,%.9g,%.9g,%.17g,%.17g,%.17g\n", e, i,
+                    agent_azimuth_deg(o.azimuth_deg), o.elevation_deg, colours[k].r, colours[k].g, colours[k].b,
+                    dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
       out += buf;
     }
   return out;
 }
 
-std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours) {
+std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose) {
   if (colours.size() != eye.size()) throw InputError("", 0, "colours", "one colour per ommatidium expected");
+  const std::vector<double> dir = agent_directions(eye, pose);
   // NPY format 1.0: magic, version, little-endian header length, a Python
   // dict literal padded with spaces to a multiple of 64 bytes, then the data.
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(eye.size()) + ", 7), }";
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(eye.size()) + ", 10), }";
   const std::size_t prefix = 10;
   std::size_t total = prefix + header.size() + 1;
   header.append((64 - total % 64) % 64, ' ');
@@ -467,8 +481,9 @@ std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours) {
   for (int e = 0; e < 2; ++e)
     for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i, ++k) {
       const auto& o = eye.ommatidia(e)[i];
-      const double row[7] = {static_cast<double>(e), static_cast<double>(i), agent_azimuth_deg(o.azimuth_deg), o.elevation_deg,
-                             colours[k].r, colours[k].g, colours[k].b};
+      const double row[10] = {static_cast<double>(e), static_cast<double>(i), agent_azimuth_deg(o.azimuth_deg),
+                              o.elevation_deg, colours[k].r, colours[k].g, colours[k].b,
+                              dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]};
       out.append(reinterpret_cast<const char*>(row), sizeof row);  // x86-64: little-endian
     }
   return out;

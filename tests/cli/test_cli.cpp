@@ -10,10 +10,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <map>
 
 #include "beeview/eyemodel/ommatidia_csv.h"
+#include "agent_util.h"
 #include "cli_util.h"
 #include "test_util.h"
 
@@ -184,6 +186,37 @@ TEST(Cli, PlySceneRendersAsTheSameSceneInObj) {
   EXPECT_EQ(read_text(dir.file("ply.png")), read_text(dir.file("obj.png")));
   EXPECT_EQ(read_text(dir.file("ply.csv")), read_text(dir.file("obj.csv")));
   EXPECT_GT(read_text(dir.file("ply.csv")).size(), 100000u);
+}
+
+// --agent's dir columns: each ommatidium's axis in the world frame for the
+// pose rendered (its azimuth/elevation direction turned by the camera's
+// rotation, unit length), for every kind of eye: the zone-model eye, an
+// ommatidia CSV and a .eye file, in CSV and NPY output.
+TEST(Cli, AgentDirectionsAreEachAxisInTheWorldForEveryEye) {
+  TempDir dir;
+  const std::string scene = " --scene '" BEEVIEW_SOURCE_DIR "/data/test_canvas/test_scene.obj'";
+  const std::string pose = " --position 0.3,0.2,2.5 --look-at 0,0.1,0 --samples 1";
+  const Eigen::Matrix3d rotation = beeview::test::look_rotation(Eigen::Vector3d(-0.3, -0.1, -2.5));
+  const std::string eyes[3] = {"", " --eye '" BEEVIEW_TEST_DATA_DIR "/ommatidia_reference_linear.csv'",
+                               " --eye-file '" BEEVIEW_SOURCE_DIR "/data/eyes/AM_60185-real.eye'"};
+  for (const std::string& eye : eyes) {
+    SCOPED_TRACE(eye);
+    const CliRun r = run_cli("render" + scene + pose + eye + " -o bee.png --agent agent.csv", dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = beeview::test::parse_agent_csv(read_text(dir.file("agent.csv")));
+    ASSERT_GT(rows.size(), 6000u);
+    const Eigen::Vector3d first = rotation * beeview::test::camera_direction(rows[0][2], rows[0][3]);
+    EXPECT_LT((Eigen::Vector3d(rows[0][7], rows[0][8], rows[0][9]) - first).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_EQ(beeview::test::expect_agent_directions(rows, rotation), rows.size());
+    // The NPY holds the same 10 columns (the CSV prints the float colours to 9 digits).
+    ASSERT_EQ(run_cli("render" + scene + pose + eye + " -o bee.png --agent agent.npy", dir.path()).exit_code, 0);
+    const std::string npy = read_text(dir.file("agent.npy"));
+    const std::size_t header = 10 + static_cast<unsigned char>(npy[8]) + 256 * static_cast<unsigned char>(npy[9]);
+    ASSERT_EQ(npy.size(), header + rows.size() * 10 * 8);
+    double last[10];
+    std::memcpy(last, npy.data() + npy.size() - sizeof last, sizeof last);
+    for (int c = 0; c < 10; ++c) EXPECT_NEAR(last[c], rows.back()[c], c >= 4 && c < 7 ? 1e-8 : 0) << c;
+  }
 }
 
 TEST(Cli, RenderPinholeAndPanoramicSizes) {

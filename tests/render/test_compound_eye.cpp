@@ -8,6 +8,7 @@
 #include "beeview/eyemodel/zone_routine.h"
 #include "beeview/core/input_error.h"
 #include "beeview/render/compound_eye.h"
+#include "agent_util.h"
 
 using namespace beeview;
 using namespace beeview::render;
@@ -94,21 +95,64 @@ TEST(CompoundEye, PaintFillsSquaresAndAgentOutputHasOneRecordEach) {
   EXPECT_EQ(img.at(x0, y0, 1), 0.5f);
   EXPECT_EQ(img.at(img.width() / 2, 0, 1), 0.0f);  // the gap stays black
 
-  const std::string csv = agent_csv(eye, colours);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "eye,index,azimuth_deg,elevation_deg,r,g,b");
+  const std::string csv = agent_csv(eye, colours, Pose());
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), test::kAgentCsvHeader);
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), eye.size() + 1);
-  const std::string npy = agent_npy(eye, colours);
+  const std::string npy = agent_npy(eye, colours, Pose());
   ASSERT_EQ(npy.compare(0, 6, "\x93NUMPY"), 0);
   const std::size_t header = 10 + static_cast<unsigned char>(npy[8]) + 256 * static_cast<unsigned char>(npy[9]);
   EXPECT_EQ(header % 64, 0u);
-  EXPECT_NE(npy.find("'shape': (" + std::to_string(eye.size()) + ", 7)"), std::string::npos);
-  ASSERT_EQ(npy.size(), header + eye.size() * 7 * 8);
-  double row[7];
-  std::memcpy(row, npy.data() + header + 8 * 7 * eye.ommatidia(0).size(), sizeof row);  // first right-eye record
+  EXPECT_NE(npy.find("'shape': (" + std::to_string(eye.size()) + ", 10)"), std::string::npos);
+  ASSERT_EQ(npy.size(), header + eye.size() * 10 * 8);
+  double row[10];
+  std::memcpy(row, npy.data() + header + 8 * 10 * eye.ommatidia(0).size(), sizeof row);  // first right-eye record
   EXPECT_EQ(row[0], 1.0);
   EXPECT_EQ(row[1], 0.0);
   EXPECT_EQ(row[2], 0.0);  // (0, 0)
   EXPECT_EQ(row[6], 0.25);
+  // Straight ahead, for the default pose looking along -z.
+  EXPECT_EQ(row[7], 0.0);
+  EXPECT_EQ(row[8], 0.0);
+  EXPECT_EQ(row[9], -1.0);
+}
+
+// The agent output's dir columns: each ommatidium's axis in the world frame
+// for the pose rendered: its (azimuth, elevation) direction turned by the
+// pose's rotation, unit length; for the default pose (looking along -z) and
+// a turned one, for a zone-model eye and one read from an ommatidia CSV; the
+// NPY holds the same numbers as the CSV.
+TEST(CompoundEye, AgentDirectionsAreTheAxesTurnedByThePose) {
+  const eye::Eye generated = eye::generate_eye(eye::honeybee(), eye::BorderMethod::Linear, eye::clean_profile());
+  const std::vector<eye::Direction> from_csv =
+      eye::parse_ommatidia_csv("10,5\n-30.5,60\n120,-45\n", "<test csv>");
+  // Each eye with its right eye's first direction (the left eye's first is its mirror image).
+  const std::pair<CompoundEye, eye::Direction> eyes[2] = {
+      {CompoundEye(directions(generated), 2.6), {generated.ommatidia[0].azimuth_deg, generated.ommatidia[0].elevation_deg}},
+      {CompoundEye(from_csv, 2.6), from_csv[0]}};
+  Pose turned;
+  turned.set_position({3, -2, 7});
+  const Eigen::Vector3d forward(0.6, -0.3, 0.74);
+  turned.set_direction(forward);
+  const std::pair<Pose, Eigen::Matrix3d> poses[2] = {{Pose(), Eigen::Matrix3d::Identity()},
+                                                     {turned, test::look_rotation(forward)}};
+  for (const auto& [eye, right0] : eyes)
+    for (const auto& [pose, rotation] : poses) {
+      const std::vector<Rgb> colours(eye.size(), Rgb{0.5f, 0.25f, 1});
+      const std::vector<test::AgentRecord> rows = test::parse_agent_csv(agent_csv(eye, colours, pose));
+      ASSERT_EQ(rows.size(), eye.size());
+      // The first ommatidium (left eye, index 0).
+      const Eigen::Vector3d first = rotation * test::camera_direction(-right0.azimuth_deg, right0.elevation_deg);
+      EXPECT_LT((Eigen::Vector3d(rows[0][7], rows[0][8], rows[0][9]) - first).cwiseAbs().maxCoeff(), 1e-6);
+      EXPECT_EQ(test::expect_agent_directions(rows, rotation), eye.size());
+      // The NPY's columns 7-9 are the CSV's (which prints them round-trip exact).
+      const std::string npy = agent_npy(eye, colours, pose);
+      const std::size_t header = 10 + static_cast<unsigned char>(npy[8]) + 256 * static_cast<unsigned char>(npy[9]);
+      for (std::size_t k = 0; k < rows.size(); k += 97) {
+        double row[10];
+        std::memcpy(row, npy.data() + header + 8 * 10 * k, sizeof row);
+        for (int c = 0; c < 10; ++c) EXPECT_EQ(row[c], rows[k][c]) << k << " column " << c;
+      }
+    }
 }
 
 // The zone-model path is unchanged by the .eye support: rows layout by

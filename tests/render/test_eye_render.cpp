@@ -16,6 +16,7 @@
 #include "beeview/render/compound_eye.h"
 #include "beeview/render/directions.h"
 #include "beeview/render/renderer.h"
+#include "agent_util.h"
 #include "test_util.h"
 #include "scene_util.h"
 #include "texture_builder.h"
@@ -491,30 +492,36 @@ TEST(EyeLayout, PanelsPaintEveryOmmatidiumAtItsOwnDirection) {
 }
 
 // Agent output of a .eye eye: one record per ommatidium, azimuth/elevation
-// from the axes with dir = (cos e sin a, sin e, -cos e cos a).
+// from the axes with dir = (cos e sin a, sin e, -cos e cos a), and the axes
+// in the world frame: for the default pose (looking along -z) the file's
+// axes, for a turned pose those turned by it.
 TEST(EyeFile, AgentOutputGivesTheAxesAnglesPerOmmatidium) {
-  const std::vector<EyeFileOmmatidium> records = {record({1, 0, 0}, dir(33.5, 4.25), 2.6, 0.2),
-                                                  record({-1, 0, 0}, dir(-120.75, -60.5), 2.6, 0.2),
-                                                  record({2, 0, 0}, dir(170, 80), 2.6, 0.2)};
+  const Eigen::Vector3d axes[3] = {dir(33.5, 4.25), dir(-120.75, -60.5), dir(170, 80)};
+  const std::vector<EyeFileOmmatidium> records = {record({1, 0, 0}, axes[0], 2.6, 0.2),
+                                                  record({-1, 0, 0}, axes[1], 2.6, 0.2),
+                                                  record({2, 0, 0}, axes[2], 2.6, 0.2)};
   const CompoundEye eye = CompoundEye::from_eye_file(records);
   const std::vector<Rgb> colours = {{0.25f, 0.5f, 0.75f}, {1, 0, 0}, {0, 1, 0}};
-  const std::string csv = agent_csv(eye, colours);
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "eye,index,azimuth_deg,elevation_deg,r,g,b");
+  const std::vector<test::AgentRecord> rows = test::parse_agent_csv(agent_csv(eye, colours, Pose()));
+  ASSERT_EQ(rows.size(), 3u);
   const double expected[3][4] = {{0, 0, -120.75, -60.5}, {1, 0, 33.5, 4.25}, {1, 1, 170, 80}};
-  for (const auto& want : expected) {
-    ASSERT_TRUE(std::getline(in, line));
-    double v[7];
-    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]), 7);
-    EXPECT_EQ(v[0], want[0]);
-    EXPECT_EQ(v[1], want[1]);
-    EXPECT_NEAR(v[2], want[2], 1e-9);
-    EXPECT_NEAR(v[3], want[3], 1e-9);
+  const int axis_of_row[3] = {1, 0, 2};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(rows[k][0], expected[k][0]);
+    EXPECT_EQ(rows[k][1], expected[k][1]);
+    EXPECT_NEAR(rows[k][2], expected[k][2], 1e-9);
+    EXPECT_NEAR(rows[k][3], expected[k][3], 1e-9);
+    const Eigen::Vector3d a = axes[axis_of_row[k]].normalized();
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(rows[k][7 + c], a[c], 1e-6) << k;
   }
-  EXPECT_FALSE(std::getline(in, line));
-  EXPECT_EQ(agent_npy(eye, colours).size() % 8, 0u);
+  Pose turned;
+  const Eigen::Vector3d forward(-0.2, 0.9, 0.4);
+  turned.set_direction(forward);
+  const std::vector<test::AgentRecord> t = test::parse_agent_csv(agent_csv(eye, colours, turned));
+  const Eigen::Vector3d first = test::look_rotation(forward) * axes[1].normalized();
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(t[0][7 + c], first[c], 1e-6);
+  EXPECT_EQ(test::expect_agent_directions(t, test::look_rotation(forward)), 3u);
+  EXPECT_EQ(agent_npy(eye, colours, turned).size() % 8, 0u);
 }
 
 // The kernels trace with flush-to-zero and denormals-are-zero on, and give the

@@ -180,13 +180,19 @@ struct LocalAcceptance {
 LocalAcceptance apply_local_acceptance(CompoundEye& eye, double reference_acceptance_deg);
 
 // Agent output: one record per ommatidium, left eye then right eye.
-// CSV: header `eye,index,azimuth_deg,elevation_deg,r,g,b` (eye 0 = left, 1 = right,
-// colours in [0, 1]; angles of the viewing direction, directions.h convention).
-// NPY: float64 array of shape (N, 7) with the same columns.
+// CSV: header `eye,index,azimuth_deg,elevation_deg,r,g,b,dir_x,dir_y,dir_z`
+// (eye 0 = left, 1 = right, colours in [0, 1]; angles of the viewing
+// direction in the head (camera) frame, directions.h convention; dir the
+// same direction as a unit vector in the world frame for the pose rendered,
+// agent_directions). NPY: float64 array of shape (N, 10) with the same columns.
 // An azimuth (degrees, finite) as agent outputs give it: in (-180, 180],
 // with +0 (never -0) for due ahead.
 double agent_azimuth_deg(double azimuth_deg);
-std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours);
-std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours);
+// Every ommatidium's unit viewing direction in the world frame for `pose`
+// (pose.rotation() x direction(eye, index)): x, y, z per ommatidium, left eye
+// then right eye.
+std::vector<double> agent_directions(const CompoundEye& eye, const Pose& pose);
+std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose);
+std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose);
 
 }  // namespace beeview::render
