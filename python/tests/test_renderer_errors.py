@@ -125,7 +125,8 @@ class RendererErrors(TempDirTest):
             if command[:1] == ["render"]:
                 eye = command[command.index("--eye") + 1] if "--eye" in command else None
                 eye = command[command.index("--eye-file") + 1] if "--eye-file" in command else eye
-                call = lambda: beeview.Renderer("quad.obj", eye=eye, num_samples=4)  # noqa: E731
+                scene = command[command.index("--scene") + 1]
+                call = lambda: beeview.Renderer(scene, eye=eye, num_samples=4)  # noqa: E731
             elif command[:2] == ["eye", "generate"]:
                 kwargs = {"species": "species.json"} if "--species" in command else {"border_table": "border.csv"}
                 call = lambda: beeview.eye.generate(**kwargs)  # noqa: E731
