@@ -1,7 +1,9 @@
-// The scratch image of fuzz_util.h (linked only into harnesses that read images).
+// The scratch image and the scene check of fuzz_util.h (linked only into
+// harnesses that read images or scenes).
 #include <map>
 
 #include "beeview/render/image.h"
+#include "beeview/render/scene.h"
 #include "fuzz_util.h"
 
 namespace beeview::fuzz {
@@ -17,6 +19,15 @@ const std::string& scratch_image(const std::string& name) {
   const std::string path = scratch_dir() + "/" + name;
   render::write_image(img, path);
   return written.emplace(name, path).first->second;
+}
+
+void require_scene(const render::Scene& scene) {
+  if (scene.triangle_count() == 0) std::abort();
+  for (int k = 0; k < 3; ++k) {
+    require_finite(scene.bounds_min()[k], "scene bounds");
+    require_finite(scene.bounds_max()[k], "scene bounds");
+    if (scene.bounds_min()[k] > scene.bounds_max()[k]) std::abort();
+  }
 }
 
 }  // namespace beeview::fuzz

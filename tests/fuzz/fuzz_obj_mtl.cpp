@@ -2,8 +2,6 @@
 // wrapper around tinyobjloader). The input is an OBJ file, optionally followed
 // by a line "%%MTL%%" and the MTL file it may load as "scene.mtl"; textures
 // may be named "tex.png" (it exists).
-#include <cmath>
-
 #include "beeview/render/scene.h"
 #include "fuzz_util.h"
 
@@ -20,13 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     render::SceneOptions options;
     options.axes = static_cast<render::AxisConvention>(size % 3);
-    const render::Scene scene = render::Scene::load_obj(path, options);
-    if (scene.triangle_count() == 0) std::abort();  // an empty scene is an error
-    for (int k = 0; k < 3; ++k) {
-      fuzz::require_finite(scene.bounds_min()[k], "scene bounds");
-      fuzz::require_finite(scene.bounds_max()[k], "scene bounds");
-      if (scene.bounds_min()[k] > scene.bounds_max()[k]) std::abort();
-    }
+    fuzz::require_scene(render::Scene::load_obj(path, options));
   } catch (const InputError& e) {
     // Errors name the OBJ, an MTL or a texture it refers to.
     if (e.reason().empty() || e.file().empty()) {

@@ -11,13 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     render::SceneOptions options;
     options.axes = static_cast<render::AxisConvention>(size % 3);
-    const render::Scene scene = render::Scene::load_ply(path, options);
-    if (scene.triangle_count() == 0) std::abort();  // an empty scene is an error
-    for (int k = 0; k < 3; ++k) {
-      fuzz::require_finite(scene.bounds_min()[k], "scene bounds");
-      fuzz::require_finite(scene.bounds_max()[k], "scene bounds");
-      if (scene.bounds_min()[k] > scene.bounds_max()[k]) std::abort();
-    }
+    fuzz::require_scene(render::Scene::load_ply(path, options));
   } catch (const InputError& e) {
     fuzz::require_labelled(e, path);  // every error names the PLY (texture errors too)
   }

@@ -71,3 +71,15 @@ inline std::string write_scratch(const std::string& name, const std::string& con
 const std::string& scratch_image(const std::string& name);
 
 }  // namespace beeview::fuzz
+
+namespace beeview::render {
+class Scene;
+}
+
+namespace beeview::fuzz {
+
+// Stops the run unless a scene a loader returned has a triangle (an empty
+// scene is an error) and finite, ordered bounds (the scene loaders' harnesses).
+void require_scene(const render::Scene& scene);
+
+}  // namespace beeview::fuzz
