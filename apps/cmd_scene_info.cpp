@@ -40,7 +40,7 @@ void add_scene_info(CLI::App& app) {
       "Print what a scene holds: an OBJ's or glTF's meshes, triangles, textures and their sizes, bounds and "
       "georeference, and a glTF's cameras and eyes; a DEM raster's CRS, extent and posts (with --ortho, the "
       "orthophoto's too).");
-  cmd->add_option("file", o->file, "the scene: a Wavefront OBJ, a glTF 2.0 file (.gltf, .glb), or a DEM raster GDAL reads")
+  cmd->add_option("file", o->file, "the scene: a Wavefront OBJ, PLY or glTF 2.0 file (.gltf, .glb), or a DEM raster GDAL reads")
       ->check(CLI::ExistingFile)
       ->required();
   cmd->add_option("--ortho", o->ortho, "with a DEM: the orthophoto to drape on it")->check(CLI::ExistingFile);
@@ -50,14 +50,14 @@ void add_scene_info(CLI::App& app) {
   cmd->callback([o]() {
     std::string ext = std::filesystem::path(o->file).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".obj" || render::is_gltf_path(o->file)) {
+    if (ext == ".obj" || ext == ".ply" || render::is_gltf_path(o->file)) {
       if (o->ortho) throw CLI::ValidationError("--ortho", "drapes an orthophoto on a DEM, not on a mesh scene");
       session::ViewOptions v;
       v.scene = o->file;
       v.axes = o->axes;
       const session::LoadedScene ls = session::load_scene(v, stderr_messages());
       const render::Scene& s = *ls.scene;
-      std::printf("scene         %s (%s, read in %.2f s)\n", o->file.c_str(), ls.gltf ? "glTF 2.0" : "Wavefront OBJ",
+      std::printf("scene         %s (%s, read in %.2f s)\n", o->file.c_str(), ls.gltf ? "glTF 2.0" : ext == ".ply" ? "PLY" : "Wavefront OBJ",
                   ls.load_s);
       std::printf("triangles     %zu (%zu vertices)\n", s.triangle_count(), s.vertex_count());
       std::printf("materials     %zu\n", s.materials().size());

@@ -13,7 +13,7 @@ namespace beeview::app {
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set) {
   CLI::Option* scene =
       cmd->add_option("--scene", o.scene,
-                      "scene: Wavefront OBJ or glTF 2.0 (.gltf, .glb; docs/gltf.md) (default: the demo terrain, built once and cached)")
+                      "scene file by its extension (any case): Wavefront OBJ, PLY (.ply) or glTF 2.0 (.gltf, .glb; docs/gltf.md) (default: the demo terrain, built once and cached)")
           ->check(CLI::ExistingFile);
   if (set.gltf_camera)
     cmd->add_option("--gltf-camera", o.gltf_camera,

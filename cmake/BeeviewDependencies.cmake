@@ -9,6 +9,7 @@ find_package(embree 3 REQUIRED)                   # embree
 find_package(TBB REQUIRED)                        # TBB::tbb
 find_package(tinyobjloader REQUIRED)              # tinyobjloader::tinyobjloader
 find_package(TinyGLTF CONFIG REQUIRED)            # TinyGLTF::TinyGLTF (Debian: a shared library)
+find_package(assimp CONFIG REQUIRED)              # assimp::assimp (PLY scenes)
 find_package(Ceres REQUIRED)                      # Ceres::ceres
 
 # OpenImageIO: the config needs openimageio-tools installed, and its target

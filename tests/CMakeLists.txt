@@ -33,7 +33,7 @@ target_link_libraries(geo_tests PRIVATE beeview_geo)
 beeview_test(render_tests render test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp
   test_compound_eye.cpp test_skydome.cpp test_eye_render.cpp test_accuracy.cpp test_effects.cpp test_filtered.cpp
   test_kernels.cpp test_image_io.cpp test_uv_plane.cpp test_hard_cases_render.cpp test_cone_offsets.cpp
-  test_gltf.cpp)
+  test_gltf.cpp test_ply.cpp)
 target_link_libraries(render_tests PRIVATE beeview_render nlohmann_json::nlohmann_json)
 # The kernels' view of a scene and the image formats are internal (render/src).
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
@@ -46,7 +46,7 @@ target_link_libraries(session_tests PRIVATE beeview_session)
 beeview_test(cli_tests cli test_cli.cpp test_cli_options.cpp test_cli_fit.cpp test_cli_validate.cpp
   test_cli_eye_render.cpp test_cli_bench.cpp test_bad_inputs.cpp test_hard_cases_cli.cpp test_atomic_writes.cpp
   test_cli_season.cpp test_cli_gltf.cpp test_cli_field_site.cpp)
-target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json)
+target_link_libraries(cli_tests PRIVATE beeview_eyemodel nlohmann_json::nlohmann_json Eigen3::Eigen)
 add_dependencies(cli_tests beeview)
 
 # docs/hard-cases.md lists every HardCases test with the property its comment states.

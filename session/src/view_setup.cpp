@@ -2,6 +2,8 @@
 
 #include <malloc.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -118,7 +120,11 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
   } else if (render::is_gltf_path(out.path)) {
     load_gltf_scene(o, so, out);  // gltf_view.cpp
   } else {
-    out.scene = std::make_unique<render::Scene>(render::Scene::load_obj(out.path, so));
+    // OBJ or PLY by the extension: .ply (any case) is PLY, anything else OBJ.
+    std::string ext = std::filesystem::path(out.path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    out.scene = std::make_unique<render::Scene>(ext == ".ply" ? render::Scene::load_ply(out.path, so)
+                                                              : render::Scene::load_obj(out.path, so));
   }
   if (declared_filter && !o.texture_filter) out.scene->set_filter(*declared_filter);
   out.load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -4,7 +4,7 @@
 // same assignment from the manifest alone.
 //
 // Manifest (paths relative to the manifest's folder):
-//   {"scene": "terrain.obj",                        (optional; default: the demo terrain)
+//   {"scene": "terrain.obj",                        (optional, OBJ, PLY or glTF; default: the demo terrain)
 //    "dem": "dem.tif", "ortho": "ortho.tif",        (optional, instead of "scene": a field site
 //                                                    from rasters, docs/field-sites.md)
 //    "flights": [

@@ -20,7 +20,7 @@ namespace beeview::session {
 
 struct ViewOptions {
   // The scene.
-  std::optional<std::string> scene;  // Wavefront OBJ or glTF (.gltf, .glb); not given: the cached demo terrain
+  std::optional<std::string> scene;  // Wavefront OBJ, PLY (.ply) or glTF (.gltf, .glb); not given: the cached demo terrain
   // A field site from rasters (terrain/terrain.h): a DEM (any raster GDAL
   // reads, in any CRS) is the scene, in ENU at its centre; excludes scene.
   std::optional<std::string> dem;

@@ -30,7 +30,7 @@ struct LoadedScene {
   std::unique_ptr<render::Scene> scene;
   std::unique_ptr<render::Skydome> skydome;   // null: none
   std::unique_ptr<geo::GeoReference> georef;  // null: the scene has no sidecar
-  std::string path;                            // the scene file read (the DEM for a terrain)
+  std::string path;                            // the scene file read (OBJ, PLY, glTF; the DEM for a terrain)
   std::optional<terrain::TerrainInfo> terrain;  // what the DEM and orthophoto hold (a terrain scene)
   double load_s = 0;                           // seconds spent reading it
   bool demo = false;                           // the cached demo terrain
