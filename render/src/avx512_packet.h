@@ -18,8 +18,10 @@
 
 namespace beeview::render::avx512 {
 
-template <bool kBilinear, bool kRepeat>
-static inline void accumulate_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, __m512 uu, __m512 vv,
+// kPacked: `tiles` holds 3 bytes per texel (Texture::packed_texels), read
+// with byte-offset gathers; else RGBA words.
+template <bool kBilinear, bool kRepeat, bool kPacked = false>
+static inline void accumulate_regs(const void* tiles, int width, int height, int tiles_x, __m512 uu, __m512 vv,
                                    __m512 ww, float* acc_r, float* acc_g, float* acc_b) {
   const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(kBilinear ? 0.5f : 0.0f);
   const __m512i iw = _mm512_set1_epi32(width), ih = _mm512_set1_epi32(height);
@@ -38,7 +40,11 @@ static inline void accumulate_regs(const std::uint32_t* tiles, int width, int he
     const __m512i in = _mm512_or_si512(_mm512_slli_epi32(_mm512_and_si512(j, three), 2), _mm512_and_si512(i, three));
     return _mm512_add_epi32(_mm512_slli_epi32(tile, 4), in);
   };
-  auto gather = [&](__m512i idx) { return _mm512_i32gather_epi32(idx, reinterpret_cast<const int*>(tiles), 4); };
+  auto gather = [&](__m512i idx) {
+    // (Packed: the word at byte 3 idx; its 4th byte, the next texel's red, is never read.)
+    if constexpr (kPacked) return _mm512_i32gather_epi32(_mm512_mullo_epi32(idx, three), tiles, 1);
+    return _mm512_i32gather_epi32(idx, tiles, 4);
+  };
   auto channel = [&](__m512i t, int shift) {
     return _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(t, shift), m255));
   };
@@ -73,8 +79,9 @@ static inline void accumulate_regs(const std::uint32_t* tiles, int width, int he
     const __mmask16 same = _mm512_cmpeq_epi32_mask(tile, tile0) & _mm512_cmpeq_epi32_mask(_mm512_srli_epi32(id, 4), tile0) &
                            _mm512_cmpeq_epi32_mask(_mm512_srli_epi32(ib, 4), tile0) &
                            _mm512_cmpeq_epi32_mask(_mm512_srli_epi32(ic, 4), tile0);
-    if (same == 0xFFFF) {
-      const __m512i line = _mm512_loadu_si512(tiles + (static_cast<std::size_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(tile))) << 4));
+    if (!kPacked && same == 0xFFFF) {
+      const __m512i line = _mm512_loadu_si512(static_cast<const std::uint32_t*>(tiles) +
+                                              (static_cast<std::size_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(tile))) << 4));
       const __m512i m15 = _mm512_set1_epi32(15);
       ta = _mm512_permutexvar_epi32(_mm512_and_si512(ia, m15), line);
       tb = _mm512_permutexvar_epi32(_mm512_and_si512(ib, m15), line);
@@ -102,12 +109,24 @@ static inline void accumulate_regs(const std::uint32_t* tiles, int width, int he
 }
 
 // accumulate_regs for a run-time filter (bilinear or nearest) and wrap.
-static inline void lookup_regs(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear,
+template <bool kPacked = false>
+static inline void lookup_regs(const void* tiles, int width, int height, int tiles_x, bool bilinear,
                                bool repeat, __m512 u, __m512 v, __m512 w, float* acc_r, float* acc_g, float* acc_b) {
-  if (bilinear && repeat) return accumulate_regs<true, true>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-  if (bilinear) return accumulate_regs<true, false>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-  if (repeat) return accumulate_regs<false, true>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
-  return accumulate_regs<false, false>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (bilinear && repeat)
+    return accumulate_regs<true, true, kPacked>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (bilinear) return accumulate_regs<true, false, kPacked>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  if (repeat) return accumulate_regs<false, true, kPacked>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+  return accumulate_regs<false, false, kPacked>(tiles, width, height, tiles_x, u, v, w, acc_r, acc_g, acc_b);
+}
+
+// lookup_regs for a texture of either storage.
+static inline void lookup_regs(const Texture& tex, bool bilinear, bool repeat, __m512 u, __m512 v, __m512 w,
+                               float* acc_r, float* acc_g, float* acc_b) {
+  if (tex.packed())
+    return lookup_regs<true>(tex.packed_texels(), tex.width(), tex.height(), tex.tiles_x(), bilinear, repeat, u, v, w,
+                             acc_r, acc_g, acc_b);
+  lookup_regs<false>(tex.tiles(), tex.width(), tex.height(), tex.tiles_x(), bilinear, repeat, u, v, w, acc_r, acc_g,
+                     acc_b);
 }
 
 // Interpolated uv of 16 hits (lanes with w <= 0 give 0, without loading).

@@ -14,12 +14,11 @@ namespace beeview::render {
 
 // uv interpolation and texture lookup of a packet in one pass.
 void shade_packet16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w,
-                           const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
-                           float* acc_r, float* acc_g, float* acc_b) {
+                           const Texture& tex, bool bilinear, bool repeat, float* acc_r, float* acc_g, float* acc_b) {
   const __m512 ww = _mm512_loadu_ps(w);
   __m512 u, v;
   avx512::hit_uv_regs(triangle_uv, plane, rh, ww, u, v);
-  avx512::lookup_regs(tiles, width, height, tiles_x, bilinear, repeat, u, v, ww, acc_r, acc_g, acc_b);
+  avx512::lookup_regs(tex, bilinear, repeat, u, v, ww, acc_r, acc_g, acc_b);
 }
 
 // Filtered (trilinear, mip-mapped) lookups of a packet in one pass: uv,
@@ -55,7 +54,11 @@ void shade_packet16_filtered_avx512(const float* triangle_uv, const float* plane
     const __m512 wk = _mm512_add_ps(_mm512_maskz_mov_ps(at0, w0), _mm512_maskz_mov_ps(at1, w1));
     if (!_mm512_cmp_ps_mask(wk, _mm512_setzero_ps(), _CMP_GT_OQ)) continue;
     const detail::SkyLevel& L = levels[k];
-    if (repeat)
+    if (L.packed && repeat)
+      avx512::accumulate_regs<true, true, true>(L.packed, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
+    else if (L.packed)
+      avx512::accumulate_regs<true, false, true>(L.packed, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
+    else if (repeat)
       avx512::accumulate_regs<true, true>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
     else
       avx512::accumulate_regs<true, false>(L.tiles, L.width, L.height, L.tiles_x, u, v, wk, acc_r, acc_g, acc_b);
@@ -70,10 +73,14 @@ void hit_uv16_avx512(const float* triangle_uv, const float* plane, const RTCRayH
   _mm512_storeu_ps(sv, v);
 }
 
-void accumulate16_avx512(const std::uint32_t* t, int width, int height, int tiles_x, bool bilinear, bool repeat,
-                         const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
-  avx512::lookup_regs(t, width, height, tiles_x, bilinear, repeat, _mm512_loadu_ps(u), _mm512_loadu_ps(v),
-                      _mm512_loadu_ps(w), acc_r, acc_g, acc_b);
+void accumulate16_avx512(const std::uint32_t* t, const std::uint8_t* packed, int width, int height, int tiles_x,
+                         bool bilinear, bool repeat, const float* u, const float* v, const float* w, float* acc_r,
+                         float* acc_g, float* acc_b) {
+  if (packed)
+    return avx512::lookup_regs<true>(packed, width, height, tiles_x, bilinear, repeat, _mm512_loadu_ps(u),
+                                     _mm512_loadu_ps(v), _mm512_loadu_ps(w), acc_r, acc_g, acc_b);
+  avx512::lookup_regs<false>(t, width, height, tiles_x, bilinear, repeat, _mm512_loadu_ps(u), _mm512_loadu_ps(v),
+                             _mm512_loadu_ps(w), acc_r, acc_g, acc_b);
 }
 
 // The skydome's packet step (avx512::sky_regs in avx512_packet.h).

@@ -41,8 +41,7 @@ BEEVIEW_KERNEL_INLINE unsigned fused_textured_hits(Avx512Isa, const Scene& scene
     __m512 u, v;
     avx512::hit_uv_regs(detail::SceneKernels(scene).triangle_uv(g0), detail::SceneKernels(scene).uv_plane(g0), rh, ww,
                         u, v);
-    avx512::lookup_regs(tex->tiles(), tex->width(), tex->height(), tex->tiles_x(), bilinear,
-                        wrap == TextureWrap::Repeat, u, v, ww, acc_r, acc_g, acc_b);
+    avx512::lookup_regs(*tex, bilinear, wrap == TextureWrap::Repeat, u, v, ww, acc_r, acc_g, acc_b);
   }
   return todo;
 }

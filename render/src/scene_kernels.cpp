@@ -22,8 +22,7 @@ void hit_uv16_avx512(const float* triangle_uv, const float* plane, const RTCRayH
 void plane_uv16_avx2(const float* plane, const float* const org[3], const float* const dir[3], const float* tfar,
                      const float* w, float* su, float* sv);
 void shade_packet16_avx512(const float* triangle_uv, const float* plane, const RTCRayHit16& rh, const float* w,
-                           const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
-                           float* acc_r, float* acc_g, float* acc_b);
+                           const Texture& tex, bool bilinear, bool repeat, float* acc_r, float* acc_g, float* acc_b);
 #endif
 
 // Planar-mapped uv of 16 hits in plain C++: the same fused multiply-adds, in
@@ -71,9 +70,9 @@ void SceneKernels::accumulate16(unsigned geom_id, const RTCRayHit16& hits, const
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512)
-    return shade_packet16_avx512(scene_.meshes_[geom_id].triangle_uv.data(), uv_plane(geom_id), hits, w, tex->tiles(),
-                                 tex->width(), tex->height(), tex->tiles_x(), scene_.filter_ != TextureFilter::Nearest,
-                                 wrap == TextureWrap::Repeat, acc_r, acc_g, acc_b);
+    return shade_packet16_avx512(scene_.meshes_[geom_id].triangle_uv.data(), uv_plane(geom_id), hits, w, *tex,
+                                 scene_.filter_ != TextureFilter::Nearest, wrap == TextureWrap::Repeat, acc_r, acc_g,
+                                 acc_b);
 #endif
   alignas(64) float su[16], sv[16];
   hit_uv16(geom_id, hits, w, su, sv);

@@ -22,12 +22,17 @@ struct SkyPacketParams {
   float horizon[3], zenith[3], ground[3];
 };
 
-// One mip level of the panorama for the vector kernels.
+// One mip level (of the panorama or a scene texture) for the vector
+// kernels: RGBA words (tiles) or packed texels (packed; tiles null). The
+// skydome's panoramas are never packed.
 struct SkyLevel {
   const std::uint32_t* tiles;
   int width, height, tiles_x;
+  const std::uint8_t* packed;
 };
-inline SkyLevel level_view(const Texture& t) { return {t.tiles(), t.width(), t.height(), t.tiles_x()}; }
+inline SkyLevel level_view(const Texture& t) {
+  return {t.tiles(), t.width(), t.height(), t.tiles_x(), t.packed_texels()};
+}
 
 // atan2 to ~1e-5 rad without a libm call and without branches.
 inline float atan2_branchfree(float y, float x) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <stdexcept>
 #include <cstring>
 
 #include <filesystem>
@@ -58,6 +59,9 @@ Skydome::Skydome(Texture panorama, const Eigen::Vector3d& centre, double radius,
   if (!std::isfinite(heading0)) throw InputError("", 0, "skydome.heading_deg", "must be finite");
   if (panorama_.width() < 2 || panorama_.height() < 2)
     throw InputError("", 0, "skydome.panorama", "must be at least 2 x 2 pixels");
+  // The sky kernels read RGBA words (sky_packet.h); packed textures are for orthophotos.
+  if (panorama_.packed() || (sky_image_ && sky_image_->packed()))
+    throw std::invalid_argument("Skydome: panoramas and sky images must not be packed textures");
   panorama_.build_mipmaps();  // for filtered lookups (+1/3 of the panorama's memory)
   if (!up.allFinite() || !north.allFinite() || !(up.norm() > 0))
     throw InputError("", 0, "skydome", "up and north must be finite, non-zero vectors");

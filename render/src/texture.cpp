@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -14,9 +15,10 @@ namespace beeview::render {
 // kernels_avx2.cpp (compiled with -mavx2 -mfma; called only where the CPU has them).
 void accumulate16_avx2(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
                        const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b);
-// kernels_avx512.cpp (-mavx512f).
-void accumulate16_avx512(const std::uint32_t* tiles, int width, int height, int tiles_x, bool bilinear, bool repeat,
-                         const float* u, const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b);
+// kernels_avx512.cpp (-mavx512f): RGBA words (tiles) or packed texels (packed, tiles null).
+void accumulate16_avx512(const std::uint32_t* tiles, const std::uint8_t* packed, int width, int height, int tiles_x,
+                         bool bilinear, bool repeat, const float* u, const float* v, const float* w, float* acc_r,
+                         float* acc_g, float* acc_b);
 #endif
 
 Texture::Texture(int width, int height, std::vector<std::uint8_t> rgb) : width_(width), height_(height) {
@@ -31,14 +33,27 @@ Texture::Texture(int width, int height, std::vector<std::uint8_t> rgb) : width_(
     }
 }
 
-Texture::Texture(int width, int height) : width_(width), height_(height) {
-  if (width < 1 || height < 1) throw std::invalid_argument("Texture: size must be at least 1 x 1");
-  tiles_x_ = (static_cast<std::size_t>(width) + 3) / 4;
-  tiles_.assign(tiles_x_ * ((static_cast<std::size_t>(height) + 3) / 4) * 16, 0u);
+Texture::Texture(int width, int height) : width_(width), height_(height) { allocate(false); }
+Texture::Texture(Storage, int width, int height) : width_(width), height_(height) { allocate(true); }
+
+void Texture::allocate(bool packed) {
+  if (width_ < 1 || height_ < 1) throw std::invalid_argument("Texture: size must be at least 1 x 1");
+  tiles_x_ = (static_cast<std::size_t>(width_) + 3) / 4;
+  const std::size_t texels = tiles_x_ * ((static_cast<std::size_t>(height_) + 3) / 4) * 16;
+  if (!packed) {
+    tiles_.assign(texels, 0u);
+    return;
+  }
+  if (texels > kMaxPackedTexels) throw std::invalid_argument("Texture: too many texels for a packed texture");
+  packed_.assign(3 * texels + 1, 0u);  // +1: the last texel is read as a 4-byte word
 }
 
 void Texture::set_row(int j, const std::uint8_t* rgb) {
   if (j < 0 || j >= height_) throw std::invalid_argument("Texture::set_row: row out of range");
+  if (packed()) {
+    for (int i = 0; i < width_; ++i) std::memcpy(&packed_[3 * tile_index(i, j)], rgb + 3 * static_cast<std::size_t>(i), 3);
+    return;
+  }
   for (int i = 0; i < width_; ++i) {
     const std::uint8_t* p = rgb + 3 * static_cast<std::size_t>(i);
     tiles_[tile_index(i, j)] = p[0] | (p[1] << 8) | (static_cast<std::uint32_t>(p[2]) << 16);
@@ -64,9 +79,19 @@ namespace {
 
 // One 16-lane pass, written branch-free so that the compiler vectorises it
 // (gathers for the texel loads). Coordinates must be finite, |u|, |v| < 1e6.
-template <bool kBilinear, bool kRepeat>
-inline void accumulate_lanes(const std::uint32_t* tiles, int width, int height, int tiles_x, const float* u,
+template <bool kBilinear, bool kRepeat, bool kPacked>
+inline void accumulate_lanes(const void* data, int width, int height, int tiles_x, const float* u,
                              const float* v, const float* w, float* acc_r, float* acc_g, float* acc_b) {
+  // Texel k in tile order: an RGBA word, or 3 packed bytes (read as a word, the 4th byte ignored).
+  auto texel = [data](int k) {
+    if constexpr (kPacked) {
+      std::uint32_t t;
+      std::memcpy(&t, static_cast<const std::uint8_t*>(data) + 3 * static_cast<std::size_t>(k), 4);
+      return t;
+    } else {
+      return static_cast<const std::uint32_t*>(data)[k];
+    }
+  };
   const float fw = static_cast<float>(width), fh = static_cast<float>(height);
   for (int l = 0; l < 16; ++l) {
     float uu = u[l], vv = v[l];
@@ -101,14 +126,14 @@ inline void accumulate_lanes(const std::uint32_t* tiles, int width, int height, 
     if (kBilinear) {
       const float tx = x - static_cast<float>(x0), ty = y - static_cast<float>(y0);
       const int i0 = wrap_x(x0), i1 = wrap_x(x0 + 1), j0 = wrap_y(y0), j1 = wrap_y(y0 + 1);
-      const std::uint32_t a = tiles[index(i0, j0)], b = tiles[index(i1, j0)];
-      const std::uint32_t c = tiles[index(i0, j1)], d = tiles[index(i1, j1)];
+      const std::uint32_t a = texel(index(i0, j0)), b = texel(index(i1, j0));
+      const std::uint32_t c = texel(index(i0, j1)), d = texel(index(i1, j1));
       const float w00 = (1 - tx) * (1 - ty) * k, w10 = tx * (1 - ty) * k, w01 = (1 - tx) * ty * k, w11 = tx * ty * k;
       acc_r[l] += w00 * red(a) + w10 * red(b) + w01 * red(c) + w11 * red(d);
       acc_g[l] += w00 * green(a) + w10 * green(b) + w01 * green(c) + w11 * green(d);
       acc_b[l] += w00 * blue(a) + w10 * blue(b) + w01 * blue(c) + w11 * blue(d);
     } else {
-      const std::uint32_t a = tiles[index(wrap_x(x0), wrap_y(y0))];
+      const std::uint32_t a = texel(index(wrap_x(x0), wrap_y(y0)));
       acc_r[l] += k * red(a);
       acc_g[l] += k * green(a);
       acc_b[l] += k * blue(a);
@@ -121,19 +146,29 @@ inline void accumulate_lanes(const std::uint32_t* tiles, int width, int height, 
 
 void Texture::accumulate16(const float* u, const float* v, const float* w, TextureFilter filter, TextureWrap wrap,
                            float* acc_r, float* acc_g, float* acc_b) const {
-  const std::uint32_t* t = tiles_.data();
   const int tx = static_cast<int>(tiles_x_);
   const bool bilinear = filter != TextureFilter::Nearest, repeat = wrap == TextureWrap::Repeat;
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (avx512) return accumulate16_avx512(t, width_, height_, tx, bilinear, repeat, u, v, w, acc_r, acc_g, acc_b);
-  if (avx2) return accumulate16_avx2(t, width_, height_, tx, bilinear, repeat, u, v, w, acc_r, acc_g, acc_b);
+  if (avx512)
+    return accumulate16_avx512(tiles(), packed_texels(), width_, height_, tx, bilinear, repeat, u, v, w, acc_r, acc_g,
+                               acc_b);
+  if (avx2 && !packed())
+    return accumulate16_avx2(tiles_.data(), width_, height_, tx, bilinear, repeat, u, v, w, acc_r, acc_g, acc_b);
 #endif
-  if (bilinear && repeat) return accumulate_lanes<true, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
-  if (bilinear) return accumulate_lanes<true, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
-  if (repeat) return accumulate_lanes<false, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
-  return accumulate_lanes<false, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  if (packed()) {
+    const void* t = packed_.data();
+    if (bilinear && repeat) return accumulate_lanes<true, true, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+    if (bilinear) return accumulate_lanes<true, false, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+    if (repeat) return accumulate_lanes<false, true, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+    return accumulate_lanes<false, false, true>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  }
+  const void* t = tiles_.data();
+  if (bilinear && repeat) return accumulate_lanes<true, true, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  if (bilinear) return accumulate_lanes<true, false, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  if (repeat) return accumulate_lanes<false, true, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
+  return accumulate_lanes<false, false, false>(t, width_, height_, tx, u, v, w, acc_r, acc_g, acc_b);
 }
 
 std::string to_string(TextureFilter filter) {
@@ -173,7 +208,7 @@ void Texture::build_mipmaps() {
         unsigned sum[3] = {0, 0, 0}, count = 0;
         for (int y = j0; y <= j1; ++y)
           for (int x = i0; x <= i1; ++x) {
-            const std::uint32_t t = src->tiles_[src->tile_index(x, y)];
+            const std::uint32_t t = src->raw_texel(src->tile_index(x, y));
             for (int c = 0; c < 3; ++c) sum[c] += (t >> (8 * c)) & 0xFFu;
             ++count;
           }

@@ -178,6 +178,14 @@ Opened open_terrain(const TerrainOptions& options) {
                              GDALGetDataTypeName(o.ortho_ds->GetRasterBand(b)->GetRasterDataType()) +
                              "; convert it, e.g. gdal_translate -ot Byte -scale");
     if (nb == 2) throw InputError(*options.ortho, 0, "bands", "an orthophoto has 1 (grey), 3 (RGB) or 4 (RGBA) bands, not 2");
+    // Held whole at 3 bytes per pixel (with a 1-pixel border, in 4 x 4 tiles).
+    const double texels = std::ceil((info.ortho->width + 2) / 4.0) * 4 * std::ceil((info.ortho->height + 2) / 4.0) * 4;
+    if (texels > static_cast<double>(render::Texture::kMaxPackedTexels))
+      throw InputError(*options.ortho, 0, "size",
+                       "the orthophoto has " + std::to_string(info.ortho->width) + " x " +
+                           std::to_string(info.ortho->height) + " pixels, more than the " +
+                           std::to_string(render::Texture::kMaxPackedTexels / 1000000) +
+                           " million a texture holds; reduce it, e.g. gdal_translate -outsize 50% 50%");
     // Overlap: the DEM's outline in the orthophoto's pixels.
     std::vector<double> x, y;
     const int n = 64;
@@ -290,7 +298,7 @@ Lattice ortho_lattice(const Opened& o, const Lattice& like) {
 // terrain shows outside the photo: uv clamps to it).
 render::Texture read_ortho(GDALDataset& ds, const RasterSummary& s) {
   const int w = s.width, h = s.height;
-  render::Texture tex(w + 2, h + 2);
+  render::Texture tex(render::Texture::Storage::Packed, w + 2, h + 2);  // 3 bytes per pixel
   std::vector<std::uint8_t> grey(3 * static_cast<std::size_t>(w + 2), 128);
   tex.set_row(0, grey.data());
   tex.set_row(h + 1, grey.data());

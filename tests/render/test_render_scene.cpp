@@ -599,3 +599,57 @@ TEST(Render, VertexColoursAreInterpolatedOverEachTriangle) {
   EXPECT_GT(checked, 300);
   EXPECT_THROW(SceneBuilder().add_mesh({0, 0, 0}, {}, {}, {}, 0, {0.5f}), std::invalid_argument);
 }
+
+TEST(Render, PackedTexturesShadeExactlyLikeRgbaOnes) {
+  // The same texels stored as RGBA words and packed at 3 bytes: every
+  // lookup (nearest, bilinear, both wraps; the packet path and texel()) gives
+  // the same bits, and a rendered plane the same image, also through the
+  // renderer's fused kernels. Odd sizes: tiles at the edges are partly empty.
+  const int w = 37, h = 23;
+  std::vector<std::uint8_t> rgb(3 * w * h);
+  for (std::size_t k = 0; k < rgb.size(); ++k) rgb[k] = static_cast<std::uint8_t>((k * 97 + k / 7) % 256);
+  const Texture a(w, h, rgb);
+  Texture b(Texture::Storage::Packed, w, h);
+  for (int j = 0; j < h; ++j) b.set_row(j, &rgb[3 * static_cast<std::size_t>(j) * w]);
+  ASSERT_TRUE(b.packed());
+  EXPECT_FALSE(a.packed());
+  EXPECT_LT(b.bytes(), a.bytes());
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      EXPECT_EQ(a.texel(i, j).r, b.texel(i, j).r);
+      EXPECT_EQ(a.texel(i, j).b, b.texel(i, j).b);
+    }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> uv(-1.5f, 2.5f);
+  for (TextureFilter f : {TextureFilter::Nearest, TextureFilter::Bilinear})
+    for (TextureWrap wr : {TextureWrap::Repeat, TextureWrap::Clamp})
+      for (int rep = 0; rep < 50; ++rep) {
+        alignas(64) float u[16], v[16], wt[16], ra[16] = {}, ga[16] = {}, ba[16] = {}, rb[16] = {}, gb[16] = {},
+                                               bb[16] = {};
+        for (int l = 0; l < 16; ++l) u[l] = uv(rng), v[l] = uv(rng), wt[l] = (l % 5) ? 0.5f : 0.0f;
+        a.accumulate16(u, v, wt, f, wr, ra, ga, ba);
+        b.accumulate16(u, v, wt, f, wr, rb, gb, bb);
+        for (int l = 0; l < 16; ++l) {
+          EXPECT_EQ(ra[l], rb[l]);
+          EXPECT_EQ(ga[l], gb[l]);
+          EXPECT_EQ(ba[l], bb[l]);
+        }
+      }
+  // A plane with each texture, seen by the pinhole camera (the fused packet kernel).
+  auto plane = [&](Texture t) {
+    SceneBuilder sb;
+    const int ti = sb.add_texture(std::move(t));
+    const int m = sb.add_material({"p", {1, 0, 1}, ti, TextureWrap::Repeat});
+    sb.add_mesh({-2, -2, -3, 2, -2, -3, 2, 2, -3, -2, 2, -3}, {0, 0, 3, 0, 3, 3, 0, 3}, {0, 1, 2, 0, 2, 3},
+                {0, 1, 2, 0, 2, 3}, m);
+    return std::move(sb).build(TextureFilter::Bilinear);
+  };
+  const Scene sa = plane(Texture(w, h, rgb));
+  Texture packed(Texture::Storage::Packed, w, h);
+  for (int j = 0; j < h; ++j) packed.set_row(j, &rgb[3 * static_cast<std::size_t>(j) * w]);
+  const Scene sp = plane(std::move(packed));
+  PinholeCamera cam;
+  cam.width = 64, cam.height = 48;
+  const Image ia = Renderer(sa).render(cam, Pose()), ib = Renderer(sp).render(cam, Pose());
+  EXPECT_EQ(ia.data(), ib.data());
+}

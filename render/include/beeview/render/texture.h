@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <new>
 #include <string>
 #include <vector>
@@ -40,6 +41,14 @@ class Texture {
   // A black width x height texture (>= 1 each) to be filled row by row with
   // set_row: for images too large to hold twice (an orthophoto read in strips).
   Texture(int width, int height);
+  // The same, packed: 3 bytes per texel instead of 4 (for the largest
+  // textures, such as orthophotos; the same colours, read with byte-offset
+  // gathers), at most kMaxPackedTexels texels (rounded up to 4 x 4 tiles).
+  enum class Storage { Packed };
+  Texture(Storage storage, int width, int height);
+  // The most texels a packed texture holds: its byte offsets fit the
+  // 32-bit gather indices.
+  static constexpr std::size_t kMaxPackedTexels = 715'000'000;
   // Row j (0 = top, < height) from width RGB byte triples; before build_mipmaps.
   void set_row(int j, const std::uint8_t* rgb);
   // Reads PNG and JPEG (libpng, libjpeg-turbo) and any image OpenImageIO can
@@ -54,11 +63,14 @@ class Texture {
 
   int width() const { return width_; }
   // Memory held by the texels (bytes).
-  std::size_t bytes() const { return tiles_.size() * sizeof(std::uint32_t); }
+  std::size_t bytes() const { return tiles_.size() * sizeof(std::uint32_t) + packed_.size(); }
+  // Whether the texels are packed (3 bytes each; packed_texels()) rather than
+  // RGBA words (tiles()).
+  bool packed() const { return !packed_.empty(); }
   int height() const { return height_; }
   // Texel (i, j), j = 0 top row; unchecked.
   Rgb texel(int i, int j) const {
-    const std::uint32_t t = tiles_[tile_index(i, j)];
+    const std::uint32_t t = raw_texel(tile_index(i, j));
     return {(t & 0xFF) * (1.0f / 255), ((t >> 8) & 0xFF) * (1.0f / 255), ((t >> 16) & 0xFF) * (1.0f / 255)};
   }
   // Colour at (u, v). Non-finite coordinates give black. Inline: this is the
@@ -108,11 +120,22 @@ class Texture {
   // w = 0 skipped; their u, v, lod must be finite).
   void accumulate16_lod(const float* u, const float* v, const float* lod, const float* w, TextureWrap wrap,
                         float* acc_r, float* acc_g, float* acc_b) const;
-  // Raw tiled texels for the fused packet kernel of Scene.
-  const std::uint32_t* tiles() const { return tiles_.data(); }
+  // Raw tiled texels for the fused packet kernel of Scene: RGBA words
+  // (null when packed), or 3 bytes per texel in the same tile order, padded
+  // by one byte (null unless packed).
+  const std::uint32_t* tiles() const { return packed() ? nullptr : tiles_.data(); }
+  const std::uint8_t* packed_texels() const { return packed() ? packed_.data() : nullptr; }
+  // Texel k in tile order as r | g << 8 | b << 16.
+  std::uint32_t raw_texel(std::size_t k) const {
+    if (packed_.empty()) return tiles_[k];
+    std::uint32_t t;
+    std::memcpy(&t, &packed_[3 * k], 4);
+    return t & 0xFFFFFFu;
+  }
   int tiles_x() const { return static_cast<int>(tiles_x_); }
 
  private:
+  void allocate(bool packed);  // black texels of width_ x height_ (the blank constructors)
   // floor for |x| < 2^31 without a libm call (baseline x86-64 has no roundss).
   static int fast_floor(float x) {
     const int i = static_cast<int>(x);
@@ -134,6 +157,7 @@ class Texture {
   int width_, height_;
   std::size_t tiles_x_;
   Buffer<std::uint32_t> tiles_;
+  Buffer<std::uint8_t> packed_;  // packed textures: 3 bytes per texel (+1), tiles_ empty
   std::vector<Texture> mips_;  // levels 1 ... (empty until build_mipmaps)
 };
 
