@@ -53,7 +53,7 @@ foreach(entry
     test_renderer_output:Rendering test_renderer_output:MatchesTheCommandLine
     test_renderer_errors:RendererErrors test_renderer_errors:Threads
     test_eye:Generate test_eye:SpeciesAndBorder test_eye:EyeErrors
-    test_geo:GeoReference test_geo:RendererGeo test_geo:GeoErrors
+    test_geo:GeoReference test_geo:RendererGeo test_geo:GeoErrors test_geo:FieldSite
     test_season:SeasonShards test_season:DaskSeason
     test_example:Example test_options:Attributes test_options:DocsClaims)
   string(REPLACE ":" ";" parts ${entry})

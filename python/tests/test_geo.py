@@ -166,3 +166,35 @@ class GeoErrors(TempDirTest):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class FieldSite(TempDirTest):
+    """Renderer(dem=, ortho=): a field site from rasters, placed in its own CRS."""
+
+    def test_a_dem_and_orthophoto_render_as_the_command_line_and_set_position_crs_places_the_bee(self):
+        cli_ok("demo-site", "--dem-size", "40", "--post-m", "2", "--out", "site", cwd=self.tmp)
+        dem, ortho = os.path.join(self.tmp, "site", "dem.tif"), os.path.join(self.tmp, "site", "ortho.tif")
+        r = beeview.Renderer(dem=dem, ortho=ortho, num_samples=4)
+        self.assertTrue(r.settings()["georeferenced"])
+        # The DEM's centre post (20, 20) is the scene origin: (491421, 5629289) in EPSG:25832 for 40 posts
+        # of 2 m around (491420, 5629290). The place is 9 m east and 9 m south of it (+z is south),
+        # up to the UTM grid's convergence and scale here (a few cm).
+        r.set_position_crs("EPSG:25832", 491430, 5629280, None)  # 5 m above the ground
+        self.assertAlmostEqual(r.position[0], 9.0, delta=0.05)
+        self.assertAlmostEqual(r.position[2], 9.0, delta=0.05)
+        self.assertAlmostEqual(r.measure_distance(r.position, [0, -1, 0]), 5.0, places=4)
+        # The same place as latitude/longitude gives the same position.
+        lat, lon, h = r.position_lla
+        r2 = beeview.Renderer(dem=dem, ortho=ortho, num_samples=4)
+        r2.set_position_lla(lat, lon, h)
+        np.testing.assert_allclose(r2.position, r.position, atol=1e-6)
+        # The picture equals the command line's at the same place.
+        cli_ok("render", "--dem", dem, "--ortho", ortho, "--at-crs", "EPSG:25832,491430,5629280", "--samples", "4",
+               "-o", "cli.ppm", cwd=self.tmp)
+        np.testing.assert_array_equal(r.render(), read_ppm(os.path.join(self.tmp, "cli.ppm")))
+
+    def test_ortho_without_dem_and_dem_with_scene_are_errors(self):
+        with self.assertRaisesRegex(beeview.InputError, "--ortho: drapes an orthophoto on a DEM: it needs --dem"):
+            beeview.Renderer(ortho=CANVAS)
+        with self.assertRaisesRegex(beeview.InputError, "--dem: is the scene"):
+            beeview.Renderer(CANVAS, dem=CANVAS)
