@@ -122,12 +122,17 @@ class RendererErrors(TempDirTest):
                 command = f.read().split()
             with open(os.path.join(folder, "expect")) as f:
                 expect = f.readline().strip()
+            if command[:1] == ["render"] and "--at-crs" in command:
+                continue  # a command-line place; Python's set_position_crs is tested in test_geo.FieldSite
             if command[:1] == ["render"]:
+                arg = lambda name: command[command.index(name) + 1] if name in command else None  # noqa: E731
                 eye = command[command.index("--eye") + 1] if "--eye" in command else None
                 eye = command[command.index("--eye-file") + 1] if "--eye-file" in command else eye
-                scene = command[command.index("--scene") + 1] if "--scene" in command else "quad.obj"
-                camera = command[command.index("--gltf-camera") + 1] if "--gltf-camera" in command else None
-                call = lambda: beeview.Renderer(scene, eye=eye, num_samples=4, gltf_camera=camera)  # noqa: E731
+                dem, ortho = arg("--dem"), arg("--ortho")
+                scene = arg("--scene") or (None if dem else "quad.obj")
+                camera = arg("--gltf-camera")
+                call = lambda: beeview.Renderer(scene, eye=eye, num_samples=4, gltf_camera=camera,  # noqa: E731
+                                                dem=dem, ortho=ortho)
             elif command[:2] == ["eye", "generate"]:
                 kwargs = {"species": "species.json"} if "--species" in command else {"border_table": "border.csv"}
                 call = lambda: beeview.eye.generate(**kwargs)  # noqa: E731

@@ -652,4 +652,23 @@ TEST(Render, PackedTexturesShadeExactlyLikeRgbaOnes) {
   cam.width = 64, cam.height = 48;
   const Image ia = Renderer(sa).render(cam, Pose()), ib = Renderer(sp).render(cam, Pose());
   EXPECT_EQ(ia.data(), ib.data());
+  // Bee views, bilinear and ray-cone filtered (mip levels of a packed texture are RGBA words).
+  std::vector<beeview::eye::Direction> dirs;
+  for (int k = 0; k < 40; ++k) dirs.push_back({-25.0 + 1.3 * k, -20.0 + k});
+  const CompoundEye eye(dirs, 3.0);
+  const Sampler sampler(SamplerKind::Disk, 50);
+  for (TextureFilter f : {TextureFilter::Bilinear, TextureFilter::Filtered}) {
+    Scene fa = plane(Texture(w, h, rgb));
+    Texture pk(Texture::Storage::Packed, w, h);
+    for (int j = 0; j < h; ++j) pk.set_row(j, &rgb[3 * static_cast<std::size_t>(j) * w]);
+    Scene fp = plane(std::move(pk));
+    fa.set_filter(f);
+    fp.set_filter(f);
+    const std::vector<Rgb> ca = Renderer(fa).render(eye, sampler, Pose()), cp = Renderer(fp).render(eye, sampler, Pose());
+    ASSERT_EQ(ca.size(), cp.size());
+    for (std::size_t k = 0; k < ca.size(); ++k) {
+      EXPECT_EQ(ca[k].r, cp[k].r) << to_string(f) << " " << k;
+      EXPECT_EQ(ca[k].b, cp[k].b) << to_string(f) << " " << k;
+    }
+  }
 }

@@ -227,3 +227,19 @@ TEST(Season, OneOutputFolderHoweverSpelledAndHeightsAndNamesInRange) {
             "season.json:1: flights[0].name: must not contain '/' or be '.' or '..'");
   EXPECT_EQ(message(R"({"flights": [{"track": "a.csv", "height_above_ground_m": 10000}]})"), "no error");
 }
+
+TEST(Season, AFieldSiteFromRastersIsTheManifestsScene) {
+  // "dem" and "ortho" instead of "scene", resolved against the manifest's folder.
+  const Season s = parse_season(R"({"dem": "site/dem.tif", "ortho": "site/ortho.tif", "flights": [{"track": "demo"}]})",
+                                "season.json", "/seasons/2013");
+  EXPECT_EQ(s.scene, "");
+  EXPECT_EQ(s.dem, "/seasons/2013/site/dem.tif");
+  EXPECT_EQ(s.ortho, "/seasons/2013/site/ortho.tif");
+  auto message = [](const std::string& text) {
+    return beeview::test::error_message([&] { parse_season(text, "season.json", "/s"); });
+  };
+  EXPECT_EQ(message(R"({"scene": "a.obj", "dem": "d.tif", "flights": [{"track": "demo"}]})"),
+            "season.json:1: dem: is the scene: give either \"scene\" or \"dem\"");
+  EXPECT_EQ(message(R"({"ortho": "o.tif", "flights": [{"track": "demo"}]})"),
+            "season.json:1: ortho: drapes an orthophoto on a DEM: it needs \"dem\"");
+}

@@ -253,3 +253,27 @@ TEST(Terrain, CrsPositionsAgreeWithGeodeticOnes) {
                 .rfind("--at-crs: unknown coordinate reference system 'EPSG:999999'", 0),
             0u);
 }
+
+TEST(Terrain, AVerticalCrsIsHonouredAndItsAbsenceSaid) {
+  // The same flat DEM of 100 m, once in WGS 84 / UTM 32N + EGM96 height
+  // (EPSG:32632+5773: orthometric heights, which PROJ converts with the
+  // EGM96 geoid: about +48.2 m near Marburg, as gdaltransform says) and once
+  // without a vertical CRS (heights taken as ellipsoidal, and said so).
+  test::TempDir dir;
+  RasterSpec s = dem_spec(21, 5.0);
+  s.crs = "EPSG:32632+5773";
+  write_dem(dir.file("egm96.tif"), s, [](double, double) { return 100.0; });
+  s.crs = "EPSG:32632";
+  write_dem(dir.file("plain.tif"), s, [](double, double) { return 100.0; });
+  const TerrainInfo with = inspect_terrain({dir.file("egm96.tif"), std::nullopt, 257});
+  const TerrainInfo without = inspect_terrain({dir.file("plain.tif"), std::nullopt, 257});
+  EXPECT_EQ(with.dem.vertical_crs, "EGM96 height");
+  EXPECT_NEAR(with.origin.height_m, 148.2, 0.3);
+  EXPECT_EQ(with.heights, "heights in EGM96 height, converted to ellipsoidal (WGS 84) by PROJ");
+  EXPECT_DOUBLE_EQ(without.origin.height_m, 100.0);
+  EXPECT_EQ(without.heights.rfind("heights taken as ellipsoidal (WGS 84): the DEM declares no vertical CRS", 0), 0u);
+  // The scene is the same terrain either way (ENU at its own centre).
+  const Terrain a = load_terrain({dir.file("egm96.tif"), std::nullopt, 257});
+  ASSERT_TRUE(ground_below(a.scene, 10, 10));
+  EXPECT_NEAR(ground_below(a.scene, 10, 10)->y(), 0.0, 1e-3);
+}
