@@ -98,6 +98,9 @@ void add_scene_info(CLI::App& app) {
       }
       return;
     }
+    // As render's --dem (session::check_view_options): the axes of a DEM's scene are fixed.
+    if (o->axes != "y-up")
+      throw CLI::ValidationError("--axes", "has no effect with a DEM (the terrain is in ENU: x east, y up, z south)");
     terrain::TerrainOptions t;
     t.dem = o->file;
     t.ortho = o->ortho;

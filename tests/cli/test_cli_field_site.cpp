@@ -40,3 +40,17 @@ TEST(CliFieldSite, DemoSiteSceneInfoAndRenderAgree) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--ortho: drapes an orthophoto on a DEM, not on a mesh scene"), std::string::npos) << bad.err;
 }
+
+// A DEM's scene frame is ENU at its centre: scene info refuses an axis
+// convention for one, as render's --dem does, instead of ignoring it.
+TEST(CliFieldSite, SceneInfoOfADemRefusesAnAxisConvention) {
+  TempDir dir;
+  ASSERT_EQ(run_cli("demo-site --dem-size 16 --out site", dir.path()).exit_code, 0);
+  for (const char* axes : {"z-up", "left-handed"}) {
+    const auto r = run_cli(std::string("scene info site/dem.tif --axes ") + axes, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << axes;
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n')),
+              "--axes: has no effect with a DEM (the terrain is in ENU: x east, y up, z south)") << r.err;
+  }
+  EXPECT_EQ(run_cli("scene info site/dem.tif --axes y-up", dir.path()).exit_code, 0);
+}
