@@ -157,7 +157,8 @@ geo::LatLonHeight lla_from_crs(const Crs& crs, double x, double y, double z, con
     throw InputError(label, 0, field, "coordinates must be finite numbers");
   const CrsTransform t(crs, Crs::wgs84_3d(), label, field);
   double lon = x, lat = y, h = z;
-  if (!t.transform(1, &lon, &lat, &h) || std::fabs(lat) > 90)
+  // Geographic CRSs pass any longitude through: the local frame takes [-540, 540).
+  if (!t.transform(1, &lon, &lat, &h) || !(std::fabs(lat) <= 90 && lon >= -540 && lon < 540 && std::isfinite(h)))
     throw InputError(label, 0, field, "the point is outside the domain of " + crs.name());
   return {lat, lon, h};
 }

@@ -105,6 +105,22 @@ bool is_valid(float z, const std::optional<double>& nodata) {
   return std::isfinite(z) && !(nodata && static_cast<double>(z) == static_cast<float>(*nodata));
 }
 
+// The Earth's surface lies within about 11 km of the ellipsoid: a height
+// beyond 100 km (the bound of --at-lla's and --at-crs's heights) is no
+// terrain, most often an undeclared nodata value such as -3.4e38, and would
+// put the posts where float positions cannot hold the grid.
+constexpr double kMaxHeight_m = 1e5;
+
+void check_height(float z, int c, int r, const RasterSummary& dem) {
+  if (std::fabs(z) <= kMaxHeight_m) return;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "post (%d, %d) has the height %.9g m, beyond +-100 km: no terrain; if the value marks missing "
+                "heights, declare it as the nodata value, e.g. gdal_edit.py -a_nodata %.9g %s",
+                c, r, z, z, std::filesystem::path(dem.path).filename().c_str());
+  throw InputError(dem.path, 0, "band 1", buf);
+}
+
 // A coarse lattice of exactly transformed values over the posts, read
 // bilinearly in between: the exact maps (PROJ, LocalCartesian) are smooth
 // at the lattice's scale, so this saves ~25 M transforms for 1 m posts over
@@ -218,7 +234,9 @@ Opened open_terrain(const TerrainOptions& options) {
     for (int c = 0; c < w; ++c) {
       const float z = win[static_cast<std::size_t>(r) * w + c];
       const double d = std::hypot(c0 + c - cc, r0 + r - cr);
-      if (is_valid(z, info.dem.nodata) && d < best) best = d, z0 = z;
+      if (!is_valid(z, info.dem.nodata)) continue;
+      check_height(z, c0 + c, r0 + r, info.dem);
+      if (d < best) best = d, z0 = z;
     }
   double x0, y0;
   post_xy(info.dem, cc, cr, x0, y0);
@@ -254,8 +272,10 @@ Lattice position_lattice(const Opened& o, const geo::LocalFrame& frame) {
       z[k] = 0, z[n + k] = 1000;
     }
   const CrsTransform t(*o.dem_crs, Crs::wgs84_3d(), dem.path, "CRS");
-  if (!t.transform(2 * n, x.data(), y.data(), z.data()))
-    throw InputError(dem.path, 0, "CRS", "some posts lie outside the domain of " + dem.crs_name);
+  bool placed = t.transform(2 * n, x.data(), y.data(), z.data());
+  // Geographic CRSs pass any longitude through: the local frame takes [-540, 540).
+  for (std::size_t k = 0; k < 2 * n && placed; ++k) placed = std::fabs(y[k]) <= 90 && x[k] >= -540 && x[k] < 540;
+  if (!placed) throw InputError(dem.path, 0, "CRS", "some posts lie outside the domain of " + dem.crs_name);
   for (std::size_t j = 0; j < lat.rows.size(); ++j)
     for (std::size_t i = 0; i < lat.cols.size(); ++i) {
       const std::size_t k = j * lat.cols.size() + i;
@@ -376,6 +396,7 @@ Terrain load_terrain(const TerrainOptions& options, const std::function<void(con
   for (std::size_t k = 0; k < nposts; ++k) {
     valid[k] = is_valid(z[k], dem.nodata);
     if (valid[k]) {
+      check_height(z[k], static_cast<int>(k % W), static_cast<int>(k / W), dem);
       ++info.valid_posts;
       info.min_height_m = std::min(info.min_height_m, static_cast<double>(z[k]));
       info.max_height_m = std::max(info.max_height_m, static_cast<double>(z[k]));
@@ -504,6 +525,10 @@ Terrain load_terrain(const TerrainOptions& options, const std::function<void(con
   const int T = options.patch_posts;
   for (int r0 = 0; r0 < H - 1; r0 += T - 1)
     for (int c0 = 0; c0 < W - 1; c0 += T - 1) add_patch(c0, r0, std::min(T, W - c0), std::min(T, H - r0));
+  if (info.grid_patches + info.mesh_patches == 0)
+    throw InputError(dem.path, 0, "band 1",
+                     "no cell has heights at all four of its posts (" + std::to_string(info.valid_posts) + " of " +
+                         std::to_string(nposts) + " posts have heights): the terrain is empty");
   const auto t2 = std::chrono::steady_clock::now();
   render::Scene scene = std::move(sb).build(render::TextureFilter::Bilinear);
   std::snprintf(buf, sizeof buf, "terrain: %zu grid patches, %zu triangle patches (%zu triangles at holes); BVH built in %.1f s; %.1f s in all",

@@ -2,7 +2,10 @@
 // holes and the orthophoto checked against analytic surfaces and patterns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "beeview/core/input_error.h"
@@ -252,4 +255,68 @@ TEST(Terrain, CrsPositionsAgreeWithGeodeticOnes) {
   EXPECT_EQ(test::error_message([] { Crs::from_user_input("EPSG:999999", "", "--at-crs"); })
                 .rfind("--at-crs: unknown coordinate reference system 'EPSG:999999'", 0),
             0u);
+}
+
+// Found by fuzzing load_terrain (tests/fuzz/fuzz_terrain.cpp): a height of
+// -3.4e38 (an undeclared nodata value) was taken as terrain, and the grid
+// patch around it was lost (rays from above met nothing). Such heights are
+// refused, naming the post and the fix.
+TEST(Terrain, HeightsBeyond100KmAreRefusedNamingThePost) {
+  test::TempDir dir;
+  for (const double bad : {-3.4028234663852886e38, 1.0e9, 100001.0}) {
+    write_geotiff(dir.file("dem.tif"), dem_spec(8, 1.0), [&](int r, double* v) {
+      for (int c = 0; c < 8; ++c) v[c] = (r == 5 && c == 2) ? bad : 200.0;
+    });
+    const InputError e = test::input_error_of([&] { load_terrain({dir.file("dem.tif"), std::nullopt, 257}); });
+    EXPECT_EQ(e.file(), dir.file("dem.tif"));
+    EXPECT_EQ(e.field(), "band 1");
+    char value[40];
+    std::snprintf(value, sizeof value, "%.9g", static_cast<double>(static_cast<float>(bad)));
+    EXPECT_EQ(e.reason(), std::string("post (2, 5) has the height ") + value +
+                              " m, beyond +-100 km: no terrain; if the value marks missing heights, declare it as "
+                              "the nodata value, e.g. gdal_edit.py -a_nodata " + value + " dem.tif");
+  }
+  // At the centre, the post that places the origin: inspect_terrain (scene info) refuses it too.
+  write_geotiff(dir.file("dem.tif"), dem_spec(8, 1.0), [&](int r, double* v) {
+    for (int c = 0; c < 8; ++c) v[c] = (r == 4 && c == 4) ? -3.4028234663852886e38 : 200.0;
+  });
+  EXPECT_EQ(test::input_error_of([&] { inspect_terrain({dir.file("dem.tif"), std::nullopt, 257}); }).field(), "band 1");
+  // 100 km itself is still a height.
+  write_geotiff(dir.file("dem.tif"), dem_spec(8, 1.0), [&](int r, double* v) {
+    for (int c = 0; c < 8; ++c) v[c] = (r == 5 && c == 2) ? 100000.0 : 200.0;
+  });
+  EXPECT_NEAR(load_terrain({dir.file("dem.tif"), std::nullopt, 257}).info.max_height_m, 100000.0, 0);
+}
+
+// Found by fuzzing: valid posts of which no four make a cell (a checker of
+// nodata) gave an empty scene, which render then reported as "no ground
+// below the camera" naming --scene. The loader says what is wrong.
+TEST(Terrain, ADemWithoutACompleteCellIsRefused) {
+  test::TempDir dir;
+  write_geotiff(dir.file("dem.tif"), dem_spec(6, 1.0, -9999.0), [](int r, double* v) {
+    for (int c = 0; c < 6; ++c) v[c] = (r + c) % 2 ? -9999.0 : 200.0 + c;
+  });
+  EXPECT_EQ(test::error_message([&] { load_terrain({dir.file("dem.tif"), std::nullopt, 257}); }),
+            dir.file("dem.tif") +
+                ": band 1: no cell has heights at all four of its posts (18 of 36 posts have heights): the terrain is "
+                "empty");
+}
+
+// Found by fuzzing: a DEM in EPSG:4326 whose posts lie at longitudes no
+// longitude can be (PROJ passes them through) failed with the local frame's
+// "origin.lon_deg: must be a finite longitude" and no file named.
+TEST(Terrain, PostsOffTheGlobeAreRefusedNamingTheDem) {
+  test::TempDir dir;
+  RasterSpec s = dem_spec(8, 1.0);
+  s.crs = "EPSG:4326";
+  // The centre off the globe (1e10 degrees a post), then only the far corners (the centre at 8.9 E).
+  for (const std::array<double, 6>& g : {std::array<double, 6>{8.8, 1e10, 0, 50.8, 0, -1e-4},
+                                         std::array<double, 6>{8.9 - 4 * 200, 200, 0, 50.8, 0, -1e-4}}) {
+    s.geotransform = g;
+    write_geotiff(dir.file("dem.tif"), s, [](int, double* v) { std::fill(v, v + 8, 200.0); });
+    const InputError e = test::input_error_of([&] { load_terrain({dir.file("dem.tif"), std::nullopt, 257}); });
+    EXPECT_EQ(e.file(), dir.file("dem.tif"));
+    EXPECT_EQ(e.field(), "CRS");
+    EXPECT_NE(e.reason().find("outside the domain of WGS 84"), std::string::npos) << e.reason();
+  }
 }
