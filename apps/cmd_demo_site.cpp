@@ -2,6 +2,8 @@
 // orthophoto in a projected CRS), the test data of the terrain benchmarks.
 #include <iostream>
 
+#include "beeview/core/input_error.h"
+#include "beeview/terrain/crs.h"
 #include "beeview/terrain/demo_site.h"
 #include "cli_common.h"
 
@@ -22,7 +24,19 @@ void add_demo_site(CLI::App& app) {
   cmd->add_option("--ortho-per-post", o->ortho_per_post, "orthophoto pixels per DEM post (per side)")
       ->check(int_in(1, 20))
       ->capture_default_str();
-  cmd->add_option("--crs", o->crs, "the rasters' CRS (a projected CRS in metres)")->capture_default_str();
+  cmd->add_option("--crs", o->crs, "the rasters' CRS (a projected CRS in metres)")
+      ->check(
+          [](const std::string& v) {
+            try {
+              const terrain::Crs crs = terrain::Crs::from_user_input(v, "", "--crs");
+              if (crs.is_geographic()) return "must be a projected CRS in metres, not the geographic " + crs.name();
+            } catch (const InputError& e) {
+              return e.reason();
+            }
+            return std::string();
+          },
+          "CRS")
+      ->capture_default_str();
   cmd->callback([o, out]() {
     const terrain::DemoSite site =
         terrain::write_demo_site(*out, *o, [](const std::string& line) { std::cerr << "beeview: " << line << "\n"; });

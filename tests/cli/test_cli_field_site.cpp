@@ -2,6 +2,7 @@
 // info describes them, render sees them; the same for the other scene kinds.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "cli_util.h"
@@ -53,4 +54,23 @@ TEST(CliFieldSite, SceneInfoOfADemRefusesAnAxisConvention) {
               "--axes: has no effect with a DEM (the terrain is in ENU: x east, y up, z south)") << r.err;
   }
   EXPECT_EQ(run_cli("scene info site/dem.tif --axes y-up", dir.path()).exit_code, 0);
+}
+
+// demo-site's --crs is checked as an option before anything is written: an
+// unknown CRS was reported as an error of the DEM file, and a geographic one
+// wrote a site whose metre offsets were taken as degrees (scene info and
+// render then refused it as outside the domain of WGS 84).
+TEST(CliFieldSite, DemoSiteRefusesUnknownAndGeographicCrsAsOptionErrors) {
+  TempDir dir;
+  const auto unknown = run_cli("demo-site --dem-size 16 --crs EPSG:999999 --out a", dir.path());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(unknown.err.rfind("--crs: unknown coordinate reference system 'EPSG:999999'", 0), 0u) << unknown.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("a/dem.tif")));
+  const auto geographic = run_cli("demo-site --dem-size 16 --crs EPSG:4326 --out b", dir.path());
+  EXPECT_EQ(geographic.exit_code, 2);
+  EXPECT_EQ(geographic.err.substr(0, geographic.err.find('\n')),
+            "--crs: must be a projected CRS in metres, not the geographic WGS 84") << geographic.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("b/dem.tif")));
+  EXPECT_EQ(run_cli("demo-site --dem-size 16 --crs EPSG:32632 --out c", dir.path()).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("c/dem.tif")));
 }
