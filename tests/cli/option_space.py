@@ -5,7 +5,9 @@ It reads the command tree from the binary itself (`beeview help-tree`), so an
 option is covered the day it is added, and runs every option of every command
 with valid, boundary and invalid values, on each kind of scene (the demo world
 with its georeference and skydome, a plain OBJ without georeference, a .eye
-eye, the pinhole and the panoramic camera). For every run it asserts:
+eye, the pinhole and the panoramic camera, a field site of a DEM and an
+orthophoto; scene info on a DEM, an OBJ and a glTF file). For every run it
+asserts:
 
   * no signal, ever;
   * exit 0 with an observable effect (the output files or standard output
@@ -70,14 +72,18 @@ def option_jobs(cmd, cmd_bases, fx, tab, req, render_options, failures):
             # The run leaves out what the option replaces; its effect is
             # measured against the unchanged base.
             base = without(ref_base, REMOVES.get(name, []))
-            if opt["positional"]:
-                # The base's own positional value is replaced (only invalid ones are run).
-                if bname == next(iter(cmd_bases)):
-                    for value in invalid:
-                        jobs.append((path, name, bname, [value[0] if w == fx.manifest else w for w in base],
-                                     "invalid", None))
-                continue
             first = bname == next(iter(cmd_bases))
+            if opt["positional"]:
+                # The base's own positional value (the word after the command) is
+                # replaced, on the main base: valid values other than its own, and invalid ones.
+                if first:
+                    at = len(path.split())
+                    for value in valid:
+                        if base[at:at + 1] != value:
+                            jobs.append((path, name, bname, base[:at] + value + base[at + 1:], "valid", base))
+                    for value in invalid:
+                        jobs.append((path, name, bname, base[:at] + value + base[at + 1:], "invalid", None))
+                continue
             for value in valid:
                 if not opt["flag"] and value_in(ref_base, name) == value:
                     continue  # the base's own value: no run can show an effect
@@ -105,8 +111,11 @@ def rule_jobs(cmd, base, fx, tab, req):
         return v[0] if v else []
     for o in cmd["options"]:
         for other in o["excludes"]:
+            # What either option replaces leaves the base (--dem and --demo-triangles both replace
+            # its --scene), so that the message is about the pair.
+            replaced = [n for x in (o["name"], other) for n in REMOVES.get(x, []) + REMOVES_FROM_BOTH.get(x, [])]
             for a, b in ((o["name"], other), (other, o["name"])):
-                argv = with_option(with_option(base, a, value_of(a)), b, value_of(b))
+                argv = with_option(with_option(without(base, replaced), a, value_of(a)), b, value_of(b))
                 jobs.append((path, f"{a} + {b}", "main", argv, "excludes", (a, b)))
         for needed in o["needs"]:
             argv = [w for w in with_option(base, o["name"], value_of(o["name"]))]
@@ -133,7 +142,9 @@ def pairwise_jobs(tree, render_base, fx, tab):
     """Render on the demo world with up to 6 options at once, until every pair
     of render options has met at least once."""
     render_cmd = next(c for c in tree["commands"] if c["path"] == "render")
-    opts = [o for o in render_cmd["options"] if o["name"] not in ("--scene", "-o", "--out", "--demo-triangles")]
+    # The options that choose the scene are left out: the runs are on the demo world.
+    opts = [o for o in render_cmd["options"]
+            if o["name"] not in ("--scene", "-o", "--out", "--demo-triangles", "--dem", "--ortho")]
     pool = []
     for o in opts:
         valid, _, _ = values_for(o, fx, tab)

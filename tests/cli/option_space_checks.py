@@ -12,6 +12,9 @@ NO_EFFECT = {
     ("season verify", "--demo-triangles"): "verify of a season with no frames reports every frame missing on any terrain",
     ("bench season", "--demo-triangles"): "its outputs are timings (masked here); season render shows the effect",
     ("*", "manifest"): "the base run's own input; a missing manifest is checked as an invalid value",
+    **{(bench, "--ortho"): "the outputs are timings and the scene's size; an orthophoto adds texture lookups "
+                           "(timings) and a texture of a few KiB (0.0 MiB): render and flight show its effect"
+       for bench in ("bench render", "bench accuracy", "bench effects")},
     ("season render", "--threads"): "frames are the same with any thread count (deterministic rendering, "
                                     "CliSeason.*); it changes only the time",
 }
@@ -24,7 +27,9 @@ PARTIAL = {
     "--acceptance-rule": "constant is the zone-model eye's own rule, and the small .eye file's angles are constant",
     "--eye-layout": "auto picks rows for zone-model eyes and panels for .eye eyes: one value is each base's own",
     "--zone3-factor": "continuous is the default profile's (clean) rule",
-    "--no-shadows": "the flat test canvas casts no shadow on itself",
+    "--no-shadows": "the flat test canvas casts no shadow on itself, nor do the field site's gentle hills (2 m of relief "
+                    "over 32 m: no hill stands between the 3-degree sun and ground that faces it; a block on a DEM "
+                    "does cast one)",
     "--axes": "left-handed mirrors z: the test canvas lies in the plane z = 0; bench accuracy's errors are masked",
     "--texture-filter": "bilinear is the default lookup",
     "--sampler": "disk is the --quality fast preset's pattern",

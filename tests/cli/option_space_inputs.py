@@ -74,6 +74,14 @@ class Fixtures:
                          base64.b64encode(ground).decode()}],
             "cameras": [{"name": "cam", "type": "perspective", "perspective": {"yfov": 1, "znear": 0.01},
                          "extras": {"compound-eye": "true", "compound-structure": "small.eye"}}]}))
+        # Two tiny field sites (docs/field-sites.md): 16 x 16 posts of 2 m (32 m a side, around the point
+        # EPSG:25832,491420,5629290 that the demo world holds too) and the same hills at 3 m posts. The
+        # first one's orthophoto has 0.25 m pixels, so that a bee's ray cones span several of them at a
+        # few metres (--texture-filter filtered differs from bilinear).
+        run("demo-site", "--out", "site", "--dem-size", "16", "--post-m", "2", "--ortho-per-post", "8")
+        run("demo-site", "--out", "site3", "--dem-size", "16", "--post-m", "3", "--ortho-per-post", "1")
+        self.dem, self.ortho = os.path.join(root, "site", "dem.tif"), os.path.join(root, "site", "ortho.tif")
+        self.dem3, self.ortho3 = os.path.join(root, "site3", "dem.tif"), os.path.join(root, "site3", "ortho.tif")
 
     def write(self, name, text):
         path = os.path.join(self.root, name)
@@ -98,7 +106,9 @@ def table(fx):
         "--setup": ["module load embree"], "--counts": ["4,16"], "--methods": ["square"], "--distances": ["2,1"],
         "--seed": ["7"], "--from": ["-20"], "--to": ["20"], "--step": ["2"], "--fps": ["2"],
         "--reference-samples": ["200"], "--demo-triangles": ["12000"], "--triangles": ["12000"],
-        "--gltf-camera": ["cam"],
+        "--gltf-camera": ["cam"], "--dem": [fx.dem, fx.dem3], "--ortho": [fx.ortho, fx.ortho3], "file": [fx.dem3, fx.ground],
+        # Inside the demo world and the field sites; without H the camera stands above the ground.
+        "--at-crs": ["EPSG:25832,491420,5629295", "EPSG:4326,8.8786,50.8155,250"], "--crs": ["EPSG:32632"],
     }
 
 
@@ -111,17 +121,25 @@ def requires(fx):
             "--eye-scale-m-per-mm": ["--eye-file", fx.eye_file], "--track-format": ["--track", fx.track],
             "--distances": ["--position", "0,3,10", "--look-at", "0,2,0"], "--nodes": ["--calibrate", "1"],
             "--gltf-camera": ["--scene", fx.gltf],
+            "--ortho": ["--dem", fx.dem],
+            # scene info's --ortho drapes the other site's orthophoto on the base's DEM.
+            ("scene info", "--ortho"): [],
             # A plain OBJ has no georeference: the flight's track in scene coordinates.
-            ("flight", "--scene"): ["--track", fx.track, "--track-format", "scene"]}
+            ("flight", "--scene"): ["--track", fx.track, "--track-format", "scene"],
+            # The field site has no radar: the track in scene coordinates, within its 32 m.
+            ("flight", "--dem"): ["--track", fx.track, "--track-format", "scene"],
+            ("flight", "--ortho"): ["--dem", fx.dem, "--track", fx.track, "--track-format", "scene"]}
 
 
-REMOVES = {"--movie": ["--no-movie"], "--demo-triangles": ["--scene"]}
+REMOVES = {"--movie": ["--no-movie"], "--demo-triangles": ["--scene"], "--dem": ["--scene", "--demo-triangles"]}
 # Options taken out of the base run and of its reference, because they exclude
 # the option tested: the benchmarks' small --eye CSV excludes the zone model's
 # options and --eye-file.
 EYE_MODEL = ["--eye"]
 REMOVES_FROM_BOTH = {n: EYE_MODEL for n in ("--border", "--border-table", "--profile", "--zone3-factor", "--species",
                                            "--eye-file", "--eye-scale-m-per-mm")}
+# --ortho is measured against its DEM alone (the base's scene taken out of both).
+REMOVES_FROM_BOTH["--ortho"] = ["--scene", "--demo-triangles"]
 
 
 def bases(fx):
@@ -133,6 +151,8 @@ def bases(fx):
         "eye-file": ["render", "--scene", d, "--eye-file", fx.eye_file, "--quality", "fast", "-o", "out.png"],
         "pinhole": ["render", "--scene", d, "--camera", "pinhole", "--width", "40", "--height", "30", "-o", "out.png"],
         "panoramic": ["render", "--scene", d, "--camera", "panoramic", "--width", "60", "-o", "out.png"],
+        # A field site (DEM and orthophoto): every render option on a terrain scene too.
+        "field-site": ["render", "--dem", fx.dem, "--ortho", fx.ortho, "--quality", "fast", "-o", "out.png"],
     }
     return {
         "eye generate": {"main": ["eye", "generate", "-o", "out.csv"]},
@@ -159,6 +179,9 @@ def bases(fx):
         "season slurm": {"main": ["season", "slurm", fx.manifest, "--demo-triangles", "12000", "--shards", "2",
                                   "-o", "job.sbatch"]},
         "help-tree": {"main": ["help-tree"]},
+        "demo-site": {"main": ["demo-site", "--out", "site", "--dem-size", "16", "--ortho-per-post", "1"]},
+        "scene info": {"main": ["scene", "info", fx.dem], "obj": ["scene", "info", fx.canvas],
+                       "gltf": ["scene", "info", fx.gltf]},
     }
 
 

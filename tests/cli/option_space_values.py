@@ -8,6 +8,13 @@ import subprocess
 
 ALIASES = {}  # option name -> every spelling ("--out" -> {"-o", "--out"}), from the tree
 
+# Invalid values of text options that their type cannot suggest.
+INVALID_TEXT = {
+    "--at-crs": ["EPSG:25832,491420", "EPSG:999999,491420,5629295", "EPSG:25832,491420,5629295,1e9",
+                 "EPSG:25832,nan,5629295"],
+    "--crs": ["EPSG:999999", "no-such-crs"],
+}
+
 
 def read_tree(exe):
     """The command tree of `exe help-tree`; every option's spellings go into ALIASES."""
@@ -80,6 +87,7 @@ def values_for(opt, fx, tab):
         invalid.append(["no-such-folder/out.png"])
     if name in tab:  # the table's valid values; the type's boundary and invalid ones stay
         valid = [[v] for v in tab[name]]
+    invalid += [[v] for v in INVALID_TEXT.get(name, [])]
     return valid, boundary, invalid
 
 
