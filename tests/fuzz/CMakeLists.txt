@@ -1,7 +1,7 @@
 # libFuzzer harnesses, one per parser beeview owns (README.md here). Built only
 # with -DBEEVIEW_FUZZ=ON and clang (scripts/fuzz.sh), with ASan + UBSan.
 set(BEEVIEW_FUZZERS border_csv ommatidia_csv species_json eye_file georeference track_csv
-    effects_json skydome_json obj_mtl gltf ply cli)
+    effects_json skydome_json obj_mtl gltf ply terrain cli)
 foreach(name IN LISTS BEEVIEW_FUZZERS)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -19,4 +19,5 @@ target_link_libraries(fuzz_skydome_json PRIVATE beeview_fuzz_image)
 target_link_libraries(fuzz_obj_mtl PRIVATE beeview_fuzz_image)
 target_link_libraries(fuzz_gltf PRIVATE beeview_fuzz_image)
 target_link_libraries(fuzz_ply PRIVATE beeview_fuzz_image)
+target_link_libraries(fuzz_terrain PRIVATE beeview_terrain)
 target_link_libraries(fuzz_cli PRIVATE beeview_cli)
