@@ -8,7 +8,8 @@
 // message for the user) stops the run too.
 //
 // To keep every execution short, runs use a two-triangle scene, one sample
-// per ommatidium and small demo scenes unless the input chooses otherwise;
+// per ommatidium and small demo scenes unless the input chooses otherwise
+// (demo-site's DEM at most 64 posts a side);
 // commands that start Python (plots), Ceres fits (and --border fitted) or
 // benchmarks are left out (tests/fuzz/README.md): the option-space test runs them.
 #include <unistd.h>
@@ -25,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "beeview/terrain/demo_site.h"
 #include "cli_app.h"
 
 namespace {
@@ -53,9 +55,13 @@ const char* const kNumbers[] = {"0",     "1",     "-1",     "0.5",   "2",       
                                 "nan",   "inf",   "90",     "-90",   "180",     "360", "1e9",   "64",     "65",
                                 "10000", "2e9",   "100000", "abc",   "",        "1,2", "3.5",   "-45.5",  "0x10"};
 const char* const kFiles[] = {"tiny.obj", "eye.csv", "track.csv", "season.json", "missing.file", ".", "/dev/null",
-                              "out/x.png", "x.png", "no/dir/x.csv", "x.npy", "x.json", "tiny.eye", ""};
+                              "out/x.png", "x.png", "no/dir/x.csv", "x.npy", "x.json", "tiny.eye", "",
+                              "site/dem.tif", "site/ortho.tif"};
 const char* const kText[] = {"32n,491419,5629293,250", "0/1", "1/2", "0/0", "5/3", "10", "bogus", "a b", "#", "..",
-                             "-", "--", "'", "\xff", "01:00:00"};
+                             "-", "--", "'", "\xff", "01:00:00", "EPSG:25832,491420,5629295",
+                             "EPSG:4326,8.878,50.815,250", "EPSG:25832", "EPSG:4326", "EPSG:999999,1,2"};
+// demo-site's largest DEM here (its default is 5000 posts a side: minutes).
+constexpr int kMaxDemoSitePosts = 64;
 
 class Input {
  public:
@@ -115,6 +121,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   write("season.json", "{\"scene\": \"tiny.obj\", \"flights\": [{\"name\": \"a\", \"track\": \"track.csv\", \"fps\": 1, "
                        "\"quality\": \"fast\", \"out\": \"out/a\"}]}\n");
   write("tiny.eye", "");
+  // A field site of 16 x 16 posts for --dem, --ortho and scene info (docs/field-sites.md).
+  beeview::terrain::DemoSiteOptions site;
+  site.dem_posts = 16;
+  site.ortho_per_post = 1;
+  beeview::terrain::write_demo_site("site", site);
   for (const auto& e : fs::directory_iterator(work)) fixtures.insert(e.path().filename().string());
   // Quiet: the messages are the property's business, not the log's.
   null_stream.open("/dev/null");
@@ -181,6 +192,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (has("--demo-triangles") && !chosen("--demo-triangles") && !has("--scene"))
     args.insert(args.end(), {"--demo-triangles", "10000"});
   if (has("manifest") && !chosen("manifest")) args.push_back("season.json");
+  if (has("--dem-size")) {
+    for (std::size_t i = 1; i + 1 < args.size(); ++i)
+      if (args[i] == "--dem-size" && std::atof(args[i + 1].c_str()) > kMaxDemoSitePosts)
+        args[i + 1] = std::to_string(kMaxDemoSitePosts);
+    if (!chosen("--dem-size")) args.insert(args.end(), {"--dem-size", "16"});
+  }
   if (std::getenv("BEEVIEW_FUZZ_VERBOSE")) {  // to see what a saved input runs
     for (const auto& a : args) std::fprintf(stderr, "'%s' ", a.c_str());
     std::fprintf(stderr, "\n");
