@@ -122,13 +122,8 @@ void check_terrain(const terrain::Terrain& t) {
   fuzz::require_finite(info.origin.lat_deg, "origin latitude");
   fuzz::require_finite(info.origin.lon_deg, "origin longitude");
   fuzz::require_finite(info.origin.height_m, "origin height");
-  if (t.scene.triangle_count() == 0) fail("an empty terrain without an error");  // as an empty OBJ
+  fuzz::require_scene(t.scene);  // a triangle (an empty terrain is an error, as an empty OBJ), finite bounds
   const Eigen::Vector3d lo = t.scene.bounds_min(), hi = t.scene.bounds_max();
-  for (int k = 0; k < 3; ++k) {
-    fuzz::require_finite(lo[k], "scene bounds");
-    fuzz::require_finite(hi[k], "scene bounds");
-    if (lo[k] > hi[k]) fail("scene bounds inverted");
-  }
   // The scene has the DEM's shape: over a DEM in metres less than 100 km
   // across, the bounds span the heights (the ground's curvature there is
   // under 1 km) and, without holes, the posts' extent on the ground (map
