@@ -4,6 +4,7 @@
 // it leaves to its user: the node hierarchy's world transforms, reading
 // accessors (with the bounds checks tinygltf does not make), the materials,
 // and CompoundRay's camera and scene extras (docs/gltf.md).
+#include "beeview/core/angles.h"
 #include "beeview/render/gltf.h"
 
 #include <Eigen/Geometry>
@@ -17,6 +18,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
@@ -27,7 +29,23 @@ namespace beeview::render {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+// One accessor component as a double: normalised integers map to [0, 1]
+// (unsigned) or [-1, 1] (signed, the most negative value clamped), as the
+// glTF 2.0 specification's accessor section says; others as they are.
+template <class T>
+double component(const unsigned char* p, bool normalized) {
+  T x;
+  std::memcpy(&x, p, sizeof x);
+  if constexpr (std::is_integral_v<T>) {
+    if (normalized) {
+      const double v = x / static_cast<double>(std::numeric_limits<T>::max());
+      return std::is_signed_v<T> ? std::max(v, -1.0) : v;
+    }
+  }
+  return static_cast<double>(x);
+}
+
+using beeview::kPi;
 // Larger buffers and images are refused (they would not fit the machine anyway).
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{4} << 30;
 // An accessor without a bufferView is all zeros; more elements than this is refused.
@@ -257,43 +275,14 @@ class Loader {
     for (std::size_t i = 0; i < count; ++i)
       for (int c = 0; c < n; ++c) {
         const unsigned char* p = base + i * stride + static_cast<std::size_t>(c) * cb;
-        double v = 0;
+        double v;
         switch (a.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            std::int8_t x;
-            std::memcpy(&x, p, 1);
-            v = a.normalized ? std::max(x / 127.0, -1.0) : x;
-            break;
-          }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-            std::uint8_t x;
-            std::memcpy(&x, p, 1);
-            v = a.normalized ? x / 255.0 : x;
-            break;
-          }
-          case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            std::int16_t x;
-            std::memcpy(&x, p, 2);
-            v = a.normalized ? std::max(x / 32767.0, -1.0) : x;
-            break;
-          }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            std::uint16_t x;
-            std::memcpy(&x, p, 2);
-            v = a.normalized ? x / 65535.0 : x;
-            break;
-          }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-            std::uint32_t x;
-            std::memcpy(&x, p, 4);
-            v = x;
-            break;
-          }
-          default: {
-            float x;
-            std::memcpy(&x, p, 4);
-            v = x;
-          }
+          case TINYGLTF_COMPONENT_TYPE_BYTE: v = component<std::int8_t>(p, a.normalized); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = component<std::uint8_t>(p, a.normalized); break;
+          case TINYGLTF_COMPONENT_TYPE_SHORT: v = component<std::int16_t>(p, a.normalized); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: v = component<std::uint16_t>(p, a.normalized); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: v = component<std::uint32_t>(p, false); break;  // never normalised
+          default: v = component<float>(p, false);
         }
         out[i * n + c] = v;
       }

@@ -65,6 +65,7 @@ RasterSummary summarise(GDALDataset& ds, const std::string& path) {
   s.crs_name = crs.name();
   s.crs_code = crs.code();
   s.vertical_crs = crs.vertical_name();
+  s.crs_wkt = crs.wkt();
   const double det = g[1] * g[5] - g[2] * g[4];
   if (!std::isfinite(det) || det == 0 || !std::isfinite(g[0]) || !std::isfinite(g[3]))
     throw InputError(path, 0, "geotransform", "the geotransform is singular or not finite");
@@ -367,8 +368,8 @@ RasterSummary read_raster_summary(const std::string& path) {
 TerrainInfo inspect_terrain(const TerrainOptions& options) { return open_terrain(options).info; }
 
 bool over_dem(const TerrainInfo& info, const geo::LatLonHeight& p) {
-  const Dataset ds = open_raster(info.dem.path);
-  const CrsTransform t(Crs::wgs84_3d(), crs_from_ogr(raster_crs(*ds, info.dem.path)), info.dem.path, "CRS");
+  const Crs dem_crs = Crs::from_user_input(info.dem.crs_wkt, info.dem.path, "CRS");
+  const CrsTransform t(Crs::wgs84_3d(), dem_crs, info.dem.path, "CRS");
   double x = p.lon_deg, y = p.lat_deg, z = p.height_m;
   if (!t.transform(1, &x, &y, &z)) return false;
   double px, py;

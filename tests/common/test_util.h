@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -50,6 +51,18 @@ beeview::InputError input_error_of(F&& f) {
   }
   ADD_FAILURE() << "no InputError thrown";
   return beeview::InputError("", -1, "", "none");
+}
+
+// The option an OptionError names and its reason; {"", "no OptionError"}
+// when f throws none.
+template <class F>
+std::pair<std::string, std::string> option_error(F&& f) {
+  try {
+    f();
+  } catch (const beeview::OptionError& e) {
+    return {e.field(), e.reason()};
+  }
+  return {"", "no OptionError"};
 }
 
 inline std::string data_path(const std::string& rel) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "beeview/core/angles.h"
 #include "beeview/core/input_error.h"
 #include "beeview/eyemodel/eye_file.h"
 #include "beeview/render/compound_eye.h"
@@ -23,7 +24,7 @@ using beeview::test::GltfWriter;
 using beeview::test::TempDir;
 using beeview::test::write_text;
 
-constexpr double kPi = 3.14159265358979323846;
+using beeview::kPi;
 
 // A 4 x 4 texture of distinct colours, written as PNG.
 void write_texture(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "beeview/core/angles.h"
 #include "beeview/core/input_error.h"
 #include "beeview/render/renderer.h"
 #include "beeview/session/gltf_view.h"
@@ -20,7 +21,7 @@ using beeview::test::GltfWriter;
 using beeview::test::TempDir;
 using beeview::test::write_text;
 
-constexpr double kPi = 3.14159265358979323846;
+using beeview::kPi;
 
 // A white quad whose left edge is at x = 0.3 in the frame of a camera at
 // (1, 2, 3) turned 30 degrees about +y; the quad is 5 m in front of it.

@@ -13,6 +13,7 @@
 #include "test_util.h"
 
 namespace {
+using beeview::test::option_error;
 using namespace beeview;
 
 // 201 x 201 posts of 2 m in EPSG:32632 (WGS 84 / UTM 32N) around (491000,
@@ -29,15 +30,6 @@ std::string write_site(const test::TempDir& dir) {
   return path;
 }
 
-template <class F>
-std::pair<std::string, std::string> option_error(F&& f) {
-  try {
-    f();
-  } catch (const OptionError& e) {
-    return {e.field(), e.reason()};
-  }
-  return {"", "no OptionError"};
-}
 
 }  // namespace
 

@@ -11,8 +11,10 @@
 #include "beeview/session/pose.h"
 #include "beeview/session/view_options.h"
 #include "beeview/session/view_setup.h"
+#include "test_util.h"
 
 namespace {
+using beeview::test::option_error;
 using beeview::OptionError;
 using beeview::session::ViewOptions;
 
@@ -24,16 +26,6 @@ beeview::render::Scene ground() {
   return std::move(b).build(beeview::render::TextureFilter::Bilinear);
 }
 
-// The option an OptionError names and its reason.
-template <class F>
-std::pair<std::string, std::string> option_error(F&& f) {
-  try {
-    f();
-  } catch (const OptionError& e) {
-    return {e.field(), e.reason()};
-  }
-  return {"", "no OptionError"};
-}
 
 TEST(ViewOptions, ZeroMetresAboveTheGroundIsAHeightNotANotGiven) {
   const beeview::render::Scene scene = ground();

@@ -7,7 +7,8 @@
 // files and no sidecar is needed. Each DEM post (pixel centre) is placed
 // exactly: its map coordinates and height go through PROJ to WGS 84 and
 // GeographicLib's LocalCartesian, on a lattice of at most 50 m spacing, and
-// bilinearly in between (to about 1e-5 m: the map is smooth at that scale).
+// bilinearly in between (the map is smooth at that scale: by estimate the
+// error is of order spacing^2 / Earth radius, about 1e-5 m).
 // Heights are taken in the DEM's vertical CRS when the file declares one
 // (converted to ellipsoidal by PROJ), else as ellipsoidal heights.
 //
@@ -38,6 +39,7 @@ struct RasterSummary {
   std::string data_type;                 // GDAL's name of band 1's type, e.g. "Float32", "Byte"
   std::string crs_name, crs_code;        // "ETRS89 / UTM zone 32N", "EPSG:25832" ("" without a code)
   std::string vertical_crs;              // the vertical CRS's name, "" if the file declares none
+  std::string crs_wkt;                   // the whole CRS (WKT2), for transforms without reopening the file
   // Map coordinates of pixel corner (col, row): X = g0 + col g1 + row g2,
   // Y = g3 + col g4 + row g5 (GDAL's geotransform).
   std::array<double, 6> geotransform{};
