@@ -27,7 +27,8 @@ beeview_test(eyemodel_tests eyemodel test_border.cpp test_species.cpp test_zone_
   test_eye_file.cpp test_fitted_border.cpp test_eye_metrics.cpp test_species_fit.cpp)
 target_link_libraries(eyemodel_tests PRIVATE beeview_eyemodel)
 
-beeview_test(geo_tests geo test_geo.cpp test_georeference.cpp test_track.cpp test_hard_cases_geo.cpp)
+beeview_test(geo_tests geo test_geo.cpp test_georeference.cpp test_track.cpp test_hard_cases_geo.cpp
+  test_solar_position.cpp)
 target_link_libraries(geo_tests PRIVATE beeview_geo)
 
 beeview_test(render_tests render test_render.cpp test_sampler.cpp test_camera.cpp test_render_scene.cpp
@@ -75,3 +76,7 @@ set_tests_properties(Cli.OptionSpace PROPERTIES TIMEOUT 1500 LABELS optionspace)
 # Terrain scenes from rasters (terrain/): GeoTIFFs written by the tests with GDAL.
 beeview_test(terrain_tests terrain test_terrain.cpp)
 target_link_libraries(terrain_tests PRIVATE beeview_terrain)
+
+# Spectra, photoreceptor templates, catches and the colour hexagon (spectral/).
+beeview_test(spectral_tests spectral test_spectral.cpp)
+target_link_libraries(spectral_tests PRIVATE beeview::spectral)
