@@ -21,4 +21,4 @@ add_library(beeview_eyemodel STATIC
   src/species_fit.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/honeybee_json.cpp)
 target_include_directories(beeview_eyemodel PUBLIC include)
-target_link_libraries(beeview_eyemodel PUBLIC beeview::core PRIVATE nlohmann_json::nlohmann_json Ceres::ceres Eigen3::Eigen)
+target_link_libraries(beeview_eyemodel PUBLIC beeview::core beeview::spectral PRIVATE nlohmann_json::nlohmann_json Ceres::ceres Eigen3::Eigen)

@@ -14,7 +14,8 @@ add_library(beeview_session STATIC
   src/flight_job.cpp
   src/season.cpp
   src/season_job.cpp
+  src/receptors.cpp
   ${SESSION_EMBEDDED})
 add_library(beeview::session ALIAS beeview_session)
 target_include_directories(beeview_session PUBLIC include)
-target_link_libraries(beeview_session PUBLIC beeview_core beeview_eyemodel beeview_render beeview_geo beeview_terrain nlohmann_json::nlohmann_json)
+target_link_libraries(beeview_session PUBLIC beeview_core beeview_eyemodel beeview_render beeview_geo beeview_terrain beeview::spectral nlohmann_json::nlohmann_json)

@@ -46,6 +46,44 @@ std::vector<BorderPoint> read_points(const JsonObject& border, const char* side)
   return points;
 }
 
+// The "receptors" list: {"name", "lambda_max_nm" [, "template"]} or {"name",
+// "sensitivity": "table.csv"} (relative to the species file's folder).
+std::vector<spectral::ReceptorSpec> read_receptors(const JsonArray& list, const std::string& label) {
+  std::vector<spectral::ReceptorSpec> out;
+  if (list.empty()) list.fail("must list at least one receptor (or leave the key out)");
+  const auto slash = label.find_last_of('/');
+  const std::string dir = label.empty() || label[0] == '<' || slash == std::string::npos ? "" : label.substr(0, slash);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonObject r = list.object(i, {"name", "lambda_max_nm", "template", "sensitivity"});
+    spectral::ReceptorSpec spec;
+    spec.field = list.field_of(i);
+    spec.name = r.string("name");
+    const bool ident = !spec.name.empty() && std::all_of(spec.name.begin(), spec.name.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    if (!ident) r.fail("name", "must be a lower-case name of letters, digits and '_' (it names output columns), got '" + spec.name + "'");
+    for (const auto& o : out)
+      if (o.name == spec.name) r.fail("name", "'" + spec.name + "' is already the name of another receptor");
+    const bool has_lmax = r.has("lambda_max_nm"), has_table = r.has("sensitivity");
+    if (has_lmax == has_table)
+      r.fail("name", "give either lambda_max_nm (the Govardovskii et al. 2000 template) or sensitivity (a CSV table), not " +
+                         std::string(has_lmax ? "both" : "neither"));
+    if (has_lmax) {
+      spec.lambda_max_nm = r.number("lambda_max_nm", JsonRange::closed(250, 750));
+      const std::string tpl = r.string_or("template", "govardovskii-a1");
+      if (tpl != "govardovskii-a1") r.fail("template", "unknown template '" + tpl + "' (govardovskii-a1)");
+    } else {
+      if (r.has("template")) r.fail("template", "a template needs lambda_max_nm, not a sensitivity table");
+      std::string path = r.string("sensitivity");
+      if (path.empty()) r.fail("sensitivity", "is empty: a CSV file wavelength_nm,sensitivity");
+      if (path[0] != '/' && !dir.empty()) path = dir + "/" + path;
+      spec.table_csv = path;
+    }
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
 }  // namespace
 
 BorderTable make_border_table(std::vector<BorderPoint> points, const std::string& label,
@@ -106,7 +144,9 @@ Species parse_species_json(const std::string& text, const std::string& label) {
   // leave the default); keys starting with '_' are comments, "fit" is the
   // record written by eye fit-species.
   const JsonObject root = doc.root(
-      {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "fit"}, "a species file");
+      {"name", "source", "interommatidial_deg", "pole_guard_deg", "acceptance_deg", "border", "receptors",
+       "receptors_source", "fit"},
+      "a species file");
   Species s;
   s.name = root.string("name");
   s.source = root.string_or("source", "");
@@ -125,6 +165,9 @@ Species parse_species_json(const std::string& text, const std::string& label) {
   s.frontal.points = read_points(b, "frontal");
   s.lateral_outside_deg = b.number_or("lateral_outside_deg", 300.0);
   s.frontal_outside_deg = b.number_or("frontal_outside_deg", -200.0);
+
+  if (root.has("receptors")) s.receptors = read_receptors(root.array("receptors", "list of receptor objects"), label);
+  s.receptors_source = root.string_or("receptors_source", "");
 
   // The ranges (shared with fitted species): errors on the line of their field.
   try {

@@ -448,6 +448,18 @@ std::string species_to_json(const Species& s) {
                  {"frontal", pts(s.frontal)},
                  {"lateral_outside_deg", s.lateral_outside_deg},
                  {"frontal_outside_deg", s.frontal_outside_deg}};
+  if (!s.receptors.empty()) {
+    nlohmann::ordered_json rs = nlohmann::ordered_json::array();
+    for (const auto& r : s.receptors) {
+      nlohmann::ordered_json o;
+      o["name"] = r.name;
+      if (r.lambda_max_nm) o["lambda_max_nm"] = *r.lambda_max_nm;
+      if (r.table_csv) o["sensitivity"] = *r.table_csv;
+      rs.push_back(o);
+    }
+    j["receptors"] = rs;
+    if (!s.receptors_source.empty()) j["receptors_source"] = s.receptors_source;
+  }
   return j.dump(2) + "\n";
 }
 

@@ -30,6 +30,17 @@ void validate(const Effects& fx) {
       throw InputError("", 0, "effects.haze.distance_m", "must be a finite distance > 0");
     if (!colour_ok(fx.haze->colour)) throw InputError("", 0, "effects.haze.colour", "components must be in [0, 1]");
   }
+  if (fx.receptors) {
+    auto finite = [](const ReceptorMap& m) {
+      for (float v : m.m)
+        if (!std::isfinite(v)) return false;
+      return true;
+    };
+    for (const ReceptorMap& m : fx.receptors->materials)
+      if (!finite(m)) throw InputError("", 0, "effects.receptors", "a material's map has a non-finite entry");
+    if (!finite(fx.receptors->wall) || !finite(fx.receptors->sky))
+      throw InputError("", 0, "effects.receptors", "the wall's or the sky's map has a non-finite entry");
+  }
 }
 
 std::string describe(const Effects& fx) {
@@ -44,6 +55,7 @@ std::string describe(const Effects& fx) {
     std::snprintf(buf, sizeof buf, ", haze %.0f m", fx.haze->distance_m);
     s += buf;
   }
+  if (fx.receptors) s += ", receptors";
   return s;
 }
 

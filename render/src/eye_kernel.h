@@ -98,7 +98,7 @@ class EyeKernel {
         own_origins_(job.eye.has_ommatidium_origins()),
         refine_(job.integration.refine ? &*job.integration.refine : nullptr),
         depth_ratio_(static_cast<float>(job.integration.depth_ratio)),
-        background_(job.renderer.background()) {}
+        background_(mapped_background(job)) {}
 
   // Both eyes; then the job's stats.
   void run() {
@@ -306,6 +306,16 @@ class EyeKernel {
   // where the skydome shaded them).
   BEEVIEW_KERNEL_INLINE void finish(const Task& t, std::size_t index) const {
     job_.out[index] = t.acc.colour(Fx::kSky ? Rgb{0, 0, 0} : background_);
+  }
+
+  // The background colour, through the sky's receptor map with receptors.
+  static Rgb mapped_background(const EyeJob& job) {
+    Rgb b = job.renderer.background();
+    if constexpr (Fx::kReceptors) {
+      const Rgb rgb = b;
+      apply_receptor_map(job.renderer.effects().receptors->sky.m.data(), rgb.r, rgb.g, rgb.b, b.r, b.g, b.b);
+    }
+    return b;
   }
 
   // Ray origin of ommatidium i of eye e relative to the scene's local origin,

@@ -52,6 +52,7 @@ struct EffectFlags {
   bool filtered = false;  // ray-cone filtered texture lookups (bee views only)
   bool sun = false;       // Lambert shading with shadow rays
   bool haze = false;      // distance haze
+  bool receptors = false; // receptor signals through ReceptorMaps (bee views, not filtered)
 };
 
 // Everything one bee-view render needs.

@@ -9,13 +9,21 @@ namespace beeview::render::kernels {
 
 // The effects a kernel is specialised for: kSky, misses see the skydome;
 // kFiltered, ray-cone filtered texture lookups; kSun, Lambert shading with
-// shadow rays; kHaze, distance haze. An effect whose flag is false is not in
-// the instantiated code at all.
-template <bool Sky, bool Filtered, bool Sun, bool Haze>
+// shadow rays; kHaze, distance haze; kReceptors, every colour mapped to
+// receptor signals (ReceptorMaps) before it is weighted. An effect whose
+// flag is false is not in the instantiated code at all.
+template <bool Sky, bool Filtered, bool Sun, bool Haze, bool Receptors = false>
 struct EffectSet {
-  static constexpr bool kSky = Sky, kFiltered = Filtered, kSun = Sun, kHaze = Haze;
-  static constexpr bool kPerLane = Sun || Haze;  // effects that need each hit's own colour
+  static constexpr bool kSky = Sky, kFiltered = Filtered, kSun = Sun, kHaze = Haze, kReceptors = Receptors;
+  static constexpr bool kPerLane = Sun || Haze || Receptors;  // effects that need each hit's own colour
 };
+
+// out = map (r, g, b, 1), the three rows of a ReceptorMap.
+inline void apply_receptor_map(const float* m, float r, float g, float b, float& o0, float& o1, float& o2) {
+  o0 = m[0] * r + m[1] * g + m[2] * b + m[3];
+  o1 = m[4] * r + m[5] * g + m[6] * b + m[7];
+  o2 = m[8] * r + m[9] * g + m[10] * b + m[11];
+}
 
 // One thread's tracing state: flush-to-zero and denormals-are-zero set
 // (denormals slow Embree's traversal; one MXCSR write per task) and a
@@ -126,11 +134,19 @@ struct ShadeContext {
   float sky_lod;         // wall lookup lod (0 unless filtered); set by set_sky_lod with ...
   detail::SkyLevel sky_l0, sky_l1;  // ... the panorama levels it reads
   float sky_f;                      // ... and the weight of sky_l1
+  const ReceptorMap* material_maps;  // receptors: one map per scene material
+  const float* wall_map;             // receptors: the skydome's wall and the ground below it
+  const float* sky_map;              // receptors: the sky (and the haze colour, mapped in make)
 
   static ShadeContext make(const Scene& scene, const Miss<Isa>& miss, const Effects& fx) {
     ShadeContext c{};
     c.scene = &scene;
     c.miss = &miss;
+    if (fx.receptors) {
+      c.material_maps = fx.receptors->materials.data();
+      c.wall_map = fx.receptors->wall.m.data();
+      c.sky_map = fx.receptors->sky.m.data();
+    }
     if (fx.sun) {
       const Eigen::Vector3d s = fx.sun->direction.normalized();
       for (int k = 0; k < 3; ++k) c.sun[k] = static_cast<float>(s[k]);
@@ -140,6 +156,10 @@ struct ShadeContext {
     if (fx.haze) {
       c.haze_inv_m = static_cast<float>(1.0 / fx.haze->distance_m);
       c.haze_colour = fx.haze->colour;
+      if (fx.receptors) {  // haze is airlight: mapped as the sky is
+        const Rgb h = c.haze_colour;
+        apply_receptor_map(c.sky_map, h.r, h.g, h.b, c.haze_colour.r, c.haze_colour.g, c.haze_colour.b);
+      }
     }
     if (miss.skydome) c.set_sky_lod(0.0f);
     return c;
@@ -207,6 +227,7 @@ class PacketShader {
     if constexpr (Fx::kPerLane) {
       alignas(64) float cr[16] = {}, cg[16] = {}, cb[16] = {};
       shade_meshes(*c.scene, rh, w, todo, log2_fp, cr, cg, cb);
+      if constexpr (Fx::kReceptors) map_hits(c, rh, todo, cr, cg, cb);
       res.shadow_rays = apply_effects(c, rh, w, used, cr, cg, cb, acc_r, acc_g, acc_b, ctx);
     } else {
       shade_meshes(*c.scene, rh, w, todo, log2_fp, acc_r, acc_g, acc_b);
@@ -227,7 +248,11 @@ class PacketShader {
       any_miss |= mw[l] > 0;
     }
     if (!any_miss) return 0;
-    if constexpr (Fx::kSky) {
+    if constexpr (Fx::kReceptors) {
+      if constexpr (Fx::kSky) return receptor_misses(c, rh, w, mw, acc_r, acc_g, acc_b);
+      for (int l = 0; l < 16; ++l) miss[l] += mw[l];  // the background: mapped by the kernel's caller
+      return 0;
+    } else if constexpr (Fx::kSky) {
       const Skydome& sky = *c.miss->skydome;
       if constexpr (Isa::kAvx512) {
         // Skydome::shade16's AVX-512 step, inlined (same colours).
@@ -240,6 +265,38 @@ class PacketShader {
     } else {
       for (int l = 0; l < 16; ++l) miss[l] += mw[l];
       return 0;
+    }
+  }
+
+  // Receptors: the skydome's colour of every miss lane (weight 1), mapped
+  // with the wall's map (wall and the ground below it) or the sky's, then
+  // weighted into acc_*. Returns the skydome's lane masks.
+  static BEEVIEW_KERNEL_INLINE unsigned receptor_misses(const ShadeContext<Isa>& c, RTCRayHit16& rh, const float* w,
+                                                        const float* mw, float* acc_r, float* acc_g, float* acc_b) {
+    alignas(64) float one[16], sr[16] = {}, sg[16] = {}, sb[16] = {};
+    for (int l = 0; l < 16; ++l) one[l] = mw[l] > 0 ? 1.0f : 0.0f;
+    const Skydome& sky = *c.miss->skydome;
+    const unsigned masks =
+        sky.shade16(c.miss->params, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, one, sr, sg, sb, c.sky_lod);
+    for (int l = 0; l < 16; ++l) {
+      if (!(mw[l] > 0)) continue;
+      const bool wall = ((masks >> l) & 1u) || ((masks >> (16 + l)) & 1u);
+      float o0, o1, o2;
+      apply_receptor_map(wall ? c.wall_map : c.sky_map, sr[l], sg[l], sb[l], o0, o1, o2);
+      acc_r[l] += w[l] * o0, acc_g[l] += w[l] * o1, acc_b[l] += w[l] * o2;
+    }
+    return masks;
+  }
+
+  // Receptors: the per-lane colours of the hits in todo through their
+  // material's map, in place.
+  static BEEVIEW_KERNEL_INLINE void map_hits(const ShadeContext<Isa>& c, const RTCRayHit16& rh, unsigned todo, float* cr,
+                                             float* cg, float* cb) {
+    const detail::SceneKernels sk(*c.scene);
+    for (int l = 0; l < 16; ++l) {
+      if (!((todo >> l) & 1u)) continue;
+      const float* m = c.material_maps[sk.material_of(rh.hit.geomID[l])].m.data();
+      apply_receptor_map(m, cr[l], cg[l], cb[l], cr[l], cg[l], cb[l]);
     }
   }
 

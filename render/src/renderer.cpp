@@ -1,6 +1,7 @@
 #include "beeview/render/renderer.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -36,6 +37,28 @@ void with_kernels(Renderer::Kernels which, F&& f) {
   (void)which;
   f(kernels::Kernels<GenericIsa>{});
 }
+// Receptor signals are computed for bee views only.
+void refuse_receptors(const Effects& fx) {
+  if (fx.receptors)
+    throw InputError("", 0, "effects.receptors",
+                     "receptor signals are computed for bee views (--camera bee) only, not for pinhole or panoramic images");
+}
+
+// The bee view's effect flags; checks the receptor maps against the scene.
+EffectFlags eye_effect_flags(const Scene& scene, const Skydome* sky, const Effects& fx) {
+  const bool filtered = scene.filter() == TextureFilter::Filtered;
+  if (fx.receptors) {
+    if (filtered)
+      throw InputError("", 0, "effects.receptors",
+                       "receptor signals are not computed with the filtered texture lookup yet: use --texture-filter "
+                       "bilinear or nearest");
+    if (fx.receptors->materials.size() != scene.materials().size())
+      throw std::invalid_argument("Renderer: the receptor maps have " + std::to_string(fx.receptors->materials.size()) +
+                                  " materials, the scene " + std::to_string(scene.materials().size()));
+  }
+  return EffectFlags{sky != nullptr, filtered, fx.sun.has_value(), fx.haze.has_value(), fx.receptors.has_value()};
+}
+
 }  // namespace
 
 std::string Renderer::kernel_name() const {
@@ -61,6 +84,7 @@ Image Renderer::render(const PinholeCamera& camera, const Pose& pose) const {
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
   const kernels::CameraJob job{scene_, *this, sky, pose, camera.width, camera.height,
                                [&](int x, int y) { return camera.direction(x, y); }, img};
+  refuse_receptors(effects_);
   const EffectFlags fx{sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value()};
   with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   return img;
@@ -72,6 +96,7 @@ Image Renderer::render(const PanoramicCamera& camera, const Pose& pose) const {
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
   const kernels::CameraJob job{scene_, *this, sky, pose, camera.width, camera.height(),
                                [&](int x, int y) { return camera.direction(x, y); }, img};
+  refuse_receptors(effects_);
   const EffectFlags fx{sky != nullptr, false, effects_.sun.has_value(), effects_.haze.has_value()};
   with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   return img;
@@ -83,8 +108,7 @@ std::vector<Rgb> Renderer::render(const CompoundEye& eye, const Sampler& sampler
   EyeStats local;
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
   const kernels::EyeJob job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, nullptr};
-  const EffectFlags fx{sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
-                       effects_.haze.has_value()};
+  const EffectFlags fx = eye_effect_flags(scene_, sky, effects_);
   with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   if (stats) *stats = local;
   return out;
@@ -98,8 +122,7 @@ Renderer::Rays Renderer::bee_rays(const CompoundEye& eye, const Sampler& sampler
   EyeStats local;
   const Skydome* sky = effects_.skydome ? skydome_ : nullptr;
   const kernels::EyeJob job{scene_, *this, sky, eye, sampler, integration_, pose, out, local, &rays};
-  const EffectFlags fx{sky != nullptr, scene_.filter() == TextureFilter::Filtered, effects_.sun.has_value(),
-                       effects_.haze.has_value()};
+  const EffectFlags fx = eye_effect_flags(scene_, sky, effects_);
   with_kernels(kernels_, [&](auto k) { decltype(k)::render(job, fx); });
   return rays;
 }

@@ -37,6 +37,8 @@ class SceneKernels {
     wrap = mat.wrap;
     return (m.full_uv && mat.texture >= 0) ? &scene_.textures_[mat.texture] : nullptr;
   }
+  // The material index of mesh geom_id.
+  int material_of(unsigned geom_id) const { return scene_.meshes_[geom_id].material; }
   // Per-triangle texture coordinates of mesh geom_id (u0, v0, u1 - u0, v1 - v0,
   // u2 - u0, v2 - v0 per triangle; empty unless the mesh has a packet_texture).
   const float* triangle_uv(unsigned geom_id) const { return scene_.meshes_[geom_id].triangle_uv.data(); }

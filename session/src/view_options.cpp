@@ -98,6 +98,15 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
   if (o.sun_ambient) in_range(*o.sun_ambient, 0, 1, "--sun-ambient");
   if (o.haze_m && !(*o.haze_m > 0 && *o.haze_m <= 1e12)) throw OptionError("--haze", "must be in (0, 1e12] m");
   if (!o.sun.empty() && o.sun.size() != 2) throw OptionError("--sun", "expects HEADING,ELEVATION");
+  // The receptor options change nothing without receptor signals.
+  if (!o.receptors) {
+    if (o.spectra_file) throw OptionError("--spectra", "applies to receptor signals: add --channels receptors");
+    if (o.illuminant) throw OptionError("--illuminant", "applies to receptor signals: add --channels receptors");
+    if (o.adapt_to) throw OptionError("--adapt-to", "applies to receptor signals: add --channels receptors");
+  } else if (o.texture_filter && *o.texture_filter == "filtered") {
+    throw OptionError("--texture-filter", "receptor signals are not computed with the filtered lookup yet: use "
+                                          "bilinear or nearest with --channels receptors");
+  }
   if (!o.at_radar.empty() && o.at_radar.size() != 2 && o.at_radar.size() != 3)
     throw OptionError("--at-radar", "expects x,y or x,y,h");
   const int given =

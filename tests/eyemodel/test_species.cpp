@@ -134,3 +134,46 @@ TEST(BorderCsv, ErrorsNameLineAndColumn) {
   EXPECT_EQ(t.lateral.points.size(), 3u);
   EXPECT_EQ(t.frontal.points.size(), 2u);
 }
+
+TEST(Species, HoneybeeHasPeitschReceptors) {
+  const Species& s = honeybee();
+  ASSERT_EQ(s.receptors.size(), 3u);
+  EXPECT_EQ(s.receptors[0].name, "uv");
+  EXPECT_EQ(*s.receptors[0].lambda_max_nm, 344.0);
+  EXPECT_EQ(s.receptors[1].name, "blue");
+  EXPECT_EQ(*s.receptors[1].lambda_max_nm, 436.0);
+  EXPECT_EQ(s.receptors[2].name, "green");
+  EXPECT_EQ(*s.receptors[2].lambda_max_nm, 544.0);
+  EXPECT_NE(s.receptors_source.find("Peitsch"), std::string::npos);
+}
+
+TEST(Species, ReceptorErrorsNameTheLineAndField) {
+  auto species_with = [](const std::string& receptors) {
+    std::string text = beeview::test::read_text(beeview::test::data_path("data/species/honeybee.json"));
+    const auto b = text.find("\"receptors\": ["), e = text.find("],", b);
+    return text.substr(0, b) + "\"receptors\": [\n" + receptors + "\n" + text.substr(e);
+  };
+  struct Case {
+    const char* receptors;
+    const char* field;
+    const char* message_part;
+  } cases[] = {
+      {R"({"name": "uv", "lambda_max_nm": 200})", "receptors[0].lambda_max_nm", "[250, 750]"},
+      {R"({"name": "uv"})", "receptors[0].name", "neither"},
+      {R"({"name": "uv", "lambda_max_nm": 344, "sensitivity": "uv.csv"})", "receptors[0].name", "both"},
+      {R"({"name": "UV", "lambda_max_nm": 344})", "receptors[0].name", "lower-case"},
+      {R"({"name": "uv", "lambda_max_nm": 344}, {"name": "uv", "lambda_max_nm": 436})", "receptors[1].name", "already"},
+      {R"({"name": "uv", "lambda_max_nm": 344, "template": "stavenga"})", "receptors[0].template", "unknown template"},
+      {R"({"name": "uv", "lambda_max_nm": 344, "peak": 3})", "receptors[0].peak", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    const InputError e = error_of([&] { parse_species_json(species_with(c.receptors), "dir/bee.json"); });
+    EXPECT_EQ(e.file(), "dir/bee.json") << c.receptors;
+    EXPECT_EQ(e.field(), c.field) << c.receptors;
+    EXPECT_GT(e.line(), 1) << c.receptors;
+    EXPECT_NE(e.reason().find(c.message_part), std::string::npos) << c.receptors << ": " << e.what();
+  }
+  // A table is found beside the species file.
+  const Species t = parse_species_json(species_with(R"({"name": "uv", "sensitivity": "uv.csv"})"), "dir/bee.json");
+  EXPECT_EQ(*t.receptors[0].table_csv, "dir/uv.csv");
+}

@@ -336,3 +336,83 @@ TEST(EffectsFile, BadFilesNameTheFileAndTheField) {
   EXPECT_EQ(error_of("{not json"), "");
   std::filesystem::remove(path);
 }
+
+namespace {
+ReceptorMap map_of(std::array<float, 12> m) { return ReceptorMap{m}; }
+Rgb apply(const ReceptorMap& m, const Rgb& c) {
+  const auto& a = m.m;
+  return {a[0] * c.r + a[1] * c.g + a[2] * c.b + a[3], a[4] * c.r + a[5] * c.g + a[6] * c.b + a[7],
+          a[8] * c.r + a[9] * c.g + a[10] * c.b + a[11]};
+}
+}  // namespace
+
+// Receptor signals: every ray's colour goes through its material's map (the
+// background through the sky's) before the cone is integrated, in both
+// kernel copies; with the sun the mapped signal is lit as the colour is.
+TEST(Effects, ReceptorMapsApplyPerMaterialBeforeTheConeIsIntegrated) {
+  const Scene scene = ground_and_roof();
+  ReceptorMaps maps;
+  maps.materials = {map_of({1, 0, 0, 0.1f, 0, 2, 0, 0, 0.5f, 0.5f, 0.5f, 0.25f}),   // ground
+                    map_of({0, 0, 0, 0.7f, 0, 0, 0, 0.2f, 0, 0, 0, 0.05f})};      // roof: a measured spectrum
+  maps.sky = map_of({0.2f, 0.7f, 0.1f, 0, 0.4f, 1.4f, 0.2f, 0, 0.6f, 2.1f, 0.3f, 0});
+  maps.wall = maps.sky;
+  std::vector<beeview::eye::Direction> dirs;
+  for (double az = -150; az <= 150; az += 6)
+    for (double el = -80; el <= 80; el += 6) dirs.push_back({az, el});
+  const CompoundEye eye(dirs, 2.0);
+  const Sampler sampler(SamplerKind::Vogel, 64);
+  Pose pose;
+  pose.set_position({0, 0.6, 0});
+  pose.set_direction({0, 0, -1});
+  for (bool with_sun : {false, true}) {
+    Effects rgb_fx, q_fx;
+    if (with_sun) rgb_fx.sun = q_fx.sun = SunLight{{0, 1, 0}, 0.3, true};
+    q_fx.receptors = maps;
+    Renderer rgb(scene), q(scene), q_generic(scene);
+    for (Renderer* r : {&rgb, &q, &q_generic}) r->set_background(kBackground);
+    rgb.set_effects(rgb_fx);
+    q.set_effects(q_fx);
+    q_generic.set_effects(q_fx);
+    q_generic.set_kernels(Renderer::Kernels::Generic);
+    const auto a = rgb.render(eye, sampler, pose), b = q.render(eye, sampler, pose), g = q_generic.render(eye, sampler, pose);
+    int pure[3] = {0, 0, 0};
+    for (int e = 0; e < 2; ++e)
+      for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i) {
+        const std::size_t k = (e == 0 ? 0 : eye.ommatidia(0).size()) + i;
+        EXPECT_NEAR(b[k].r, g[k].r, 1e-5);
+        EXPECT_NEAR(b[k].b, g[k].b, 1e-5);
+        int kinds[3] = {0, 0, 0}, n = 0;
+        for (const Eigen::Vector3d& dc : sample_directions(sampler, eye.ommatidia(e)[i].azimuth_deg,
+                                                            eye.ommatidia(e)[i].elevation_deg, 2.0, e == 0)) {
+          Eigen::Vector3d p;
+          double t = 0;
+          ++kinds[classify(pose.position(), pose.rotation() * dc, p, t)];
+          ++n;
+        }
+        for (int kind = 0; kind < 3; ++kind) {
+          if (kinds[kind] != n) continue;
+          ++pure[kind];
+          // The RGB render's light factor (1 without the sun) times the mapped colour.
+          const Rgb base = kind == 0 ? kBackground : kind == 1 ? kGround : kRoof;
+          const float light = kind == 0 ? 1.0f : a[k].g / base.g;
+          const Rgb want = apply(kind == 0 ? maps.sky : maps.materials[kind - 1], base);
+          EXPECT_NEAR(b[k].r, light * want.r, 2e-5) << kind;
+          EXPECT_NEAR(b[k].g, light * want.g, 2e-5) << kind;
+          EXPECT_NEAR(b[k].b, light * want.b, 2e-5) << kind;
+        }
+      }
+    EXPECT_GT(pure[0], 50);
+    EXPECT_GT(pure[1], 50);
+    EXPECT_GT(pure[2], 3);
+  }
+  // Pinhole and panoramic images have no receptor signals: an error, not RGB.
+  Renderer r(scene);
+  Effects fx;
+  fx.receptors = maps;
+  r.set_effects(fx);
+  EXPECT_THROW(r.render(PinholeCamera{}, pose), beeview::InputError);
+  // One map per scene material.
+  fx.receptors->materials.pop_back();
+  r.set_effects(fx);
+  EXPECT_THROW(r.render(eye, sampler, pose), std::invalid_argument);
+}

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "beeview/spectral/receptors.h"
+
 namespace beeview::eye {
 
 // The five interommatidial angles of the zone routine (degrees, each in (0, 90]).
@@ -54,6 +56,12 @@ struct Species {
   // (a < 270, a > -90) take over; 300 / -200 are the published constants.
   double lateral_outside_deg = 300.0;
   double frontal_outside_deg = -200.0;
+  // Photoreceptor classes (docs/receptors.md): each by lambda_max (the
+  // Govardovskii et al. 2000 A1 template) or by a measured sensitivity table
+  // (a CSV path, made relative to the species file's folder on load). Empty:
+  // the species declares none (receptor outputs are then refused).
+  std::vector<spectral::ReceptorSpec> receptors;
+  std::string receptors_source;  // citation of the receptors
 };
 
 // Checks every field of an in-memory species; throws InputError naming the

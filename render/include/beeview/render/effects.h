@@ -12,12 +12,15 @@
 // * per-ommatidium acceptance: the eye (its ommatidia's acceptance_deg differ);
 // * sun: Lambert shading with shadow rays (Effects::sun; off by default,
 //   because photogrammetry textures already contain their lighting);
-// * distance haze (Effects::haze).
+// * distance haze (Effects::haze);
+// * receptor signals instead of RGB (Effects::receptors; docs/receptors.md).
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "beeview/render/texture.h"
 
@@ -39,12 +42,34 @@ struct Haze {
   Rgb colour{0.80f, 0.86f, 0.95f};
 };
 
+// An affine map from the colour a ray finds (linear RGB of the texel, vertex
+// colour or Kd, each in [0, 1]) to three receptor signals:
+// out_i = m[4i] r + m[4i+1] g + m[4i+2] b + m[4i+3], i = 0, 1, 2.
+// Receptor catches are linear in reflectance, so a spectral model of a
+// material that is linear in its RGB texture (docs/receptors.md) is one such
+// map per material, and the renderer integrates the cones as it does RGB.
+struct ReceptorMap {
+  std::array<float, 12> m{};
+};
+
+// The maps of one render: one per scene material (Scene::materials() order),
+// one for the skydome's panorama wall (and the ground below it), one for
+// the sky above it, the background colour and the haze colour.
+struct ReceptorMaps {
+  std::vector<ReceptorMap> materials;
+  ReceptorMap wall, sky;
+};
+
 struct Effects {
   // With a skydome set on the renderer, rays that miss the scene see it
   // (false: they see the background colour even if a skydome is set).
   bool skydome = true;
   std::optional<SunLight> sun;
   std::optional<Haze> haze;
+  // Receptor signals instead of RGB: every colour goes through its map, so
+  // render() returns three receptor signals per ommatidium in the Rgb
+  // fields r, g, b (bee views only; not with the filtered texture lookup).
+  std::optional<ReceptorMaps> receptors;
 };
 
 // A scene's declaration, as read from its effects file (see load_effects).

@@ -74,6 +74,13 @@ struct ViewOptions {
   // view (pinhole, panoramic or a compound eye with its .eye file; docs/gltf.md).
   // Excludes the pose options and the eye-geometry options.
   std::optional<std::string> gltf_camera;
+  // Receptor signals (session/receptors.h, docs/receptors.md): requested by
+  // `--channels receptors` (or Python's render_agent(receptors=True)); the
+  // other three need it.
+  bool receptors = false;
+  std::optional<std::string> spectra_file;  // the scene's spectra; not given: <scene>.spectra.json if present
+  std::optional<std::string> illuminant;    // d65 (default), equal-energy or a CSV file wavelength_nm,power
+  std::optional<std::string> adapt_to;      // adapting reflectance CSV; not given: an ideal white reflector
 };
 
 // Height above the ground of the default view (metres), when no position is given.
