@@ -76,7 +76,7 @@ void add_bench_effects(CLI::App& bench) {
     // The baseline: nothing declared (bilinear lookups, no skydome, the
     // constant acceptance angle, no sun, no haze), whatever the scene's effects
     // file or the options declare; each row switches one effect on.
-    const render::Effects none{false, std::nullopt, std::nullopt};
+    const render::Effects none{false, std::nullopt, std::nullopt, std::nullopt};
     const render::CompoundEye* current_eye = &eye;
     auto baseline = [&]() {
       scene.scene->set_filter(render::TextureFilter::Bilinear);

@@ -134,6 +134,7 @@ void add_flight(CLI::App& app) {
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
     for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
     const session::FlightJob job(spec, scene, eye, sampler, o->view);
+    for (const std::string& n : job.notes()) std::cerr << "beeview: warning: " << n << "\n";
 
     render::Renderer renderer(*scene.scene);
     session::configure_renderer(renderer, scene);

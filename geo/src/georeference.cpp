@@ -135,6 +135,16 @@ GeoReference GeoReference::load(const std::string& path) {
   return parse_json(read_text_file(path), path);
 }
 
+LatLonHeight GeoReference::load_radar(const std::string& path) {
+  const JsonReader doc(read_text_file(path), path);
+  const JsonObject root = doc.root({"origin", "axes", "scene_to_enu", "radar"}, "a field site's georeference");
+  for (const char* key : {"origin", "axes", "scene_to_enu"})
+    if (root.has(key))
+      root.fail(key, std::string("a DEM's georeference sidecar holds only the radar: the DEM gives the scene's ") +
+                         (key[0] == 'o' ? "origin" : "axes") + " (remove \"" + key + "\")");
+  return lla_of(doc, root, "radar");
+}
+
 std::string GeoReference::to_json() const {
   auto lla = [](const LatLonHeight& p) { return json{{"lat_deg", p.lat_deg}, {"lon_deg", p.lon_deg}, {"height_m", p.height_m}}; };
   json doc = {{"origin", lla(origin())}};

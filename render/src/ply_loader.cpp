@@ -492,7 +492,7 @@ void check_vertex_index(std::int64_t index, std::int64_t corner, const FaceCheck
                         const Where& w) {
   if (index < 0 || static_cast<std::uint64_t>(index) >= fc.vertex_count)
     throw InputError(w.path, w.line, property,
-                     w.record() + ", corner " + std::to_string(corner + 1) + ": vertex " + std::to_string(index) +
+                     w.record() + ", corner " + std::to_string(corner) + " (also from 0): vertex " + std::to_string(index) +
                          " does not exist: the file has " + std::to_string(fc.vertex_count) +
                          (fc.vertex_count == 1 ? " vertex (0)"
                                                : " vertices (0 to " + std::to_string(fc.vertex_count - 1) + ")"));

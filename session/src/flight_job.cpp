@@ -82,12 +82,18 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
   // Each frame above the ground below it (the last ground seen where a ray misses).
   std::vector<geo::PathPoint> points;
   double last_ground = scene.scene->bounds_min().dot(up);
+  std::size_t groundless = 0, first_groundless = 0, last_groundless = 0;
   for (geo::PathPoint p : path.poses(times)) {
     Eigen::Vector3d pos = p.scene_m;
     if (!p.has_height) {
       const Eigen::Vector3d above = pos - pos.dot(up) * up + (highest_along(*scene.scene, up) + 10) * up;
       const auto d = scene.scene->distance(above, -up);
-      if (d) last_ground = above.dot(up) - *d;
+      if (d) {
+        last_ground = above.dot(up) - *d;
+      } else {
+        if (!groundless++) first_groundless = poses_.size();
+        last_groundless = poses_.size();
+      }
       pos = pos - pos.dot(up) * up + (last_ground + spec_.height_above_ground_m) * up;
     }
     p.scene_m = pos;
@@ -102,6 +108,16 @@ FlightJob::FlightJob(FlightSpec spec, const LoadedScene& scene, const render::Co
     pose.roll(view.roll_deg);
     points.push_back(p);
     poses_.push_back(pose);
+  }
+  if (groundless) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "%zu of %zu frames (the first at t = %.2f s, the last at t = %.2f s) have no ground below them: "
+                  "outside the scene%s or over holes in it; they are flown at --height-above-ground above the last "
+                  "ground seen",
+                  groundless, poses_.size(), times[first_groundless], times[last_groundless],
+                  scene.terrain ? " (the DEM)" : "");
+    notes_.push_back(buf);
   }
   width_ = eye_.image_width(spec_.ommatidium_px);
   height_ = eye_.image_height(spec_.ommatidium_px);

@@ -31,10 +31,10 @@ Eigen::Vector3d above_ground(const render::Scene& scene, const geo::GeoReference
   const Eigen::Vector3d up = scene_up(georef);
   const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
   const auto d = scene.distance(above, -up);
-  if (!d)
-    throw InputError("", 0, field,
-                     std::string("no ground below the camera position") +
-                         (field.rfind("--", 0) == 0 ? " (give --position x,y,z for scenes without ground)" : ""));
+  if (!d && field.rfind("--", 0) == 0)
+    throw OptionError(field, "no ground below the camera position (a hole or the edge of the scene: give --position "
+                             "x,y,z, or --at-crs/--at-lla on a georeferenced scene, where there is ground)");
+  if (!d) throw InputError("", 0, field, "no ground below the camera position");
   return above - (*d - height_m) * up;
 }
 
@@ -78,7 +78,7 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
     const Eigen::Vector3d above = p - p.dot(up) * up + (highest_along(scene, up) + 10) * up;
     if (!scene.distance(above, -up))
       throw OptionError("--at-crs", "the point " + o.at_crs->substr(o.at_crs->find(',') + 1) +
-                                        " is outside the scene (no ground on its vertical)");
+                                        " has no ground on its vertical (outside the scene, or over a hole in it)");
     if (!has_h && !hag_given) hag = kDefaultViewHeight_m;  // no height given: above the ground
     if (has_h && hag_given) replaced("--at-crs", lla.height_m);
   } else if (!o.at_radar.empty()) {
@@ -91,8 +91,28 @@ render::Pose make_pose(const ViewOptions& o, const render::Scene& scene, const g
     p = {o.scene ? c.x() : 0.0, c.y(), o.scene ? c.z() : 0.0};
     if (!hag_given) hag = kDefaultViewHeight_m;
   }
-  // Named after what the user gave: the height, else the scene whose centre has no ground.
-  if (hag) p = above_ground(scene, georef, p, *hag, hag_given ? "--height-above-ground" : "--scene");
+  // Named after what the user gave: the height, the place, else the scene whose centre has no ground.
+  const char* place = hag_given        ? "--height-above-ground"
+                      : o.at_crs       ? "--at-crs"
+                      : !o.at_radar.empty() ? "--at-radar"
+                      : o.dem          ? "--dem"
+                                       : "--scene";
+  if (hag) {
+    p = above_ground(scene, georef, p, *hag, place);
+  } else {
+    // A height given outright (--position, --at-lla, --at-utm, a height in
+    // --at-crs or --at-radar) that puts the camera under the ground: surface
+    // above, none below. Usually a datum mix-up (ellipsoidal vs geoid heights).
+    const Eigen::Vector3d up = scene_up(georef);
+    const auto above_m = scene.distance(p, up);
+    if (above_m && !scene.distance(p, -up)) {
+      std::snprintf(buf, sizeof buf,
+                    "the camera is under the ground: a surface %.4g m above it and none below (check the height "
+                    "and its datum, or use --height-above-ground)",
+                    *above_m);
+      note(buf);
+    }
+  }
   pose.set_position(p);
   if (!o.look_at.empty())
     pose.look_at(vec3(o.look_at, "--look-at"), vec3(o.up, "--up"));

@@ -33,7 +33,7 @@ std::unique_ptr<geo::GeoReference> terrain_georeference(const ViewOptions& o, co
   const geo::GeoReference g = terrain::terrain_georeference(info);
   const std::string sidecar = georeference_sidecar(o);
   std::optional<geo::LatLonHeight> radar;
-  if (o.georef_file || std::filesystem::exists(sidecar)) radar = geo::GeoReference::load(sidecar).radar();
+  if (o.georef_file || std::filesystem::exists(sidecar)) radar = geo::GeoReference::load_radar(sidecar);
   return std::make_unique<geo::GeoReference>(g.origin(), g.scene_to_enu(), radar);
 }
 }  // namespace
@@ -43,9 +43,15 @@ std::unique_ptr<geo::GeoReference> load_georeference(const ViewOptions& o) {
     const terrain::TerrainInfo info = terrain::inspect_terrain(terrain_options(o));
     // A place outside the DEM fails before the (possibly long) load.
     bool has_h = false;
-    if (o.at_crs && !terrain::over_dem(info, parse_at_crs(*o.at_crs, has_h)))
-      throw OptionError("--at-crs", "the point " + o.at_crs->substr(o.at_crs->find(',') + 1) +
-                                        " is outside the DEM " + *o.dem);
+    if (o.at_crs && !terrain::over_dem(info, parse_at_crs(*o.at_crs, has_h))) {
+      const terrain::RasterSummary& d = info.dem;
+      const std::string crs = d.crs_code.empty() ? d.crs_name : d.crs_code;
+      throw OptionError("--at-crs", "the point " + o.at_crs->substr(o.at_crs->find(',') + 1) + " is outside the DEM " +
+                                        *o.dem + " (which covers x " + format_number(d.min_x) + " to " +
+                                        format_number(d.max_x) + ", y " + format_number(d.min_y) + " to " +
+                                        format_number(d.max_y) + " in " + crs +
+                                        "; x is the easting or longitude, y the northing or latitude)");
+    }
     return terrain_georeference(o, info);
   }
   if (o.georef_file) return std::make_unique<geo::GeoReference>(geo::GeoReference::load(*o.georef_file));

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "beeview/core/input_error.h"
@@ -99,6 +100,16 @@ void site_colour(double dx, double dy, double* rgb) {
 }
 }  // namespace
 
+std::pair<double, double> demo_site_centre(const std::string& crs) {
+  double x = kDemoSiteCentreX, y = kDemoSiteCentreY;
+  if (crs == "EPSG:25832" || crs.empty()) return {x, y};
+  const CrsTransform t(Crs::from_user_input("EPSG:25832", "", "--crs"), Crs::from_user_input(crs, "", "--crs"), "",
+                       "--crs");
+  if (!t.transform(1, &x, &y, nullptr) || !std::isfinite(x) || !std::isfinite(y))
+    throw InputError("", 0, "--crs", "the demo site's place (51.0 N, 8.9 E) is outside " + crs + "'s area");
+  return {x, y};
+}
+
 DemoSite write_demo_site(const std::string& dir, const DemoSiteOptions& o,
                          const std::function<void(const std::string&)>& progress) {
   if (o.dem_posts < 16 || o.dem_posts > 30000) throw InputError("", 0, "--dem-size", "must be 16..30000 posts");
@@ -109,9 +120,15 @@ DemoSite write_demo_site(const std::string& dir, const DemoSiteOptions& o,
   if (ec) throw InputError(dir, 0, "", "cannot create the folder: " + ec.message());
   const int n = o.dem_posts;
   const double half = n * o.post_m / 2;
+  double cx = 0, cy = 0;
+  if (o.centre_x && o.centre_y) {
+    cx = *o.centre_x, cy = *o.centre_y;
+  } else {
+    std::tie(cx, cy) = demo_site_centre(o.crs);
+  }
   RasterSpec dem;
   dem.width = dem.height = n;
-  dem.geotransform = {o.centre_x - half, o.post_m, 0, o.centre_y + half, 0, -o.post_m};
+  dem.geotransform = {cx - half, o.post_m, 0, cy + half, 0, -o.post_m};
   dem.crs = o.crs;
   const DemoSite out{dir + "/dem.tif", dir + "/ortho.tif"};
   if (progress) progress("demo-site: writing " + out.dem);
@@ -125,7 +142,7 @@ DemoSite write_demo_site(const std::string& dir, const DemoSiteOptions& o,
   ortho.width = ortho.height = m;
   ortho.bands = 3;
   ortho.byte = true;
-  ortho.geotransform = {o.centre_x - half, px, 0, o.centre_y + half, 0, -px};
+  ortho.geotransform = {cx - half, px, 0, cy + half, 0, -px};
   ortho.crs = o.crs;
   if (progress) progress("demo-site: writing " + out.ortho);
   write_geotiff(out.ortho, ortho, [&](int r, double* v) {

@@ -296,14 +296,14 @@ TEST(Ply, OutOfRangeIndexNamesTheFileAndTheFace) {
   EXPECT_EQ(e.file(), path);
   EXPECT_EQ(e.line(), 15);
   EXPECT_EQ(e.field(), "vertex_indices");
-  EXPECT_EQ(e.reason(), "face 1 (counting from 0), corner 3: vertex 7 does not exist: the file has 4 vertices (0 to 3)");
+  EXPECT_EQ(e.reason(), "face 1 (counting from 0), corner 2 (also from 0): vertex 7 does not exist: the file has 4 vertices (0 to 3)");
   // Negative indices too, and in a binary file (no lines there).
   Bytes b;
   for (int i = 0; i < 3; ++i) b.put(float(i)).put(0.0f).put(-2.0f);
   b.put(std::uint8_t{3}).put(std::int32_t{0}).put(std::int32_t{-1}).put(std::int32_t{2});
   write_text(path, header("binary_little_endian", 3, 1, "") + b.s);
   e = input_error_of([&] { Scene::load_ply(path); });
-  EXPECT_EQ(e.what(), path + ": vertex_indices: face 0 (counting from 0), corner 2: vertex -1 does not exist: the "
+  EXPECT_EQ(e.what(), path + ": vertex_indices: face 0 (counting from 0), corner 1 (also from 0): vertex -1 does not exist: the "
                              "file has 3 vertices (0 to 2)");
 }
 

@@ -7,6 +7,7 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/geo/georeference.h"
+#include "beeview/session/flight_job.h"
 #include "beeview/session/pose.h"
 #include "beeview/session/view_setup.h"
 #include "beeview/terrain/demo_site.h"
@@ -76,10 +77,14 @@ TEST(TerrainView, AtCrsOutsideTheDemOrInAnUnknownCrsIsAnOptionError) {
   o.at_crs = "EPSG:32632,495000,5629000";
   EXPECT_EQ(option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); }),
             std::make_pair(std::string("--at-crs"),
-                           std::string("the point 495000,5629000 is outside the scene (no ground on its vertical)")));
-  // Before the load, against the DEM's extent.
+                           std::string("the point 495000,5629000 has no ground on its vertical (outside the scene, or "
+                                       "over a hole in it)")));
+  // Before the load, against the DEM's extent (which the message gives).
   EXPECT_EQ(option_error([&] { session::load_scene(o); }),
-            std::make_pair(std::string("--at-crs"), "the point 495000,5629000 is outside the DEM " + *o.dem));
+            std::make_pair(std::string("--at-crs"),
+                           "the point 495000,5629000 is outside the DEM " + *o.dem +
+                               " (which covers x 490799 to 491201, y 5628799 to 5629201 in EPSG:32632; x is the "
+                               "easting or longitude, y the northing or latitude)"));
   o.at_crs = "EPSG:999999,1,2";
   const auto e = option_error([&] { session::make_pose(o, *ls.scene, ls.georef.get()); });
   EXPECT_EQ(e.first, "--at-crs");
@@ -104,9 +109,21 @@ TEST(TerrainView, ARadarSidecarCombinesWithTheDemsGeoreference) {
   o.dem = write_site(dir);
   const geo::LatLonHeight radar = geo::lla_from_utm({32, true, 491050, 5629020}, 230);
   char json[300];
+  // With an origin: an error (the DEM gives it).
   std::snprintf(json, sizeof json,
                 "{\"origin\": {\"lat_deg\": 0, \"lon_deg\": 0, \"height_m\": 0},\n"
                 " \"radar\": {\"lat_deg\": %.12f, \"lon_deg\": %.12f, \"height_m\": 230}}",
+                radar.lat_deg, radar.lon_deg);
+  test::write_text(dir.file("site.georef.json"), json);
+  try {
+    session::load_scene(o);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.file("site.georef.json"));
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.field(), "origin");
+  }
+  std::snprintf(json, sizeof json, "{\"radar\": {\"lat_deg\": %.12f, \"lon_deg\": %.12f, \"height_m\": 230}}",
                 radar.lat_deg, radar.lon_deg);
   test::write_text(dir.file("site.georef.json"), json);
   const session::LoadedScene ls = session::load_scene(o);
@@ -137,4 +154,68 @@ TEST(TerrainView, MissesGetRendersDefaultBackgroundInEveryJob) {
   EXPECT_FLOAT_EQ(img.at(1, 1, 0), 0.62f);
   EXPECT_FLOAT_EQ(img.at(1, 1, 1), 0.76f);
   EXPECT_FLOAT_EQ(img.at(1, 1, 2), 0.94f);
+}
+
+TEST(TerrainView, ACameraUnderTheGroundIsNotedAndAHoleNamesTheDem) {
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);
+  const session::LoadedScene ls = session::load_scene(o);
+  // 150 m below the terrain (heights near 200 m above the ellipsoid).
+  session::ViewOptions u = o;
+  u.at_crs = "EPSG:32632,491050,5629010,50";
+  std::vector<std::string> notes;
+  session::make_pose(u, *ls.scene, ls.georef.get(), &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0].rfind("the camera is under the ground: a surface 1", 0), 0u) << notes[0];
+  // Above it: no note.
+  u.at_crs = "EPSG:32632,491050,5629010,260";
+  notes.clear();
+  session::make_pose(u, *ls.scene, ls.georef.get(), &notes);
+  EXPECT_TRUE(notes.empty());
+
+  // A DEM whose centre is a nodata hole: the default view names --dem.
+  terrain::RasterSpec s;
+  s.width = s.height = 21;
+  s.geotransform = {491000 - 21, 2, 0, 5629000 + 21, 0, -2};
+  s.crs = "EPSG:32632";
+  s.nodata = -9999;
+  session::ViewOptions h;
+  h.dem = dir.file("hole.tif");
+  terrain::write_geotiff(*h.dem, s, [&](int r, double* v) {
+    for (int c = 0; c < s.width; ++c) v[c] = (std::abs(r - 10) <= 3 && std::abs(c - 10) <= 3) ? -9999 : 200;
+  });
+  const session::LoadedScene lh = session::load_scene(h);
+  const auto e = option_error([&] { session::make_pose(h, *lh.scene, lh.georef.get()); });
+  EXPECT_EQ(e.first, "--dem");
+  EXPECT_NE(e.second.find("no ground below the camera position"), std::string::npos) << e.second;
+}
+
+TEST(TerrainView, AFlightLeavingTheDemIsNoted) {
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);  // 400 m x 400 m around the scene origin
+  const session::LoadedScene ls = session::load_scene(o);
+  render::CompoundEye eye(std::vector<eye::Direction>{{0, 0}, {10, 0}}, 2.6);
+  const render::Sampler sampler(render::SamplerKind::Vogel, 4);
+  session::FlightSpec spec;
+  spec.format = "lla";  // without heights: flown above the ground
+  spec.track_label = "t.csv";
+  spec.fps = 1;
+  spec.out = dir.file("out");
+  auto track = [&](double x_end_m, double t_end_s) {
+    char buf[256];
+    const geo::LatLonHeight a = ls.georef->lla_from_scene({0, 0, 0}), b = ls.georef->lla_from_scene({x_end_m, 0, 0});
+    std::snprintf(buf, sizeof buf, "time_s,lat,lon\n0,%.10f,%.10f\n%g,%.10f,%.10f\n", a.lat_deg, a.lon_deg, t_end_s,
+                  b.lat_deg, b.lon_deg);
+    return std::string(buf);
+  };
+  // East from the origin at 50 m/s: out of the DEM (x > 201 m) after t = 4 s.
+  spec.track_text = track(500, 10);
+  const session::FlightJob job(spec, ls, eye, sampler, o, session::FlightJob::Access::kReadOnly);
+  ASSERT_EQ(job.notes().size(), 1u);
+  EXPECT_EQ(job.notes()[0].rfind("5 of 10 frames (the first at t = 5.00 s, the last at t = 9.00 s) have no ground below them: outside the scene (the DEM)", 0), 0u) << job.notes()[0];
+  spec.track_text = track(150, 3);
+  const session::FlightJob inside(spec, ls, eye, sampler, o, session::FlightJob::Access::kReadOnly);
+  EXPECT_TRUE(inside.notes().empty());
 }

@@ -344,3 +344,20 @@ TEST(Terrain, PostsOffTheGlobeAreRefusedNamingTheDem) {
     EXPECT_NE(e.reason().find("outside the domain of WGS 84"), std::string::npos) << e.reason();
   }
 }
+
+TEST(Terrain, TheDemoSiteInAnotherCrsStaysInItsPlace) {
+  // The same point on the ground (near the demo world's radar) in ETRS89 /
+  // UTM 32N and in ETRS89-LAEA Europe: one latitude and longitude.
+  const terrain::Crs utm = terrain::Crs::from_user_input("EPSG:25832", "", "crs");
+  const terrain::Crs laea = terrain::Crs::from_user_input("EPSG:3035", "", "crs");
+  const auto [x, y] = terrain::demo_site_centre("EPSG:3035");
+  EXPECT_GT(std::abs(x - terrain::kDemoSiteCentreX), 1e5);  // other numbers ...
+  const geo::LatLonHeight a = terrain::lla_from_crs(utm, terrain::kDemoSiteCentreX, terrain::kDemoSiteCentreY, 0, "", "");
+  const geo::LatLonHeight b = terrain::lla_from_crs(laea, x, y, 0, "", "");
+  EXPECT_NEAR(a.lat_deg, b.lat_deg, 1e-8);  // ... one place
+  EXPECT_NEAR(a.lon_deg, b.lon_deg, 1e-8);
+  EXPECT_NEAR(a.lat_deg, 50.8, 0.1);
+  const auto [ux, uy] = terrain::demo_site_centre("EPSG:25832");
+  EXPECT_EQ(ux, terrain::kDemoSiteCentreX);
+  EXPECT_EQ(uy, terrain::kDemoSiteCentreY);
+}

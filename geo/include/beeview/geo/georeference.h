@@ -48,6 +48,10 @@ class GeoReference {
   // Parses / loads the sidecar JSON; errors name the file and field.
   static GeoReference parse_json(const std::string& text, const std::string& label);
   static GeoReference load(const std::string& path);
+  // A field site's sidecar (<dem>.georef.json): only {"radar": {"lat_deg",
+  // "lon_deg", "height_m"}}, since the DEM gives the origin and the axes
+  // (an "origin", "axes" or "scene_to_enu" there is an error saying so).
+  static LatLonHeight load_radar(const std::string& path);
   std::string to_json() const;
 
   const LatLonHeight& origin() const { return frame_.origin(); }

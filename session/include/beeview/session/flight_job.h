@@ -69,6 +69,10 @@ class FlightJob {
   // track, settings and poses).
   std::string sidecar_path() const;
   SidecarState sidecar_state() const;
+  // What the user should know, e.g. frames with no ground below them
+  // (outside the scene or over holes: their height is held at the last
+  // ground seen).
+  const std::vector<std::string>& notes() const { return notes_; }
 
  private:
   FlightSpec spec_;
@@ -77,6 +81,7 @@ class FlightJob {
   std::vector<render::Pose> poses_;
   int width_ = 0, height_ = 0;
   nlohmann::json sidecar_;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace beeview::session

@@ -30,8 +30,15 @@ struct DemoSiteOptions {
   double post_m = 1.0;        // DEM spacing (metres), (0, 1000]
   int ortho_per_post = 5;     // orthophoto pixels per DEM post and side, [1, 20]
   std::string crs = "EPSG:25832";
-  double centre_x = 491420, centre_y = 5629290;  // the site's centre in the CRS (near the demo world)
+  // The site's centre in the CRS; not given: the point near the demo world
+  // (EPSG:25832 491420, 5629290, in Marburg) transformed into the CRS.
+  std::optional<double> centre_x, centre_y;
 };
+
+// The demo site's default centre (EPSG:25832) and where it is in another CRS
+// (x, y in its units). Throws InputError naming --crs if PROJ cannot put it there.
+inline constexpr double kDemoSiteCentreX = 491420, kDemoSiteCentreY = 5629290;
+std::pair<double, double> demo_site_centre(const std::string& crs);
 
 struct DemoSite {
   std::string dem, ortho;  // the files written
