@@ -24,6 +24,8 @@ add_library(beeview_cli STATIC
   cmd_demo_scene.cpp
   cmd_demo_site.cpp
   cmd_scene_info.cpp
+  cmd_receptors.cpp
+  cmd_sun.cpp
   cmd_render.cpp
   cmd_bench.cpp
   cmd_bench_accuracy.cpp

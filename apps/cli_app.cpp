@@ -58,6 +58,8 @@ void build_tree(CLI::App& app) {
   add_demo_scene(app);
   add_demo_site(app);
   add_scene_info(app);
+  add_receptors(app);
+  add_sun(app);
   add_render(app);
   add_bench(app);
   add_flight(app);

@@ -30,6 +30,8 @@ void add_eye_validate(CLI::App& eye);
 void add_eye_fit_species(CLI::App& eye);
 void add_demo_scene(CLI::App& app);
 void add_demo_site(CLI::App& app);
+void add_receptors(CLI::App& app);
+void add_sun(CLI::App& app);
 void add_scene_info(CLI::App& app);
 void add_render(CLI::App& app);
 void add_bench(CLI::App& app);

@@ -10,6 +10,7 @@
 #include "beeview/session/gltf_view.h"
 #include "beeview/session/pose.h"
 #include "beeview/session/view_setup.h"
+#include "beeview/session/receptors.h"
 #include "cli_common.h"
 #include "view_options_cli.h"
 
@@ -35,6 +36,7 @@ void add_render(CLI::App& app) {
     std::vector<double> background{session::kDefaultBackground.r, session::kDefaultBackground.g, session::kDefaultBackground.b};
     CLI::Option* background_opt = nullptr;
     std::string out, agent;
+    std::string channels = "rgb";
     bool force = false;
     CLI::Option *width_opt = nullptr, *height_opt = nullptr, *hfov_opt = nullptr, *vfov_opt = nullptr;
     CLI::App* cmd = nullptr;
@@ -46,6 +48,7 @@ void add_render(CLI::App& app) {
   o->cmd = cmd;
   ViewOptionSet set;
   set.gltf_camera = true;
+  set.receptors = true;
   add_view_options(cmd, o->view, set);
   const render::PinholeCamera pin0;
   const render::PanoramicCamera pano0;
@@ -73,6 +76,12 @@ void add_render(CLI::App& app) {
   CLI::Option* out = cmd->add_option("-o,--out", o->out, "output image (default bee-view.png; an existing default is kept unless --force)")
                          ->check(output_file());
   cmd->add_option("--agent", o->agent, "also write per-ommatidium colours and world-frame viewing directions: .csv or .npy (bee camera)")->check(output_file());
+  cmd->add_option("--channels", o->channels,
+                  "rgb, or receptors: the species' photoreceptor signals (bee camera; docs/receptors.md): -o .exr/.tif "
+                  "writes the adapted catches as floats, .png the excitations in false colour (UV blue, blue green, green red); "
+                  "--agent gains q_*, e_*, hex_x, hex_y")
+      ->check(CLI::IsMember({"rgb", "receptors"}))
+      ->capture_default_str();
   cmd->add_flag("--force", o->force, "allow replacing the default output file bee-view.png (-o FILE is always replaced)")
       ->excludes(out);
   cmd->callback([o]() {
@@ -94,7 +103,8 @@ void add_render(CLI::App& app) {
     static const char* const kBeeOnly[] = {"--ommatidium-px", "--agent", "--eye", "--eye-file", "--eye-scale-m-per-mm",
                                            "--acceptance-rule", "--acceptance-deg", "--eye-layout", "--species",
                                            "--border", "--border-table", "--profile", "--zone3-factor", "--eye-offset",
-                                           "--quality", "--samples", "--sampler"};
+                                           "--quality", "--samples", "--sampler", "--channels"};
+    o->view.receptors = o->channels == "receptors";
     if (o->camera != "bee")
       for (const char* name : kBeeOnly)
         if (o->cmd->get_option(name)->count() > 0)
@@ -114,6 +124,7 @@ void add_render(CLI::App& app) {
                                            "from the aspect ratio)");
     const bool npy_agent = !o->agent.empty() && agent_is_npy(o->agent);
     render::check_image_path(out);
+    const bool float_out = o->view.receptors && render::is_float_image_path(out);
     const Eigen::Vector3d bg = session::vec3(o->background, "--background");
     // Check everything that can be checked before the (slow) scene load.
     render::PinholeCamera pin;
@@ -140,6 +151,16 @@ void add_render(CLI::App& app) {
     std::optional<render::CompoundEye> eye;
     if (!gltf_camera) eye.emplace(session::make_eye(o->view, stderr_messages()));
 
+    // Receptors: the species' curves, the illuminant, the spectra file, before the scene is read.
+    std::optional<session::ReceptorInputs> receptor_inputs;
+    if (o->view.receptors) {
+      receptor_inputs = session::load_receptor_inputs(o->view, session::spectra_sidecar(o->view));
+      if (receptor_inputs->receptors.size() != 3)
+        throw CLI::ValidationError("--channels", "a receptor image needs 3 receptors; " +
+                                                     receptor_inputs->species_label + " has " +
+                                                     std::to_string(receptor_inputs->receptors.size()) +
+                                                     " (Python's render_agent gives any number)");
+    }
     const session::LoadedScene scene = session::load_scene(o->view, stderr_messages());
     std::cerr << "beeview: loaded " << scene.path << " (" << scene.scene->triangle_count() << " triangles, "
               << scene.load_s << " s)\n";
@@ -188,13 +209,39 @@ void add_render(CLI::App& app) {
       image = renderer.render(pin, pose);
     } else if (camera == "panoramic") {
       image = renderer.render(pano, pose);
+    } else if (receptor_inputs) {
+      const session::ReceptorSetup setup = session::make_receptor_setup(*receptor_inputs, *scene.scene);
+      std::cerr << "beeview: " << session::describe(setup) << "\n";
+      const session::ReceptorSignals sig = session::render_receptors(renderer, setup, *eye, sampler, pose);
+      // The image: adapted catches q in the species' order (floats), or the
+      // excitations E = q / (q + 1) in false colour after UV photography:
+      // shortest-wave receptor blue, middle green, longest red (a white
+      // reflector is mid-grey, E = 0.5; nothing saturates).
+      const std::vector<int>& ord = setup.inputs.hexagon_order;
+      std::vector<render::Rgb> shown(eye->size());
+      for (std::size_t k = 0; k < shown.size(); ++k) {
+        const auto& q = sig.q[k];
+        const auto& e = sig.e[k];
+        shown[k] = float_out ? render::Rgb{float(q[0]), float(q[1]), float(q[2])}
+                             : render::Rgb{float(e[ord[2]]), float(e[ord[1]]), float(e[ord[0]])};
+      }
+      image = eye->paint(shown, o->ommatidium_px);
+      if (!o->agent.empty()) {
+        const auto colours = renderer.render(*eye, sampler, pose);  // the agent file keeps its r, g, b
+        const render::AgentColumns extra = session::receptor_agent_columns(sig);
+        agent = npy_agent ? render::agent_npy(*eye, colours, pose, extra) : render::agent_csv(*eye, colours, pose, extra);
+      }
     } else {
       const auto colours = renderer.render(*eye, sampler, pose);
       image = eye->paint(colours, o->ommatidium_px);
       if (!o->agent.empty())
         agent = npy_agent ? render::agent_npy(*eye, colours, pose) : render::agent_csv(*eye, colours, pose);
     }
-    render::write_image(image, out);
+    if (float_out)
+      render::write_float_image(image, out, receptor_inputs ? session::receptor_names(*receptor_inputs)
+                                                           : std::vector<std::string>{"R", "G", "B"});
+    else
+      render::write_image(image, out);
     if (!o->agent.empty()) {
       try {
         write_file_atomic(o->agent, agent);

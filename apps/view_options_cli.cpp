@@ -197,6 +197,18 @@ void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set)
         ->check(number_in(0, 1e12, true));
     declare_override(cmd, "--haze", effects->get_name(), "the effects file's haze distance", false);
   }
+  if (set.receptors) {
+    cmd->add_option("--spectra", o.spectra_file,
+                    "receptor signals: the scene's spectra (JSON; default: <scene>.spectra.json next to the scene, if "
+                    "any; docs/receptors.md)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--illuminant", o.illuminant,
+                    "receptor signals: d65 (default), equal-energy or a CSV file wavelength_nm,power");
+    cmd->add_option("--adapt-to", o.adapt_to,
+                    "receptor signals: the adapting reflectance (CSV wavelength_nm,reflectance; default: an ideal "
+                    "white reflector under the illuminant)")
+        ->check(CLI::ExistingFile);
+  }
 }
 
 }  // namespace beeview::app

@@ -20,6 +20,7 @@ struct ViewOptionSet {
   bool acceptance_rule = true;  // --acceptance-rule
   bool eye_layout = true;       // --eye-layout (commands that paint the bee image)
   bool gltf_camera = false;     // --gltf-camera (commands that render one view: render)
+  bool receptors = false;       // --spectra, --illuminant, --adapt-to (commands with --channels receptors: render)
 };
 // Registers the view options of `set` on cmd, bound to o's fields.
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set = {});

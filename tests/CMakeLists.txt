@@ -40,7 +40,8 @@ target_link_libraries(render_tests PRIVATE beeview_render nlohmann_json::nlohman
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
 
 # What the command line and Python share (session/): view options, seasons.
-beeview_test(session_tests session test_season.cpp test_view_options.cpp test_terrain_view.cpp test_gltf_view.cpp)
+beeview_test(session_tests session test_season.cpp test_view_options.cpp test_terrain_view.cpp test_gltf_view.cpp
+  test_receptors.cpp)
 target_link_libraries(session_tests PRIVATE beeview_session)
 
 # The command line, run as a user would (exit codes, files, messages).

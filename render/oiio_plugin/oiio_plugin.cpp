@@ -77,7 +77,19 @@ std::string write_tiff_pages(const std::string& path, int pages,
   return {};
 }
 
-const ImagePlugin kPlugin{beeview::render::detail::kImagePluginAbi, read, size, can_write, write, write_tiff_pages};
+std::string write_float(const std::string& path, const std::string& extension, int width, int height,
+                        const std::vector<std::string>& channel_names, const float* pixels) {
+  auto out = OIIO::ImageOutput::create(extension);
+  if (!out) return "no image writer for this extension: " + OIIO::geterror();
+  OIIO::ImageSpec spec(width, height, static_cast<int>(channel_names.size()), OIIO::TypeDesc::FLOAT);
+  spec.channelnames = channel_names;
+  if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels) || !out->close())
+    return "writing failed: " + out->geterror();
+  return {};
+}
+
+const ImagePlugin kPlugin{beeview::render::detail::kImagePluginAbi, read, size, can_write, write, write_tiff_pages,
+                          write_float};
 
 }  // namespace
 

@@ -445,29 +445,51 @@ std::vector<double> agent_directions(const CompoundEye& eye, const Pose& pose) {
   return out;
 }
 
-std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose) {
+namespace {
+void check_agent_columns(const CompoundEye& eye, const std::vector<Rgb>& colours, const AgentColumns& extra) {
   if (colours.size() != eye.size()) throw InputError("", 0, "colours", "one colour per ommatidium expected");
+  if (!extra.names.empty() && extra.rows.size() != eye.size())
+    throw InputError("", 0, "agent columns", "one row per ommatidium expected");
+  for (const auto& r : extra.rows)
+    if (r.size() != extra.names.size()) throw InputError("", 0, "agent columns", "one value per column expected");
+}
+}  // namespace
+
+std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose,
+                      const AgentColumns& extra) {
+  check_agent_columns(eye, colours, extra);
   const std::vector<double> dir = agent_directions(eye, pose);
-  std::string out = "eye,index,azimuth_deg,elevation_deg,r,g,b,dir_x,dir_y,dir_z\n";
+  std::string out = "eye,index,azimuth_deg,elevation_deg,r,g,b,dir_x,dir_y,dir_z";
+  for (const auto& n : extra.names) out += "," + n;
+  out += "\n";
   char buf[320];
   std::size_t k = 0;
   for (int e = 0; e < 2; ++e)
     for (std::size_t i = 0; i < eye.ommatidia(e).size(); ++i, ++k) {
       const auto& o = eye.ommatidia(e)[i];
-      std::snprintf(buf, sizeof buf, "%d,%zu,%.17g,%.17g,%.9g,%.9g,%.9g,%.17g,%.17g,%.17g\n", e, i,
+      std::snprintf(buf, sizeof buf, "%d,%zu,%.17g,%.17g,%.9g,%.9g,%.9g,%.17g,%.17g,%.17g", e, i,
                     agent_azimuth_deg(o.azimuth_deg), o.elevation_deg, colours[k].r, colours[k].g, colours[k].b,
                     dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]);
       out += buf;
+      if (!extra.names.empty())
+        for (double v : extra.rows[k]) {
+          std::snprintf(buf, sizeof buf, ",%.9g", v);
+          out += buf;
+        }
+      out += "\n";
     }
   return out;
 }
 
-std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose) {
-  if (colours.size() != eye.size()) throw InputError("", 0, "colours", "one colour per ommatidium expected");
+std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose,
+                      const AgentColumns& extra) {
+  check_agent_columns(eye, colours, extra);
   const std::vector<double> dir = agent_directions(eye, pose);
+  const std::size_t cols = 10 + extra.names.size();
   // NPY format 1.0: magic, version, little-endian header length, a Python
   // dict literal padded with spaces to a multiple of 64 bytes, then the data.
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(eye.size()) + ", 10), }";
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(eye.size()) + ", " +
+                       std::to_string(cols) + "), }";
   const std::size_t prefix = 10;
   std::size_t total = prefix + header.size() + 1;
   header.append((64 - total % 64) % 64, ' ');
@@ -485,6 +507,8 @@ std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, c
                               o.elevation_deg, colours[k].r, colours[k].g, colours[k].b,
                               dir[3 * k], dir[3 * k + 1], dir[3 * k + 2]};
       out.append(reinterpret_cast<const char*>(row), sizeof row);  // x86-64: little-endian
+      if (!extra.names.empty())
+        out.append(reinterpret_cast<const char*>(extra.rows[k].data()), extra.rows[k].size() * sizeof(double));
     }
   return out;
 }

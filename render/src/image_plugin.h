@@ -35,10 +35,15 @@ struct ImagePlugin {
   std::string (*write_tiff_pages)(
       const std::string& path, int pages,
       const std::function<std::string(int, int*, int*, std::vector<std::uint8_t>*)>& page);
+  // Writes 32-bit float pixels (channel_names.size() channels, interleaved)
+  // in the format of `extension`, naming the channels (OpenEXR keeps the
+  // names; TIFF keeps the values).
+  std::string (*write_float)(const std::string& path, const std::string& extension, int width, int height,
+                             const std::vector<std::string>& channel_names, const float* pixels);
 };
 
 // Changes whenever ImagePlugin changes: a plugin of another build is refused.
-constexpr int kImagePluginAbi = 1;
+constexpr int kImagePluginAbi = 2;
 
 // The entry point the plugin exports (extern "C", so dlsym finds it by name).
 using ImagePluginEntry = const ImagePlugin* (*)();

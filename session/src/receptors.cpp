@@ -6,6 +6,7 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/core/json_reader.h"
+#include "beeview/session/demo_cache.h"
 #include "beeview/session/eye_options.h"
 #include "beeview/spectral/illuminant.h"
 
@@ -220,6 +221,33 @@ ReceptorSignals render_receptors(const render::Renderer& renderer, const Recepto
   }
   if (stats) *stats = total;
   return out;
+}
+
+render::AgentColumns receptor_agent_columns(const ReceptorSignals& sig) {
+  render::AgentColumns c;
+  for (const auto& n : sig.names) c.names.push_back("q_" + n);
+  for (const auto& n : sig.names) c.names.push_back("e_" + n);
+  const bool hex = !sig.hex_x.empty();
+  if (hex) c.names.push_back("hex_x"), c.names.push_back("hex_y");
+  c.rows.resize(sig.q.size());
+  for (std::size_t k = 0; k < sig.q.size(); ++k) {
+    auto& r = c.rows[k];
+    r.insert(r.end(), sig.q[k].begin(), sig.q[k].end());
+    r.insert(r.end(), sig.e[k].begin(), sig.e[k].end());
+    if (hex) r.push_back(sig.hex_x[k]), r.push_back(sig.hex_y[k]);
+  }
+  return c;
+}
+
+std::vector<std::string> receptor_names(const ReceptorInputs& in) {
+  std::vector<std::string> names;
+  for (const auto& r : in.receptors) names.push_back(r.name);
+  return names;
+}
+
+std::string spectra_sidecar(const ViewOptions& o) {
+  const std::string path = o.dem ? *o.dem : o.scene ? *o.scene : demo_scene_dir(o.demo_triangles) + "/scene.obj";
+  return std::filesystem::path(path).replace_extension("").string() + ".spectra.json";
 }
 
 std::string describe(const ReceptorSetup& s) {

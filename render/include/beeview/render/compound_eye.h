@@ -192,7 +192,15 @@ double agent_azimuth_deg(double azimuth_deg);
 // (pose.rotation() x direction(eye, index)): x, y, z per ommatidium, left eye
 // then right eye.
 std::vector<double> agent_directions(const CompoundEye& eye, const Pose& pose);
-std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose);
-std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose);
+// Columns appended after dir_z (e.g. receptor signals, docs/receptors.md):
+// their names and one row of values per ommatidium (CompoundEye order).
+struct AgentColumns {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+};
+std::string agent_csv(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose,
+                      const AgentColumns& extra = {});
+std::string agent_npy(const CompoundEye& eye, const std::vector<Rgb>& colours, const Pose& pose,
+                      const AgentColumns& extra = {});
 
 }  // namespace beeview::render

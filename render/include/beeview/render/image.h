@@ -37,6 +37,14 @@ unsigned char to_byte(float c);
 // naming the path on failure; an empty image is an error.
 void write_image(const Image& image, const std::string& path);
 
+// Writes the image's values as 32-bit floats, as they are (no clamping),
+// with the channels named `channel_names` (3 names): OpenEXR (.exr) or TIFF
+// (.tif, .tiff), through OpenImageIO; atomically. Throws InputError for
+// another extension, std::runtime_error naming the path on failure.
+void write_float_image(const Image& image, const std::string& path, const std::vector<std::string>& channel_names);
+// True for the file names write_float_image takes (.exr, .tif, .tiff in any case).
+bool is_float_image_path(const std::string& path);
+
 // Reads an image file as 8-bit RGB (grey images give r = g = b; alpha is
 // dropped); throws InputError for unreadable files and images over 100 MP.
 Image read_image(const std::string& path);

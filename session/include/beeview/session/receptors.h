@@ -106,7 +106,15 @@ ReceptorSignals render_receptors(const render::Renderer& renderer, const Recepto
                                  const render::CompoundEye& eye, const render::Sampler& sampler,
                                  const render::Pose& pose, render::Renderer::EyeStats* stats = nullptr);
 
-// "uv, blue, green (Peitsch et al. 1992) under D65, adapted to white" for logs.
+// The agent file's receptor columns: q_<name>..., e_<name>..., and hex_x,
+// hex_y for three receptors.
+render::AgentColumns receptor_agent_columns(const ReceptorSignals& signals);
+// The receptors' names in the species' order.
+std::vector<std::string> receptor_names(const ReceptorInputs& inputs);
+// <scene>.spectra.json next to the scene (the DEM; the demo world's folder).
+std::string spectra_sidecar(const ViewOptions& o);
+
+// "receptors uv, blue, green of ... under d65, adapted to white, ..." for logs.
 std::string describe(const ReceptorSetup& setup);
 
 }  // namespace beeview::session
