@@ -166,6 +166,9 @@ void add_render(CLI::App& app) {
               << scene.load_s << " s)\n";
     for (const std::string& w : scene.scene->warnings()) std::cerr << "beeview: warning: " << w << "\n";
     for (const std::string& n : scene.notes) std::cerr << "beeview: note: " << n << "\n";
+    if (receptor_inputs && scene.scene->filter() == render::TextureFilter::Filtered)
+      throw CLI::ValidationError("--channels", "receptor signals are not computed with the filtered texture lookup "
+                                               "that " + scene.effects_source + " declares yet: add --texture-filter bilinear");
     std::vector<std::string> notes;
     render::Pose pose;
     std::string camera = o->camera;

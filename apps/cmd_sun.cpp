@@ -29,8 +29,8 @@ void add_sun(CLI::App& app) {
   cmd->add_option("--pressure-hpa", o->c.pressure_hpa, "mean local air pressure, hPa (refraction), (0, 5000]")
       ->check(number_in(0, 5000, true))
       ->capture_default_str();
-  cmd->add_option("--temperature-c", o->c.temperature_c, "mean local temperature, deg C (refraction), (-273.15, 6000]")
-      ->check(number_in(-273.15, 6000, true))
+  cmd->add_option("--temperature-c", o->c.temperature_c, "mean local temperature, deg C (refraction), (-273, 6000]")
+      ->check(number_in(-273, 6000, true))
       ->capture_default_str();
   cmd->add_option("--delta-t-s", o->c.delta_t_s, "TT - UT1, seconds, [-8000, 8000] (69.2 in the 2020s)")
       ->check(number_in(-8000, 8000))

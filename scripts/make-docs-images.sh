@@ -31,6 +31,14 @@ oiiotool "$T"/frames/frame_000000.png "$T"/frames/frame_000030.png "$T"/frames/f
   "$T"/frames/frame_000070.png "$T"/frames/frame_000100.png --mosaic 5x1 -o docs/demo_flight_frames.png
 rm -rf "$T"
 
+# --- Receptor signals (docs/receptors.md, README): the default view in RGB and
+# through the honeybee's UV, blue and green receptors (false colour), side by side.
+T=$(mktemp -d)
+$B render -o "$T/rgb.png"
+$B render --channels receptors -o "$T/receptors.png"
+oiiotool "$T/rgb.png" "$T/receptors.png" --mosaic:pad=8 2x1 -o docs/images/receptors_demo.png
+rm -rf "$T"
+
 # --- Validation (docs/validation.md): `beeview eye validate` with the three
 # borders and against the scanned honeybee AM_60185 (CC BY 4.0, credit above).
 V=$(mktemp -d)
@@ -51,7 +59,7 @@ $B bench effects --runs 7 --out docs/effects
 # demo radar flight over it (the demo world's radar position in the sidecar).
 S=$(mktemp -d)
 $B demo-site --dem-size 2000 --out "$S"
-printf '{"origin": {"lat_deg": 0, "lon_deg": 0, "height_m": 0},\n "radar": {"lat_deg": 50.8153, "lon_deg": 8.8782, "height_m": 245.0}}\n' > "$S/dem.georef.json"
+printf '{"radar": {"lat_deg": 50.8153, "lon_deg": 8.8782, "height_m": 245.0}}\n' > "$S/dem.georef.json"
 $B render --dem "$S/dem.tif" --ortho "$S/ortho.tif" --at-crs EPSG:25832,491500,5629350 --height-above-ground 3 \
   --heading 45 -o docs/field-sites/bee_view.png
 $B render --dem "$S/dem.tif" --ortho "$S/ortho.tif" --camera pinhole --position 0,600,0 --direction 0,-1,0 --up 0,0,-1 \

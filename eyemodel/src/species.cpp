@@ -69,7 +69,7 @@ std::vector<spectral::ReceptorSpec> read_receptors(const JsonArray& list, const 
       r.fail("name", "give either lambda_max_nm (the Govardovskii et al. 2000 template) or sensitivity (a CSV table), not " +
                          std::string(has_lmax ? "both" : "neither"));
     if (has_lmax) {
-      spec.lambda_max_nm = r.number("lambda_max_nm", JsonRange::closed(250, 750));
+      spec.lambda_max_nm = r.number("lambda_max_nm", JsonRange::closed(300, 700));
       const std::string tpl = r.string_or("template", "govardovskii-a1");
       if (tpl != "govardovskii-a1") r.fail("template", "unknown template '" + tpl + "' (govardovskii-a1)");
     } else {

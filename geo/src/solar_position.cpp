@@ -149,9 +149,12 @@ void require(bool ok, const char* field, const std::string& what) {
   if (!ok) throw InputError("", 0, field, what);
 }
 
+// The Gregorian calendar from 1582-10-15 on, the Julian one before.
+bool gregorian(int y, int m, int d) { return y > 1582 || (y == 1582 && (m > 10 || (m == 10 && d >= 15))); }
+
 int days_in_month(int y, int m) {
   static const int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  const bool leap = y > 1582 ? ((y % 4 == 0 && y % 100 != 0) || y % 400 == 0) : y % 4 == 0;
   return m == 2 && leap ? 29 : kDays[m - 1];
 }
 
@@ -165,7 +168,7 @@ double julian_day(const UtcTime& t) {
   if (m < 3) --y, m += 12;
   const double d = t.day + (t.hour + (t.minute + t.second / 60.0) / 60.0) / 24.0;
   double jd = std::floor(365.25 * (y + 4716.0)) + std::floor(30.6001 * (m + 1)) + d - 1524.5;
-  if (jd >= 2299160.0) {
+  if (gregorian(t.year, t.month, t.day)) {
     const double a = std::trunc(y / 100.0);
     jd += 2 - a + std::trunc(a / 4.0);
   }
@@ -219,15 +222,16 @@ UtcTime parse_utc_time(const std::string& text, const std::string& label, int li
     } else if (!digits(2, om)) {
       return fail("a zone offset needs hh:mm");
     }
-    if (oh > 18 || om > 59) return fail("zone offset out of range (at most 18:00)");
+    if (om > 59 || oh * 60 + om > 18 * 60) return fail("zone offset out of range (at most 18:00)");
     offset_min = sign * (oh * 60 + om);
   } else {
     return fail(*s ? "unexpected text after the time" : "no time zone (Z or +hh:mm)");
   }
   if (*s) return fail("unexpected text after the time zone");
-  if (t.year < -2000 || t.year > 6000) return fail("year out of the SPA's range -2000 to 6000");
   if (t.month < 1 || t.month > 12) return fail("month out of range");
   if (t.day < 1 || t.day > days_in_month(t.year, t.month)) return fail("day out of range for the month");
+  if (t.year == 1582 && t.month == 10 && t.day > 4 && t.day < 15)
+    return fail("1582-10-05 to 1582-10-14 do not exist (the Julian calendar ends on the 4th, the Gregorian starts on the 15th)");
   if (t.hour > 23 || t.minute > 59 || t.second >= 61) return fail("time of day out of range");
   // To UTC: subtract the offset, carrying over days.
   if (offset_min != 0) {
@@ -245,37 +249,39 @@ UtcTime parse_utc_time(const std::string& text, const std::string& label, int li
       if (++t.month > 12) t.month = 1, ++t.year;
     }
   }
+  // In UTC (an offset can move the date into another year).
+  if (t.year < -2000 || t.year > 6000) return fail("year out of the SPA's range -2000 to 6000");
   return t;
 }
 
 std::string format_utc_time(const UtcTime& t) {
-  char buf[64];
-  const int whole = static_cast<int>(std::floor(t.second));
-  const double frac = t.second - whole;
-  if (frac > 0) {
-    char f[16];
-    std::snprintf(f, sizeof f, "%.3f", frac);
-    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d%sZ", t.year, t.month, t.day, t.hour, t.minute, whole,
-                  f + 1);
-  } else {
-    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02dZ", t.year, t.month, t.day, t.hour, t.minute, whole);
-  }
+  char buf[80];
+  // Milliseconds, truncated (never rounded up into the next second).
+  const long ms = static_cast<long>(std::floor(t.second * 1000.0 + 1e-6));
+  const long whole = ms / 1000, frac = ms % 1000;
+  char year[16];
+  std::snprintf(year, sizeof year, t.year < 0 ? "-%04d" : "%04d", t.year < 0 ? -t.year : t.year);
+  if (frac > 0)
+    std::snprintf(buf, sizeof buf, "%s-%02d-%02dT%02d:%02d:%02ld.%03ldZ", year, t.month, t.day, t.hour, t.minute, whole, frac);
+  else
+    std::snprintf(buf, sizeof buf, "%s-%02d-%02dT%02d:%02d:%02ldZ", year, t.month, t.day, t.hour, t.minute, whole);
   return buf;
 }
 
 SolarPosition solar_position(double jd_utc, double latitude_deg, double longitude_deg, double height_m,
                              const SolarConditions& c) {
-  require(std::isfinite(jd_utc) && jd_utc >= 990557.5 && jd_utc <= 3912879.5, "time",
+  // -2000-01-01T00:00Z (Julian calendar) to 6001-01-01T00:00Z (Gregorian), excluded.
+  require(std::isfinite(jd_utc) && jd_utc >= 990557.5 && jd_utc < 3912880.5, "time",
           "outside the SPA's range (years -2000 to 6000)");
   require(latitude_deg >= -90 && latitude_deg <= 90, "latitude_deg", "must be in [-90, 90]");
   require(longitude_deg >= -180 && longitude_deg <= 180, "longitude_deg", "must be in [-180, 180]");
   require(height_m >= -6500000 && height_m <= 100000, "height_m", "must be in [-6500000, 100000] m");
   require(c.pressure_hpa > 0 && c.pressure_hpa <= 5000, "pressure_hpa", "must be in (0, 5000] hPa");
-  require(c.temperature_c > -273.15 && c.temperature_c <= 6000, "temperature_c", "must be in (-273.15, 6000] deg C");
+  require(c.temperature_c > -273 && c.temperature_c <= 6000, "temperature_c", "must be in (-273, 6000] deg C");
   require(c.delta_t_s >= -8000 && c.delta_t_s <= 8000, "delta_t_s", "must be in [-8000, 8000] s");
   require(c.delta_ut1_s > -1 && c.delta_ut1_s < 1, "delta_ut1_s", "must be in (-1, 1) s");
-  require(c.atmospheric_refraction_deg >= 0 && c.atmospheric_refraction_deg <= 5, "atmospheric_refraction_deg",
-          "must be in [0, 5] deg");
+  require(c.atmospheric_refraction_deg >= 0 && c.atmospheric_refraction_deg <= 2, "atmospheric_refraction_deg",
+          "must be in [0, 2] deg");
 
   SolarPosition p{};
   // 3.1 Julian day (UT1), ephemeris day, centuries and millennium.

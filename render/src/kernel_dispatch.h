@@ -4,6 +4,9 @@
 // Kernels<Isa> (render_kernels_generic.cpp, render_kernels_avx512.cpp).
 #pragma once
 
+#include <stdexcept>
+#include <string>
+
 #include "camera_kernel.h"
 #include "eye_kernel.h"
 #include "kernel_deps.h"
@@ -21,7 +24,10 @@ void with_effect_set(int key, F& f) {
   if constexpr (kCompiled) {
     if (key == K) return f(EffectSet<(K & 1) != 0, (K & 2) != 0, (K & 4) != 0, (K & 8) != 0, (K & 16) != 0>{});
   }
-  if constexpr (K + 1 < 32) with_effect_set<K + 1>(key, f);
+  if constexpr (K + 1 < 32)
+    with_effect_set<K + 1>(key, f);
+  else
+    throw std::logic_error("render kernels: no kernel compiled for effect set " + std::to_string(key));
 }
 
 inline int effect_key(const EffectFlags& fx) {

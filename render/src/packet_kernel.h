@@ -18,8 +18,14 @@ struct EffectSet {
   static constexpr bool kPerLane = Sun || Haze || Receptors;  // effects that need each hit's own colour
 };
 
-// out = map (r, g, b, 1), the three rows of a ReceptorMap.
+// out = map (r, g, b, 1), the three rows of a ReceptorMap, of the colour
+// decoded from sRGB to linear first (IEC 61966-2-1): textures, vertex
+// colours and Kd hold display values, the spectral model linear reflectance.
+inline float srgb_to_linear(float c) {
+  return c <= 0.04045f ? c * (1.0f / 12.92f) : std::pow((c + 0.055f) * (1.0f / 1.055f), 2.4f);
+}
 inline void apply_receptor_map(const float* m, float r, float g, float b, float& o0, float& o1, float& o2) {
+  r = srgb_to_linear(r), g = srgb_to_linear(g), b = srgb_to_linear(b);
   o0 = m[0] * r + m[1] * g + m[2] * b + m[3];
   o1 = m[4] * r + m[5] * g + m[6] * b + m[7];
   o2 = m[8] * r + m[9] * g + m[10] * b + m[11];

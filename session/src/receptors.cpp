@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "beeview/core/input_error.h"
 #include "beeview/core/json_reader.h"
@@ -157,8 +158,13 @@ ReceptorSetup make_receptor_setup(ReceptorInputs inputs, const render::Scene& sc
   const spectral::Spectrum sky_l = inputs.spectra && inputs.spectra->sky_radiance ? *inputs.spectra->sky_radiance
                                                                                   : default_sky_radiance(light);
   const std::size_t longest = static_cast<std::size_t>(inputs.hexagon_order.back());
-  const double sky_scale = spectral::sum_product(light, rec[longest].sensitivity) /
-                           spectral::sum_product(sky_l, rec[longest].sensitivity);  // > 0: both positive where it is sensitive
+  const double sky_long = spectral::sum_product(sky_l, rec[longest].sensitivity);
+  if (!(sky_long > 0))
+    throw InputError(inputs.spectra && inputs.spectra->sky_radiance ? inputs.spectra->path : inputs.species_label, 0,
+                     inputs.spectra && inputs.spectra->sky_radiance ? "sky.radiance" : "receptors",
+                     "the sky's radiance gives receptor '" + rec[longest].name +
+                         "' no catch: it is zero wherever the receptor is sensitive");
+  const double sky_scale = spectral::sum_product(light, rec[longest].sensitivity) / sky_long;
   constexpr double kLuma[3] = {0.2126, 0.7152, 0.0722};  // Rec. 709 luminance of linear RGB
 
   for (std::size_t p = 0; p * 3 < n; ++p) {
@@ -209,7 +215,10 @@ ReceptorSignals render_receptors(const render::Renderer& renderer, const Recepto
     for (std::size_t o = 0; o < c.size(); ++o)
       for (int k = 0; k < 3; ++k) {
         const std::size_t i = p * 3 + static_cast<std::size_t>(k);
-        if (i < rec.size()) out.q[o][i] = std::max(0.0, static_cast<double>(k == 0 ? c[o].r : k == 1 ? c[o].g : c[o].b));
+        if (i >= rec.size()) continue;
+        const double v = k == 0 ? c[o].r : k == 1 ? c[o].g : c[o].b;
+        if (!std::isfinite(v)) throw std::runtime_error("render_receptors: a receptor signal is not finite");
+        out.q[o][i] = std::max(0.0, v);  // (float rounding of sums of non-negative terms)
       }
   }
   const std::vector<double> ones(rec.size(), 1.0);

@@ -27,8 +27,8 @@ double govardovskii_a1_raw(double lambda_nm, double lambda_max_nm) {
 }
 
 Spectrum govardovskii_a1(double lambda_max_nm) {
-  if (!(lambda_max_nm >= 250 && lambda_max_nm <= 750))
-    throw std::invalid_argument("govardovskii_a1: lambda_max must be in [250, 750] nm");
+  if (!(lambda_max_nm >= 300 && lambda_max_nm <= 700))
+    throw std::invalid_argument("govardovskii_a1: lambda_max must be in [300, 700] nm");
   Spectrum s = Spectrum::from_function([&](double l) { return govardovskii_a1_raw(l, lambda_max_nm); });
   return s * (1.0 / s.max());  // max > 0: the alpha band is positive everywhere
 }
@@ -47,8 +47,8 @@ std::vector<Receptor> make_receptors(const std::vector<ReceptorSpec>& specs, con
       if (!(m > 0)) throw InputError(path, 0, "sensitivity", "is zero at every wavelength in 300-700 nm");
       r.sensitivity = r.sensitivity * (1.0 / m);
     } else if (spec.lambda_max_nm) {
-      if (!(*spec.lambda_max_nm >= 250 && *spec.lambda_max_nm <= 750))
-        throw InputError(label, 0, spec.field + ".lambda_max_nm", "must be in [250, 750] nm");
+      if (!(*spec.lambda_max_nm >= 300 && *spec.lambda_max_nm <= 700))
+        throw InputError(label, 0, spec.field + ".lambda_max_nm", "must be in [300, 700] nm (the grid)");
       r.sensitivity = govardovskii_a1(*spec.lambda_max_nm);
       r.lambda_max_nm = spec.lambda_max_nm;
     } else {

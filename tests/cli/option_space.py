@@ -44,7 +44,7 @@ import tempfile
 
 from option_space_checks import check_effects, check_runs
 from option_space_inputs import (OWN_MEANING, REMOVES, REMOVES_FROM_BOTH, SHARED_WITH_RENDER, Fixtures, bases,
-                                 requires, table)
+                                 requires, table, table_for)
 from option_space_runner import TIMED, Runner
 from option_space_values import ALIASES, read_tree, value_in, values_for, with_extra, with_option, without
 
@@ -187,8 +187,9 @@ def all_jobs(tree, fx, only, failures):
             failures.append(f"{path}: a command the test has no base run for (add it to bases())")
             continue
         cmd_bases = all_bases[path]
-        jobs += option_jobs(cmd, cmd_bases, fx, tab, req, render_options, failures)
-        jobs += rule_jobs(cmd, next(iter(cmd_bases.values())), fx, tab, req)
+        cmd_tab = table_for(tab, path)
+        jobs += option_jobs(cmd, cmd_bases, fx, cmd_tab, req, render_options, failures)
+        jobs += rule_jobs(cmd, next(iter(cmd_bases.values())), fx, cmd_tab, req)
     # Each command's main base twice: an output that differs between
     # identical runs (a timing) would make every option look effective.
     for cmd in tree["commands"]:
@@ -196,7 +197,7 @@ def all_jobs(tree, fx, only, failures):
             base = next(iter(all_bases[cmd["path"]].values()))
             jobs.append((cmd["path"], "(none)", "main", base, "repeat", None))
     if not only or only == "render":
-        jobs += pairwise_jobs(tree, all_bases["render"]["demo"], fx, tab)
+        jobs += pairwise_jobs(tree, all_bases["render"]["demo"], fx, table_for(tab, "render"))
     return jobs
 
 

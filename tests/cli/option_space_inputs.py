@@ -82,6 +82,14 @@ class Fixtures:
         run("demo-site", "--out", "site3", "--dem-size", "16", "--post-m", "3", "--ortho-per-post", "1")
         self.dem, self.ortho = os.path.join(root, "site", "dem.tif"), os.path.join(root, "site", "ortho.tif")
         self.dem3, self.ortho3 = os.path.join(root, "site3", "dem.tif"), os.path.join(root, "site3", "ortho.tif")
+        # Receptor signals (docs/receptors.md): spectra valid on every scene (no material names), a grey
+        # adapting reflectance, and the honeybee with its UV receptor moved to 360 nm.
+        self.spectra = self.write("uv.spectra.json", '{"uv_fraction": 0.6}\n')
+        self.grey = self.write("grey.csv", "wavelength_nm,reflectance\n300,0.5\n700,0.5\n")
+        with open(os.path.join(src, "data", "species", "honeybee.json")) as f:
+            bee = json.load(f)
+        bee["receptors"][0]["lambda_max_nm"] = 360
+        self.species_uv360 = self.write("bee_uv360.json", json.dumps(bee) + "\n")
 
     def write(self, name, text):
         path = os.path.join(self.root, name)
@@ -109,13 +117,25 @@ def table(fx):
         "--gltf-camera": ["cam"], "--dem": [fx.dem, fx.dem3], "--ortho": [fx.ortho, fx.ortho3], "file": [fx.dem3, fx.ground],
         # Inside the demo world and the field sites; without H the camera stands above the ground.
         "--at-crs": ["EPSG:25832,491420,5629295", "EPSG:4326,8.8786,50.8155,250"], "--crs": ["EPSG:32632"],
+        "--spectra": [fx.spectra], "--illuminant": ["equal-energy"], "--adapt-to": [fx.grey],
+        # Per command (command, option): where one name means another thing.
+        ("sun", "--time"): ["2026-12-21T09:00:00+01:00"], ("receptors", "--species"): [fx.species_uv360],
     }
+
+
+def table_for(tab, path):
+    """The valid values for one command: the table's, with its (command, option) entries."""
+    out = {k: v for k, v in tab.items() if isinstance(k, str)}
+    out.update({k[1]: v for k, v in tab.items() if isinstance(k, tuple) and k[0] == path})
+    return out
 
 
 # Options added to a run so that an option can act at all (not CLI11 needs),
 # and options taken out of the base run for it.
 def requires(fx):
     return {"--sun-ambient": ["--sun", "135,35"],
+            "--spectra": ["--channels", "receptors"], "--illuminant": ["--channels", "receptors"],
+            "--adapt-to": ["--channels", "receptors"],
             "--no-shadows": ["--sun", "135,3"],  # a low sun: the trees' and hills' long shadows are in every view
             "--no-effects": ["--scene", fx.demo_fx],
             "--eye-scale-m-per-mm": ["--eye-file", fx.eye_file], "--track-format": ["--track", fx.track],
@@ -180,6 +200,8 @@ def bases(fx):
                                   "-o", "job.sbatch"]},
         "help-tree": {"main": ["help-tree"]},
         "demo-site": {"main": ["demo-site", "--out", "site", "--dem-size", "16", "--ortho-per-post", "1"]},
+        "receptors": {"main": ["receptors", "-o", "out.csv"]},
+        "sun": {"main": ["sun", "--at-lla", "50.8155,8.8786,250", "--time", "2026-06-21T10:30:00Z"]},
         "scene info": {"main": ["scene", "info", fx.dem], "obj": ["scene", "info", fx.canvas],
                        "gltf": ["scene", "info", fx.gltf]},
     }

@@ -158,7 +158,7 @@ TEST(Species, ReceptorErrorsNameTheLineAndField) {
     const char* field;
     const char* message_part;
   } cases[] = {
-      {R"({"name": "uv", "lambda_max_nm": 200})", "receptors[0].lambda_max_nm", "[250, 750]"},
+      {R"({"name": "uv", "lambda_max_nm": 200})", "receptors[0].lambda_max_nm", "[300, 700]"},
       {R"({"name": "uv"})", "receptors[0].name", "neither"},
       {R"({"name": "uv", "lambda_max_nm": 344, "sensitivity": "uv.csv"})", "receptors[0].name", "both"},
       {R"({"name": "UV", "lambda_max_nm": 344})", "receptors[0].name", "lower-case"},

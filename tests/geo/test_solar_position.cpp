@@ -67,6 +67,10 @@ TEST(SolarPosition, InputsOutOfRangeAreErrorsNamingThem) {
   c.delta_t_s = std::nan("");
   EXPECT_THROW(solar_position(jd, 0, 0, 0, c), InputError);
   EXPECT_THROW(solar_position(std::nan(""), 0, 0, 0), InputError);
+  // The SPA's years, -2000 to 6000, to their last second (a time the parser accepts is in range).
+  EXPECT_NO_THROW(solar_position(julian_day(parse_utc_time("6000-12-31T23:59:59Z", "", 0, "t")), 0, 0, 0));
+  EXPECT_NO_THROW(solar_position(julian_day(parse_utc_time("-2000-01-01T00:00:00Z", "", 0, "t")), 0, 0, 0));
+  EXPECT_THROW(solar_position(julian_day(UtcTime{6001, 1, 1, 0, 0, 0}), 0, 0, 0), InputError);
 }
 
 TEST(UtcTime, ParsesZonesAndRefusesLocalTimes) {
@@ -83,7 +87,8 @@ TEST(UtcTime, ParsesZonesAndRefusesLocalTimes) {
   EXPECT_DOUBLE_EQ(b.second, 0.25);
   EXPECT_EQ(format_utc_time(parse_utc_time("2026-06-21T10:30:00Z", "", 0, "t")), "2026-06-21T10:30:00Z");
   for (const char* bad : {"2026-06-21T10:30:00", "2026-06-21", "2026-13-01T00:00:00Z", "2026-02-29T00:00:00Z",
-                          "2026-06-21T24:00:00Z", "2026-06-21T10:30:00Zjunk", "21/06/2026 10:30Z", ""}) {
+                          "2026-06-21T24:00:00Z", "2026-06-21T10:30:00Zjunk", "21/06/2026 10:30Z", "",
+                          "6000-12-31T23:30:00-02:00" /* 6001 in UTC: beyond the SPA */}) {
     try {
       parse_utc_time(bad, "track.csv", 4, "utc");
       ADD_FAILURE() << bad;
@@ -93,4 +98,26 @@ TEST(UtcTime, ParsesZonesAndRefusesLocalTimes) {
       EXPECT_EQ(e.field(), "utc") << bad;
     }
   }
+}
+
+TEST(UtcTime, CalendarsMeetAt1582AndTimesPrintAsParsed) {
+  // Julian to Gregorian: 4 October 1582 is followed by 15 October (one day, JD + 1).
+  const double a = julian_day(parse_utc_time("1582-10-04T12:00:00Z", "", 0, "t"));
+  const double b = julian_day(parse_utc_time("1582-10-15T12:00:00Z", "", 0, "t"));
+  EXPECT_DOUBLE_EQ(b - a, 1.0);
+  EXPECT_DOUBLE_EQ(b, 2299161.0);  // Meeus (1998), ch. 7
+  EXPECT_THROW(parse_utc_time("1582-10-10T00:00:00Z", "", 0, "t"), InputError);
+  EXPECT_NO_THROW(parse_utc_time("1500-02-29T00:00:00Z", "", 0, "t"));  // a Julian leap year
+  EXPECT_THROW(parse_utc_time("1900-02-29T00:00:00Z", "", 0, "t"), InputError);  // not a Gregorian one
+  EXPECT_DOUBLE_EQ(julian_day(parse_utc_time("2000-01-01T12:00:00Z", "", 0, "t")), 2451545.0);
+  // Printing never rounds up into the next second; negative years keep 4 digits.
+  EXPECT_EQ(format_utc_time(UtcTime{2026, 6, 21, 10, 30, 59.9996}), "2026-06-21T10:30:59.999Z");
+  const std::string neg = format_utc_time(UtcTime{-500, 3, 1, 0, 0, 0});
+  EXPECT_EQ(neg, "-0500-03-01T00:00:00Z");
+  EXPECT_EQ(parse_utc_time(neg, "", 0, "t").year, -500);
+  EXPECT_THROW(parse_utc_time("2026-06-21T10:30:00+18:30", "", 0, "t"), InputError);
+  // The refraction divides by 273 + T: -273 deg C and below are refused.
+  SolarConditions c;
+  c.temperature_c = -273;
+  EXPECT_THROW(solar_position(2452930.3, 0, 0, 0, c), InputError);
 }

@@ -339,8 +339,10 @@ TEST(EffectsFile, BadFilesNameTheFileAndTheField) {
 
 namespace {
 ReceptorMap map_of(std::array<float, 12> m) { return ReceptorMap{m}; }
-Rgb apply(const ReceptorMap& m, const Rgb& c) {
+float linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+Rgb apply(const ReceptorMap& m, const Rgb& srgb) {
   const auto& a = m.m;
+  const Rgb c{linear(srgb.r), linear(srgb.g), linear(srgb.b)};
   return {a[0] * c.r + a[1] * c.g + a[2] * c.b + a[3], a[4] * c.r + a[5] * c.g + a[6] * c.b + a[7],
           a[8] * c.r + a[9] * c.g + a[10] * c.b + a[11]};
 }

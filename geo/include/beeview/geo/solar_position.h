@@ -16,7 +16,8 @@
 
 namespace beeview::geo {
 
-// A moment in UTC (proleptic Gregorian calendar; years -2000 to 6000).
+// A moment in UTC: the Gregorian calendar from 1582-10-15, the Julian calendar
+// before (as the SPA's eq. 4 and Meeus 1998 reckon); years -2000 to 6000.
 struct UtcTime {
   int year = 2000, month = 1, day = 1;  // month [1, 12], day [1, days in month]
   int hour = 0, minute = 0;             // [0, 23], [0, 59]
@@ -40,10 +41,10 @@ inline double julian_day_plus(double jd, double seconds) { return jd + seconds /
 // The atmosphere and clocks of one computation.
 struct SolarConditions {
   double pressure_hpa = 1013.25;   // mean annual local pressure, (0, 5000] hPa (= mbar)
-  double temperature_c = 15.0;     // mean annual local temperature, (-273.15, 6000] deg C
+  double temperature_c = 15.0;     // mean annual local temperature, (-273, 6000] deg C (the refraction divides by 273 + T)
   double delta_t_s = 69.2;         // TT - UT1, [-8000, 8000] s (69.2 s in the 2020s, IERS)
   double delta_ut1_s = 0.0;        // UT1 - UTC, (-1, 1) s
-  double atmospheric_refraction_deg = 0.5667;  // at sunrise/sunset, [0, 5] deg: the SPA's sun-below-horizon cut-off
+  double atmospheric_refraction_deg = 0.5667;  // at sunrise/sunset, [0, 2] deg: the SPA's sun-below-horizon cut-off
 };
 
 // The SPA's result and the intermediate values the paper tabulates for its example.

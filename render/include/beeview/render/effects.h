@@ -42,9 +42,9 @@ struct Haze {
   Rgb colour{0.80f, 0.86f, 0.95f};
 };
 
-// An affine map from the colour a ray finds (linear RGB of the texel, vertex
-// colour or Kd, each in [0, 1]) to three receptor signals:
-// out_i = m[4i] r + m[4i+1] g + m[4i+2] b + m[4i+3], i = 0, 1, 2.
+// An affine map from the colour a ray finds (the texel, vertex colour or Kd,
+// each in [0, 1], decoded from sRGB to linear (r, g, b) by the kernel) to
+// three receptor signals: out_i = m[4i] r + m[4i+1] g + m[4i+2] b + m[4i+3], i = 0, 1, 2.
 // Receptor catches are linear in reflectance, so a spectral model of a
 // material that is linear in its RGB texture (docs/receptors.md) is one such
 // map per material, and the renderer integrates the cones as it does RGB.

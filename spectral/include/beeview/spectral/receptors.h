@@ -22,13 +22,16 @@
 namespace beeview::spectral {
 
 // The raw A1 template (alpha + beta band, not normalised) at lambda_nm > 0
-// for a pigment with peak lambda_max_nm in [250, 750]. Its value at
-// lambda_max is not 1 (about 1.0012 at 436 nm).
+// for a pigment with peak lambda_max_nm > 208 nm (where the beta band's
+// width is positive; callers keep to [300, 700]). Its value at lambda_max is
+// not 1 (about 1.0012 at 436 nm).
 double govardovskii_a1_raw(double lambda_nm, double lambda_max_nm);
 
-// The A1 template on the 1 nm grid, divided by its largest grid value (so
-// its maximum is 1, at lambda_max to the nearest nanometre). lambda_max_nm in
-// [250, 750] (std::invalid_argument otherwise: callers validate).
+// The A1 template on the 1 nm grid, divided by its largest grid value: its
+// maximum is 1, at lambda_max (to the nearest nanometre) for lambda_max >=
+// 390 nm; below, the beta band moves it down (342 nm for 344 nm;
+// docs/receptors.md). lambda_max_nm in [300, 700] (std::invalid_argument
+// otherwise: callers validate).
 Spectrum govardovskii_a1(double lambda_max_nm);
 
 // One photoreceptor class.
@@ -42,7 +45,7 @@ struct Receptor {
 // measured table.
 struct ReceptorSpec {
   std::string name;
-  std::optional<double> lambda_max_nm;    // [250, 750]; with the template
+  std::optional<double> lambda_max_nm;    // [300, 700]; with the template
   std::optional<std::string> table_csv;   // `wavelength_nm,sensitivity`, relative to the species file's folder
   std::string field;                      // where it was declared ("receptors[1]"), for errors
 };

@@ -1,7 +1,7 @@
 // beeview spectral: spectra on one wavelength grid, 300-700 nm in 1 nm steps
-// (the range of insect photoreceptors: Govardovskii et al. 2000 templates of
-// UV to red pigments are below 1e-3 of their peak outside it), and the CSV
-// tables they are read from (docs/receptors.md).
+// (the range of bee colour-vision studies, pavo's default; a UV pigment's
+// beta band reaches below 300 nm and is cut there, where daylight at the
+// ground is nearly nil), and the CSV tables they are read from (docs/receptors.md).
 //
 // Every spectrum here is a list of 401 values at the integer wavelengths
 // 300, 301, ..., 700 nm. Sums over the grid (sum_product) are the 1 nm sums of
@@ -66,7 +66,7 @@ struct ValueLimits {
 // wavelengths strictly increasing, finite, covering 300-700 nm; values
 // finite and within `limits`. Interpolated linearly onto the 1 nm grid
 // (a table on the grid is taken as it is). `label` names the text in errors
-// (a path); every error names the line and the column:
+// (a path); every error names the column, and the line where there is one:
 //   reflectance.csv:7: wavelength_nm: not increasing (412 after 415)
 //   reflectance.csv:0: wavelength_nm: the table covers 320-700 nm; it must cover 300-700 nm
 Spectrum parse_spectrum_csv(const std::string& text, const std::string& label, const std::string& value_column,
