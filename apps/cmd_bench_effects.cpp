@@ -11,6 +11,7 @@
 
 #include "beeview/core/atomic_file.h"
 #include "beeview/render/renderer.h"
+#include "beeview/session/receptors.h"
 #include "cli_common.h"
 #include "view_options_cli.h"
 #include "beeview/session/pose.h"
@@ -88,6 +89,12 @@ void add_bench_effects(CLI::App& bench) {
     sun.direction = render::direction_from_heading_elevation(135, 35, session::scene_up(scene.georef.get()),
                                                              scene.georef ? scene.georef->direction_from_heading(0)
                                                                           : Eigen::Vector3d(0, 0, -1));
+    // Receptor signals: the species' three receptors under D65, the scene's
+    // spectra file if any (else the RGB model everywhere), one pass.
+    session::ViewOptions receptor_opts = o->view;
+    receptor_opts.receptors = true;
+    const session::ReceptorSetup receptor_setup = session::make_receptor_setup(
+        session::load_receptor_inputs(receptor_opts, session::spectra_sidecar(receptor_opts)), *scene.scene);
     struct Toggle {
       std::string name, on_means;
       std::function<void()> on;
@@ -118,6 +125,11 @@ void add_bench_effects(CLI::App& bench) {
         {"haze", "exponential distance haze (2000 m)", [&] {
            render::Effects fx = none;
            fx.haze = render::Haze{};
+           renderer.set_effects(fx);
+         }},
+        {"receptor signals", "3 receptor signals (UV, blue, green) through per-material maps instead of RGB", [&] {
+           render::Effects fx = none;
+           fx.receptors = receptor_setup.passes[0];
            renderer.set_effects(fx);
          }},
     };
