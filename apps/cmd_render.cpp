@@ -49,6 +49,7 @@ void add_render(CLI::App& app) {
   ViewOptionSet set;
   set.gltf_camera = true;
   set.receptors = true;
+  set.sun_time = true;
   add_view_options(cmd, o->view, set);
   const render::PinholeCamera pin0;
   const render::PanoramicCamera pano0;

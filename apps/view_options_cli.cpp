@@ -197,6 +197,11 @@ void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set)
         ->check(number_in(0, 1e12, true));
     declare_override(cmd, "--haze", effects->get_name(), "the effects file's haze distance", false);
   }
+  if (set.effects && set.sun_time)
+    cmd->add_option("--time", o.time,
+                    "declare the sun where it is at this time (ISO 8601 with a zone, e.g. 2026-06-21T10:30:00Z): NREL "
+                    "SPA at the scene's georeferenced origin; excludes --sun")
+        ->excludes("--sun");
   if (set.receptors) {
     cmd->add_option("--spectra", o.spectra_file,
                     "receptor signals: the scene's spectra (JSON; default: <scene>.spectra.json next to the scene, if "

@@ -21,6 +21,7 @@ struct ViewOptionSet {
   bool eye_layout = true;       // --eye-layout (commands that paint the bee image)
   bool gltf_camera = false;     // --gltf-camera (commands that render one view: render)
   bool receptors = false;       // --spectra, --illuminant, --adapt-to (commands with --channels receptors: render)
+  bool sun_time = false;        // --time (one view at one moment: render, bench)
 };
 // Registers the view options of `set` on cmd, bound to o's fields.
 void add_view_options(CLI::App* cmd, session::ViewOptions& o, ViewOptionSet set = {});

@@ -1,5 +1,7 @@
 #include "beeview/session/view_options.h"
 
+#include "beeview/geo/solar_position.h"
+
 #include <cmath>
 #include <initializer_list>
 #include <filesystem>
@@ -98,6 +100,17 @@ void check_view_options(const ViewOptions& o, const geo::GeoReference* georef) {
   if (o.sun_ambient) in_range(*o.sun_ambient, 0, 1, "--sun-ambient");
   if (o.haze_m && !(*o.haze_m > 0 && *o.haze_m <= 1e12)) throw OptionError("--haze", "must be in (0, 1e12] m");
   if (!o.sun.empty() && o.sun.size() != 2) throw OptionError("--sun", "expects HEADING,ELEVATION");
+  if (o.time) {
+    if (!o.sun.empty()) throw OptionError("--time", "places the sun by date, time and place: give --time or --sun, not both");
+    try {
+      geo::parse_utc_time(*o.time, "", 0, "--time");
+    } catch (const InputError& e) {
+      throw OptionError("--time", e.reason());
+    }
+    if (!georef)
+      throw OptionError("--time", "needs a georeferenced scene (a <scene>.georef.json, a DEM, or the demo world) to "
+                                  "know where the sun is");
+  }
   // The receptor options change nothing without receptor signals.
   if (!o.receptors) {
     if (o.spectra_file) throw OptionError("--spectra", "applies to receptor signals: add --channels receptors");

@@ -1,5 +1,7 @@
 #include "beeview/session/view_setup.h"
 
+#include "beeview/geo/solar_position.h"
+
 #include <malloc.h>
 
 #include <algorithm>
@@ -88,6 +90,21 @@ LoadedScene load_scene(const ViewOptions& o, const MessageSink& messages) {
     render::SunLight sun = out.effects.sun.value_or(render::SunLight{});
     sun.direction = render::direction_from_heading_elevation(o.sun[0], o.sun[1], up, north);
     out.effects.sun = sun;
+  }
+  if (o.time) {
+    // The sun at the scene's origin (within a few km the direction changes by
+    // well under the sun's 0.5 deg diameter: ~0.009 deg per km).
+    const geo::UtcTime t = geo::parse_utc_time(*o.time, "", 0, "--time");
+    const geo::LatLonHeight at = out.georef->origin();
+    const geo::SolarPosition sp = geo::solar_position(geo::julian_day(t), at.lat_deg, at.lon_deg, at.height_m);
+    render::SunLight sun = out.effects.sun.value_or(render::SunLight{});
+    sun.direction = render::direction_from_heading_elevation(sp.azimuth_deg, sp.elevation_deg, up, north);
+    out.effects.sun = sun;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the sun at %s: azimuth %.2f deg, elevation %.2f deg (NREL SPA at the scene's origin)%s",
+                  geo::format_utc_time(t).c_str(), sp.azimuth_deg, sp.elevation_deg,
+                  sp.elevation_deg < 0 ? "; below the horizon: only the ambient light is left" : "");
+    out.notes.push_back(buf);
   }
   if (o.sun_ambient) {
     if (!out.effects.sun) throw OptionError("--sun-ambient", "needs a sun (--sun or the effects file)");

@@ -7,6 +7,7 @@
 
 #include "beeview/core/input_error.h"
 #include "beeview/geo/georeference.h"
+#include "beeview/geo/solar_position.h"
 #include "beeview/session/flight_job.h"
 #include "beeview/session/pose.h"
 #include "beeview/session/view_setup.h"
@@ -218,4 +219,34 @@ TEST(TerrainView, AFlightLeavingTheDemIsNoted) {
   spec.track_text = track(150, 3);
   const session::FlightJob inside(spec, ls, eye, sampler, o, session::FlightJob::Access::kReadOnly);
   EXPECT_TRUE(inside.notes().empty());
+}
+
+TEST(TerrainView, TimePlacesTheSunBySolarPosition) {
+  test::TempDir dir;
+  session::ViewOptions o;
+  o.dem = write_site(dir);  // near 50.8 N, 8.9 E
+  o.time = "2026-06-21T13:30:00+02:00";  // local solar noon there is about 13:25 CEST
+  const session::LoadedScene ls = session::load_scene(o);
+  ASSERT_TRUE(ls.effects.sun);
+  const Eigen::Vector3d d = ls.effects.sun->direction.normalized();
+  // The DEM's scene frame is ENU at its centre: x east, y up, z south.
+  const double elevation = std::asin(d.y()) * 180 / M_PI;
+  double azimuth = std::atan2(d.x(), -d.z()) * 180 / M_PI;  // from north, eastward
+  if (azimuth < 0) azimuth += 360;
+  EXPECT_NEAR(elevation, 90 - 50.8 + 23.44, 0.5);
+  EXPECT_NEAR(azimuth, 180, 3);
+  // The same as the SPA at the origin, exactly.
+  const geo::SolarPosition sp = geo::solar_position(geo::julian_day(geo::parse_utc_time(*o.time, "", 0, "")),
+                                                    ls.georef->origin().lat_deg, ls.georef->origin().lon_deg,
+                                                    ls.georef->origin().height_m);
+  EXPECT_NEAR(elevation, sp.elevation_deg, 1e-9);
+  EXPECT_NEAR(azimuth, sp.azimuth_deg, 1e-9);
+  // --time with --sun, without a georeference, without a zone: errors naming --time.
+  session::ViewOptions s = o;
+  s.sun = {180, 40};
+  EXPECT_EQ(option_error([&] { session::check_view_options(s, ls.georef.get()); }).first, "--time");
+  EXPECT_EQ(option_error([&] { session::check_view_options(o, nullptr); }).first, "--time");
+  s = o;
+  s.time = "2026-06-21T13:30:00";
+  EXPECT_EQ(option_error([&] { session::check_view_options(s, ls.georef.get()); }).first, "--time");
 }

@@ -67,6 +67,9 @@ struct ViewOptions {
   bool no_effects = false;  // ignore the effects file
   // Overrides of the effects file.
   std::vector<double> sun;             // heading_deg [-360, 360], elevation_deg [-90, 90]
+  // The sun placed by date, time and place (NREL SPA at the georeference's
+  // origin): ISO 8601 with a zone, e.g. 2026-06-21T10:30:00Z; excludes sun.
+  std::optional<std::string> time;
   std::optional<double> sun_ambient;   // [0, 1]
   bool no_shadows = false;
   std::optional<double> haze_m;        // haze extinction distance, > 0
