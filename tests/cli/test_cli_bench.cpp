@@ -105,7 +105,7 @@ TEST(CliBench, EffectsTableListsEveryEffectWithTheLimit) {
   const auto r = run_cli("bench effects --scene demo/scene.obj --runs 3 --samples 16 --out fx", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(read_text(dir.file("fx/effects.json")));
-  ASSERT_EQ(j["rows"].size(), 8u);
+  ASSERT_EQ(j["rows"].size(), 9u);
   std::vector<std::string> names;
   for (const auto& row : j["rows"]) {
     names.push_back(row["effect"]);
@@ -113,9 +113,10 @@ TEST(CliBench, EffectsTableListsEveryEffectWithTheLimit) {
     EXPECT_EQ(row["on_s"].size(), 3u);
     for (double t : row["on_s"]) EXPECT_GT(t, 0.0);
   }
-  for (const char* e : {"skydome", "haze", "sun with shadow rays", "texture lookup: filtered", "per-ommatidium acceptance"})
+  for (const char* e : {"skydome", "haze", "sun with shadow rays", "texture lookup: filtered", "per-ommatidium acceptance",
+                        "receptor signals"})
     EXPECT_NE(std::find(names.begin(), names.end(), e), names.end()) << e;
-  EXPECT_EQ(j["limit_s"].size(), 8u * 3);
+  EXPECT_EQ(j["limit_s"].size(), 9u * 3);
   const std::string md = read_text(dir.file("fx/effects.md"));
   EXPECT_NE(md.find("ratio limit/view"), std::string::npos);
   EXPECT_NE(md.find("| A/A (baseline vs baseline) |"), std::string::npos);

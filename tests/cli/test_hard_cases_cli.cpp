@@ -44,7 +44,7 @@ std::vector<FloatOption> float_options(const std::string& command) {
 
 // The commands with FLOAT options (HardCases.CommandListCoversEveryCommandWithFloatOptions checks this list).
 const char* const kCommandsWithFloats[] = {"eye border",     "eye export",    "eye fit-border", "render", "demo-site",
-                                           "bench render",   "bench accuracy", "bench effects",  "flight"};
+                                           "bench render",   "bench accuracy", "bench effects",  "flight", "sun"};
 
 // Every leaf command of `beeview --help` ("eye border", "render", ...).
 std::vector<std::string> leaf_commands(const std::string& prefix) {
