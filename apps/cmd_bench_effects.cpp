@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tbb/info.h>
@@ -89,12 +90,17 @@ void add_bench_effects(CLI::App& bench) {
     sun.direction = render::direction_from_heading_elevation(135, 35, session::scene_up(scene.georef.get()),
                                                              scene.georef ? scene.georef->direction_from_heading(0)
                                                                           : Eigen::Vector3d(0, 0, -1));
-    // Receptor signals: the species' three receptors under D65, the scene's
-    // spectra file if any (else the RGB model everywhere), one pass.
+    // Receptor signals: the species' receptors under D65, the scene's spectra
+    // file if any (else the RGB model everywhere), one pass; a species
+    // without receptors leaves the row out (and says so).
     session::ViewOptions receptor_opts = o->view;
     receptor_opts.receptors = true;
-    const session::ReceptorSetup receptor_setup = session::make_receptor_setup(
-        session::load_receptor_inputs(receptor_opts, session::spectra_sidecar(receptor_opts)), *scene.scene);
+    std::optional<session::ReceptorSetup> receptor_setup;
+    if (session::load_species(o->view.eye).receptors.empty())
+      std::fprintf(stderr, "beeview bench effects: note: the species declares no photoreceptors: no receptor row\n");
+    else
+      receptor_setup = session::make_receptor_setup(
+          session::load_receptor_inputs(receptor_opts, session::spectra_sidecar(receptor_opts)), *scene.scene);
     struct Toggle {
       std::string name, on_means;
       std::function<void()> on;
@@ -127,12 +133,14 @@ void add_bench_effects(CLI::App& bench) {
            fx.haze = render::Haze{};
            renderer.set_effects(fx);
          }},
-        {"receptor signals", "3 receptor signals (UV, blue, green) through per-material maps instead of RGB", [&] {
-           render::Effects fx = none;
-           fx.receptors = receptor_setup.passes[0];
-           renderer.set_effects(fx);
-         }},
     };
+    if (receptor_setup)
+      toggles.push_back({"receptor signals", "3 receptor signals (UV, blue, green) through per-material maps instead of RGB",
+                         [&] {
+                           render::Effects fx = none;
+                           fx.receptors = receptor_setup->passes[0];
+                           renderer.set_effects(fx);
+                         }});
 
     baseline();
     const std::size_t rays = eye.size() * static_cast<std::size_t>(sampler.sample_count());
