@@ -15,4 +15,9 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leak
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 cd "$BUILD_DIR"
-ctest --output-on-failure -j "$(nproc)" -LE "slurm|optionspace"  # tests/CMakeLists.txt: these two run in the normal suite
+# Left out here (they run in the normal suite): the Slurm cluster and the
+# option-space test (labels, tests/CMakeLists.txt), and two tests that render
+# the same season shards and sampling comparisons other sanitized tests cover,
+# for a minute and a half of the 2-core CI's 25 minutes.
+ctest --output-on-failure -j "$(nproc)" -LE "slurm|optionspace" \
+  -E "CliSeason.FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses|CliBench.AdaptiveBeatsUniformSamplingWithTheSameRaysOnTheDemoWorld"

@@ -127,7 +127,9 @@ ReceptorSetup make_receptor_setup(ReceptorInputs inputs, const render::Scene& sc
 
   // Every material named in the spectra file must be in the scene.
   if (inputs.spectra)
-    for (const auto& [name, ms] : inputs.spectra->materials) {
+    for (const auto& entry : inputs.spectra->materials) {
+      const std::string& name = entry.first;
+      const MaterialSpectrum& ms = entry.second;
       const bool found = std::any_of(scene.materials().begin(), scene.materials().end(),
                                      [&](const render::Material& m) { return m.name == name; });
       if (!found) {
