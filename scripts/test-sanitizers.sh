@@ -19,5 +19,9 @@ cd "$BUILD_DIR"
 # option-space test (labels, tests/CMakeLists.txt), and two tests that render
 # the same season shards and sampling comparisons other sanitized tests cover,
 # for a minute and a half of the 2-core CI's 25 minutes.
-ctest --output-on-failure -j "$(nproc)" -LE "slurm|optionspace" \
+# --repeat until-pass:2: LeakSanitizer's tracer itself sometimes crashes at a
+# test's exit ("Tracer caught signal 11 ... LeakSanitizer has encountered a
+# fatal error", after the test passed, with TBB's threads winding down); a
+# test that fails is run once more, and its first failure stays in the log.
+ctest --output-on-failure -j "$(nproc)" --repeat until-pass:2 -LE "slurm|optionspace" \
   -E "CliSeason.FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses|CliBench.AdaptiveBeatsUniformSamplingWithTheSameRaysOnTheDemoWorld"
