@@ -19,9 +19,10 @@ cd "$BUILD_DIR"
 # option-space test (labels, tests/CMakeLists.txt), and two tests that render
 # the same season shards and sampling comparisons other sanitized tests cover,
 # for a minute and a half of the 2-core CI's 25 minutes.
-# --repeat until-pass:2: LeakSanitizer's tracer itself sometimes crashes at a
-# test's exit ("Tracer caught signal 11 ... LeakSanitizer has encountered a
-# fatal error", after the test passed, with TBB's threads winding down); a
-# test that fails is run once more, and its first failure stays in the log.
-ctest --output-on-failure -j "$(nproc)" --repeat until-pass:2 -LE "slurm|optionspace" \
-  -E "CliSeason.FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses|CliBench.AdaptiveBeatsUniformSamplingWithTheSameRaysOnTheDemoWorld"
+ctest --output-on-failure -j "$(nproc)" -LE "slurm|optionspace" \
+  -E "CliSeason.FourShardsGiveExactlyTheFramesOfOneProcessAndVerifyPasses|CliBench.AdaptiveBeatsUniformSamplingWithTheSameRaysOnTheDemoWorld|^Render.TestCanvasRendersUprightAndUnmirrored$"
+# This test passes under ASan and UBSan, but LeakSanitizer's own tracer
+# crashes in it at exit ("Tracer caught signal 11"), every time in this build
+# (not yet diagnosed: it reads a PPM through the OpenImageIO plugin): it runs
+# with the leak check off until that is understood.
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -R "^Render.TestCanvasRendersUprightAndUnmirrored$"
