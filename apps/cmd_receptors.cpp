@@ -27,7 +27,7 @@ void add_receptors(CLI::App& app) {
     if (species.receptors.empty())
       throw CLI::ValidationError("--species", label + " declares no photoreceptors: add a \"receptors\" list "
                                                       "(data/species/README.md)");
-    const std::vector<spectral::Receptor> rec = spectral::make_receptors(species.receptors, "", label);
+    const std::vector<spectral::Receptor> rec = spectral::make_receptors(species.receptors, label);
     std::vector<std::string> names;
     std::vector<spectral::Spectrum> curves;
     for (const auto& r : rec) names.push_back(r.name), curves.push_back(r.sensitivity);

@@ -3,6 +3,7 @@
 # cubic (Fritsch & Carlson 1980) and a spatial index of unit vectors. Depends on nlohmann-json only.
 add_library(beeview_core STATIC
   src/input_error.cpp
+  src/csv.cpp
   src/atomic_file.cpp
   src/json_reader.cpp
   src/monotone_cubic.cpp

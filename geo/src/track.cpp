@@ -8,27 +8,10 @@
 #include <sstream>
 
 #include "beeview/core/angles.h"
+#include "beeview/core/csv.h"
 #include "beeview/core/input_error.h"
 
 namespace beeview::geo {
-namespace {
-
-
-std::string trim(const std::string& v) {
-  const auto b = v.find_first_not_of(" \t\r"), e = v.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-}  // namespace
 
 std::string to_string(TrackFormat f) {
   switch (f) {
@@ -76,8 +59,8 @@ std::vector<TrackFix> parse_track_csv(const std::string& text, const std::string
   std::vector<TrackFix> fixes;
   while (std::getline(in, line)) {
     ++n;
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
-    const auto cells = split(line);
+    if (trim_blanks(line).empty() || trim_blanks(line)[0] == '#') continue;
+    const auto cells = csv_cells(line);
     if (col.empty()) {  // the header
       for (std::size_t i = 0; i < cells.size(); ++i) {
         const std::string& c = cells[i];

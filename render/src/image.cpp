@@ -1,9 +1,7 @@
 #include "beeview/render/image.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 
 #include "beeview/core/atomic_file.h"
@@ -62,19 +60,13 @@ void check_image_path(const std::string& path) {
     throw InputError(path, 0, "", "no image writer for this file name (use .png, .jpg, .tif, .exr, .ppm, ...)");
 }
 
-bool is_float_image_path(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".exr" || ext == ".tif" || ext == ".tiff";
-}
+bool is_float_image_path(const std::string& path) { return !detail::float_format(path).empty(); }
 
 void write_float_image(const Image& image, const std::string& path, const std::vector<std::string>& channel_names) {
-  if (!is_float_image_path(path))
-    throw InputError(path, 0, "", "float images are written as OpenEXR (.exr) or TIFF (.tif, .tiff)");
+  const std::string ext = detail::float_format(path);
+  if (ext.empty()) throw InputError(path, 0, "", "float images are written as OpenEXR (.exr) or TIFF (.tif, .tiff)");
   if (image.width() <= 0 || image.height() <= 0) throw std::runtime_error(path + ": cannot write an empty image");
   if (channel_names.size() != 3) throw std::invalid_argument("write_float_image: 3 channel names expected");
-  std::string ext = std::filesystem::path(path).extension().string().substr(1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   write_via_temporary(path, [&](const std::string& tmp) {
     const std::string why =
         detail::image_plugin(path).write_float(tmp, ext, image.width(), image.height(), channel_names, image.data().data());

@@ -132,6 +132,12 @@ std::pair<int, int> pixel_size(const std::string& path) {
   return image_plugin(path).size(path);
 }
 
+std::string float_format(const std::string& path) {
+  std::string ext = extension_of(path);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == "exr" || ext == "tif" || ext == "tiff" ? ext : std::string();
+}
+
 bool can_write_image(const std::string& path) {
   if (kind_of_name(path) != Kind::Other) return true;
   const std::string ext = extension_of(path);

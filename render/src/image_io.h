@@ -34,6 +34,9 @@ std::vector<std::uint8_t> rgb_bytes(const Pixels& pixels);
 // Width and height without decoding; {0, 0} if the file is not a readable image.
 std::pair<int, int> pixel_size(const std::string& path);
 
+// The float format of the file name: "exr", "tif" or "tiff" for those
+// extensions in any case (lower-cased), else "".
+std::string float_format(const std::string& path);
 // True if an image can be written with this file name's extension.
 bool can_write_image(const std::string& path);
 

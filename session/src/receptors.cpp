@@ -97,7 +97,7 @@ ReceptorInputs load_receptor_inputs(const ViewOptions& o, const std::string& spe
   if (species.receptors.empty())
     throw OptionError("--species", in.species_label + " declares no photoreceptors: add a \"receptors\" list "
                                    "(data/species/README.md)");
-  in.receptors = spectral::make_receptors(species.receptors, "", in.species_label);
+  in.receptors = spectral::make_receptors(species.receptors, in.species_label);
   in.hexagon_order = spectral::hexagon_order(in.receptors);
   in.illuminant_name = o.illuminant.value_or("d65");
   in.illuminant = spectral::illuminant_by_name(in.illuminant_name, "--illuminant");

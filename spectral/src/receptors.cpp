@@ -33,15 +33,13 @@ Spectrum govardovskii_a1(double lambda_max_nm) {
   return s * (1.0 / s.max());  // max > 0: the alpha band is positive everywhere
 }
 
-std::vector<Receptor> make_receptors(const std::vector<ReceptorSpec>& specs, const std::string& base_dir,
-                                     const std::string& label) {
+std::vector<Receptor> make_receptors(const std::vector<ReceptorSpec>& specs, const std::string& label) {
   std::vector<Receptor> out;
   for (const auto& spec : specs) {
     Receptor r;
     r.name = spec.name;
     if (spec.table_csv) {
-      std::string path = *spec.table_csv;
-      if (!path.empty() && path[0] != '/' && !base_dir.empty()) path = base_dir + "/" + path;
+      const std::string& path = *spec.table_csv;
       r.sensitivity = load_spectrum_csv(path, "sensitivity", ValueLimits{0.0, std::nullopt});
       const double m = r.sensitivity.max();
       if (!(m > 0)) throw InputError(path, 0, "sensitivity", "is zero at every wavelength in 300-700 nm");

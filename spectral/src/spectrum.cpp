@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "beeview/core/csv.h"
 #include "beeview/core/input_error.h"
 
 namespace beeview::spectral {
@@ -60,20 +61,6 @@ double sum_product(const Spectrum& a, const Spectrum& b, const Spectrum& c) {
 
 namespace {
 
-std::string trim(const std::string& v) {
-  const auto b = v.find_first_not_of(" \t\r"), e = v.find_last_not_of(" \t\r");
-  return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && trim(line).back() == ',') cells.emplace_back();
-  return cells;
-}
-
 std::string number_text(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", x);
@@ -91,9 +78,9 @@ Spectrum parse_spectrum_csv(const std::string& text, const std::string& label, c
   std::vector<double> nm, value;
   while (std::getline(in, line)) {
     ++n;
-    const std::string t = trim(line);
+    const std::string t = trim_blanks(line);
     if (t.empty() || t[0] == '#') continue;
-    const auto cells = split(t);
+    const auto cells = csv_cells(t);
     if (!header) {
       if (cells.size() != 2 || cells[0] != "wavelength_nm" || cells[1] != value_column)
         throw InputError(label, n, cells.empty() ? "" : cells[0],

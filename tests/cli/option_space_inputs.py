@@ -119,7 +119,7 @@ def table(fx):
         "--at-crs": ["EPSG:25832,491420,5629295", "EPSG:4326,8.8786,50.8155,250"], "--crs": ["EPSG:32632"],
         "--spectra": [fx.spectra], "--illuminant": ["equal-energy"], "--adapt-to": [fx.grey],
         # Per command (command, option): where one name means another thing.
-        ("sun", "--time"): ["2026-12-21T09:00:00+01:00"], ("render", "--time"): ["2026-06-21T16:00:00+02:00"], ("receptors", "--species"): [fx.species_uv360],
+        ("sun", "--time"): ["2026-12-21T09:00:00+01:00"], ("sun", "--at-lla"): ["-33.9,18.4,10"], ("render", "--time"): ["2026-06-21T16:00:00+02:00"], ("receptors", "--species"): [fx.species_uv360],
     }
 
 

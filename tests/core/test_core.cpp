@@ -12,6 +12,7 @@
 
 #include "beeview/core/angles.h"
 #include "beeview/core/atomic_file.h"
+#include "beeview/core/csv.h"
 #include "beeview/core/direction_index.h"
 #include "beeview/core/input_error.h"
 #include "beeview/core/monotone_cubic.h"
@@ -97,4 +98,12 @@ TEST(DirectionIndex, NearestAndWithinEqualABruteForceSearch) {
     EXPECT_EQ(near.size(), expected);
   }
   EXPECT_THROW(DirectionIndex({{NAN, 0, 1}}), std::invalid_argument);
+}
+
+TEST(Csv, CellsAreTrimmedAndATrailingCommaIsAnEmptyCell) {
+  EXPECT_EQ(beeview::csv_cells(" a , b ,c"), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(beeview::csv_cells("a,b,"), (std::vector<std::string>{"a", "b", ""}));
+  EXPECT_EQ(beeview::csv_cells("a,b,\r"), (std::vector<std::string>{"a", "b", ""}));  // CRLF: one empty cell, not two
+  EXPECT_EQ(beeview::csv_cells(""), std::vector<std::string>{});
+  EXPECT_EQ(beeview::trim_blanks(" \t x y\r"), "x y");
 }

@@ -119,7 +119,7 @@ TEST(Illuminant, D65IsTheCieTable) {
 
 TEST(Catches, AdaptingSpectrumMapsToTheHexagonCentre) {
   const std::vector<Receptor> bee = make_receptors(
-      {{"uv", 344.0, {}, "r[0]"}, {"blue", 436.0, {}, "r[1]"}, {"green", 544.0, {}, "r[2]"}}, "", "bee.json");
+      {{"uv", 344.0, {}, "r[0]"}, {"blue", 436.0, {}, "r[1]"}, {"green", 544.0, {}, "r[2]"}}, "bee.json");
   const auto order = hexagon_order(bee);
   ASSERT_EQ(order, (std::vector<int>{0, 1, 2}));
   for (const Spectrum* light : {&d65(), &equal_energy()}) {
@@ -152,12 +152,12 @@ TEST(Catches, AStimulusExcitingOneReceptorLiesOnItsAxis) {
   EXPECT_NEAR(*green.hex_y, -0.5 * 0.75, 1e-15);
   // The order is by lambda_max, not by position: listed green, uv, blue.
   const std::vector<Receptor> shuffled = make_receptors(
-      {{"green", 544.0, {}, "r[0]"}, {"uv", 344.0, {}, "r[1]"}, {"blue", 436.0, {}, "r[2]"}}, "", "bee.json");
+      {{"green", 544.0, {}, "r[0]"}, {"uv", 344.0, {}, "r[1]"}, {"blue", 436.0, {}, "r[2]"}}, "bee.json");
   EXPECT_EQ(hexagon_order(shuffled), (std::vector<int>{1, 2, 0}));
 }
 
 TEST(Catches, QuantumCatchIsTheOneNanometreSum) {
-  const std::vector<Receptor> r = make_receptors({{"green", 544.0, {}, "r[0]"}}, "", "x.json");
+  const std::vector<Receptor> r = make_receptors({{"green", 544.0, {}, "r[0]"}}, "x.json");
   const Spectrum refl = Spectrum::from_function([](double l) { return (l - 300.0) / 400.0; });
   double by_hand = 0;
   for (int l = 300; l <= 700; ++l) by_hand += (l - 300.0) / 400.0 * r[0].sensitivity.at_nm(l) * d65().at_nm(l);
@@ -165,8 +165,8 @@ TEST(Catches, QuantumCatchIsTheOneNanometreSum) {
 }
 
 TEST(Receptors, BadSpecsAreErrors) {
-  EXPECT_THROW(make_receptors({{"uv", 200.0, {}, "receptors[0]"}}, "", "s.json"), InputError);
-  EXPECT_THROW(make_receptors({{"uv", {}, {}, "receptors[0]"}}, "", "s.json"), InputError);
-  EXPECT_THROW(make_receptors({{"uv", {}, std::string("missing.csv"), "receptors[0]"}}, "/nonexistent", "s.json"),
+  EXPECT_THROW(make_receptors({{"uv", 200.0, {}, "receptors[0]"}}, "s.json"), InputError);
+  EXPECT_THROW(make_receptors({{"uv", {}, {}, "receptors[0]"}}, "s.json"), InputError);
+  EXPECT_THROW(make_receptors({{"uv", {}, std::string("/nonexistent/missing.csv"), "receptors[0]"}}, "s.json"),
                InputError);
 }

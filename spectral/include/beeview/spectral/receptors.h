@@ -46,15 +46,14 @@ struct Receptor {
 struct ReceptorSpec {
   std::string name;
   std::optional<double> lambda_max_nm;    // [300, 700]; with the template
-  std::optional<std::string> table_csv;   // `wavelength_nm,sensitivity`, relative to the species file's folder
+  std::optional<std::string> table_csv;   // `wavelength_nm,sensitivity` (the species reader resolves it against its file's folder)
   std::string field;                      // where it was declared ("receptors[1]"), for errors
 };
 
-// The receptors of specs: templates built, tables read (relative paths
-// against base_dir; normalised to a maximum of 1). Throws InputError naming
-// the table file and line, or `label` and the spec's field.
-std::vector<Receptor> make_receptors(const std::vector<ReceptorSpec>& specs, const std::string& base_dir,
-                                     const std::string& label);
+// The receptors of specs: templates built, tables read (normalised to a
+// maximum of 1). Throws InputError naming the table file and line, or
+// `label` and the spec's field.
+std::vector<Receptor> make_receptors(const std::vector<ReceptorSpec>& specs, const std::string& label);
 
 // Q_i = sum R S_i I for each receptor (R: reflectance, I: illuminant).
 std::vector<double> quantum_catches(const std::vector<Receptor>& receptors, const Spectrum& reflectance,
